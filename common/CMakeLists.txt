@@ -1,0 +1,4 @@
+add_subdirectory(geometry)
+add_subdirectory(workspace)
+add_subdirectory(dds)
+add_subdirectory(msgs)

@@ -1,0 +1,1 @@
+# owned by its component; filled in as the component lands
