@@ -1,0 +1,119 @@
+#include "situated/service/params.hpp"
+
+#include <CLI/CLI.hpp>
+#include <yaml-cpp/yaml.h>
+
+#include <charconv>
+#include <cmath>
+#include <fstream>
+#include <sstream>
+
+namespace situated::service {
+
+namespace {
+template <class T>
+T parse_number(const std::string& text, const std::string& where) {
+  T v{};
+  const char* b = text.data();
+  const char* e = b + text.size();
+  auto [ptr, ec] = std::from_chars(b, e, v);
+  if (ec != std::errc() || ptr != e) throw ConfigError(where + ": expected a number, got '" + text + "'");
+  if constexpr (std::is_floating_point_v<T>) {
+    if (!std::isfinite(v)) throw ConfigError(where + ": must be finite, got '" + text + "'");
+  }
+  return v;
+}
+std::string format_double(double v) {
+  std::ostringstream os;
+  os.precision(17);
+  os << v;
+  return os.str();
+}
+}  // namespace
+
+void Params::add_entry(const std::string& name, Entry e) {
+  if (entries_.count(name)) throw std::logic_error("parameter declared twice: " + name);
+  entries_.emplace(name, std::move(e));
+  order_.push_back(name);
+}
+
+void Params::add(const std::string& name, double* f, const std::string& help) {
+  add_entry(name, {help, "float", [f](const std::string& t, const std::string& w) { *f = parse_number<double>(t, w); },
+                   [f] { return format_double(*f); }});
+}
+void Params::add(const std::string& name, int* f, const std::string& help) {
+  add_entry(name, {help, "int", [f](const std::string& t, const std::string& w) { *f = parse_number<int>(t, w); },
+                   [f] { return std::to_string(*f); }});
+}
+void Params::add(const std::string& name, uint32_t* f, const std::string& help) {
+  add_entry(name, {help, "uint", [f](const std::string& t, const std::string& w) { *f = parse_number<uint32_t>(t, w); },
+                   [f] { return std::to_string(*f); }});
+}
+void Params::add(const std::string& name, uint64_t* f, const std::string& help) {
+  add_entry(name, {help, "uint", [f](const std::string& t, const std::string& w) { *f = parse_number<uint64_t>(t, w); },
+                   [f] { return std::to_string(*f); }});
+}
+void Params::add(const std::string& name, bool* f, const std::string& help) {
+  add_entry(name, {help, "bool",
+                   [f](const std::string& t, const std::string& w) {
+                     if (t == "true" || t == "1" || t == "on" || t == "yes") *f = true;
+                     else if (t == "false" || t == "0" || t == "off" || t == "no") *f = false;
+                     else throw ConfigError(w + ": expected true or false, got '" + t + "'");
+                   },
+                   [f] { return std::string(*f ? "true" : "false"); }});
+}
+void Params::add(const std::string& name, std::string* f, const std::string& help) {
+  add_entry(name, {help, "text", [f](const std::string& t, const std::string&) { *f = t; }, [f] { return *f; }});
+}
+
+void Params::load_node(const YAML::Node& node, const std::string& prefix, const std::string& file) {
+  for (const auto& kv : node) {
+    const std::string key = prefix + kv.first.as<std::string>();
+    const YAML::Node& v = kv.second;
+    if (v.IsMap()) {
+      load_node(v, key + ".", file);
+      continue;
+    }
+    auto it = entries_.find(key);
+    if (it == entries_.end()) throw ConfigError(file + ": unknown parameter '" + key + "'");
+    if (!v.IsScalar()) throw ConfigError(file + ": parameter '" + key + "' must be a single value");
+    it->second.set(v.Scalar(), file + ": parameter '" + key + "'");
+  }
+}
+
+void Params::load_yaml_file(const std::string& path) {
+  std::ifstream in(path);
+  if (!in) throw ConfigError(path + ": cannot open config file");
+  YAML::Node root;
+  try {
+    root = YAML::Load(in);
+  } catch (const YAML::Exception& e) {
+    throw ConfigError(path + ": not valid YAML: " + e.what());
+  }
+  if (root.IsNull()) return;
+  if (!root.IsMap()) throw ConfigError(path + ": the config must be a map of parameters");
+  load_node(root, "", path);
+}
+
+void Params::add_flags(CLI::App& app) {
+  for (const std::string& name : order_) {
+    const Entry& e = entries_.at(name);
+    app.add_option_function<std::string>("--" + name, [this, name](const std::string& v) { cli_values_[name] = v; },
+                                         e.help + " [" + e.type + ", default " + e.get() + "]")
+        ->group("Parameters");
+  }
+}
+
+void Params::apply_cli() {
+  for (const auto& [name, text] : cli_values_) entries_.at(name).set(text, "flag --" + name);
+}
+
+std::string Params::to_yaml() const {
+  std::ostringstream os;
+  for (const std::string& name : order_) os << name << ": " << entries_.at(name).get() << "  # " << entries_.at(name).help << "\n";
+  return os.str();
+}
+
+std::vector<std::string> Params::names() const { return order_; }
+
+}  // namespace situated::service

@@ -1,0 +1,80 @@
+#include "situated/service/service.hpp"
+
+#include <CLI/CLI.hpp>
+#include <spdlog/cfg/env.h>
+#include <spdlog/sinks/stdout_color_sinks.h>
+#include <spdlog/spdlog.h>
+
+#include <cstdlib>
+#include <iostream>
+
+namespace situated::service {
+
+std::string Context::topic(std::string_view ros_name) const { return dds::ros_topic_name(ns, ros_name); }
+
+namespace {
+int default_domain() {
+  const char* d = std::getenv("SITUATED_DOMAIN");
+  return (d && *d) ? std::atoi(d) : 0;
+}
+}  // namespace
+
+int run_service(int argc, char** argv, const ServiceSpec& spec) {
+  CLI::App app{spec.summary, spec.name};
+  app.get_formatter()->column_width(42);
+  std::string config_path;
+  int domain = default_domain();
+  std::string ns;
+  bool lockstep = false;
+  bool print_config = false;
+  std::string log_level;
+  app.add_option("--config", config_path, "YAML file of parameters (flags override it)");
+  app.add_option("--domain", domain, "DDS domain id (env SITUATED_DOMAIN)")->capture_default_str();
+  app.add_option("--namespace", ns, "ROS namespace of the robot, e.g. /robot1");
+  app.add_flag("--lockstep", lockstep, "lock-step clock: reliable sensor streams, one step per command");
+  app.add_option("--log-level", log_level, "trace, debug, info, warn, error (env SPDLOG_LEVEL)");
+  app.add_flag("--print-config", print_config, "print the effective parameters as YAML and exit");
+
+  Params params;
+  spec.declare(params);
+  params.add_flags(app);
+  try {
+    app.parse(argc, argv);
+  } catch (const CLI::ParseError& e) {
+    return app.exit(e);
+  }
+
+  try {
+    if (!config_path.empty()) params.load_yaml_file(config_path);
+    params.apply_cli();
+    if (spec.validate) spec.validate();
+  } catch (const std::exception& e) {
+    std::cerr << spec.name << ": configuration error: " << e.what() << "\n";
+    return 2;
+  }
+  if (print_config) {
+    std::cout << params.to_yaml();
+    return 0;
+  }
+
+  auto log = spdlog::stderr_color_mt(spec.name);
+  spdlog::set_default_logger(log);
+  spdlog::cfg::load_env_levels();
+  if (!log_level.empty()) log->set_level(spdlog::level::from_str(log_level));
+
+  try {
+    // Signals are blocked before the DDS threads start, so that they inherit the mask.
+    dds::ShutdownGuard shutdown;
+    dds::Participant participant(static_cast<dds_domainid_t>(domain));
+    Context ctx{spec.name, ns, lockstep, participant, shutdown, log};
+    log->info("starting on domain {} namespace '{}' ({} clock)", domain, ns, lockstep ? "lock-step" : "real-time");
+    const int rc = spec.run(ctx);
+    log->info("stopped (exit {})", rc);
+    return rc;
+  } catch (const std::exception& e) {
+    log->critical("fatal: {}", e.what());
+    return 1;
+  }
+}
+
+}  // namespace situated::service

@@ -1,0 +1,18 @@
+#pragma once
+// The branch_detector service: /range_profile + /odom -> /cmd_vel (geometry_msgs/Twist) and
+// /branch_event (situated_msgs/BranchEvent). Parameters: docs/services/branch_detector.md.
+#include "situated/branch_detector/detector.hpp"
+#include "situated/service/service.hpp"
+
+namespace situated::branch_detector {
+
+struct NodeConfig {
+  DetectorConfig detector;
+  uint32_t wait_event_subscribers = 0;  // lock-step: start only once this many readers hear /branch_event
+  double odom_wait = 2.0;               // s, lock-step: how long a profile waits for its odometry
+};
+NodeConfig default_node_config();
+void declare(service::Params& p, NodeConfig& cfg);
+int run(service::Context& ctx, const NodeConfig& cfg);
+
+}  // namespace situated::branch_detector

@@ -1,0 +1,177 @@
+#include "situated/branch_detector/node.hpp"
+
+#include <spdlog/spdlog.h>
+
+#include <chrono>
+#include <cmath>
+#include <deque>
+
+#include "situated/msgs/stamp.hpp"
+#include "situated/msgs/topics.hpp"
+#include "situated/msgs/types.hpp"
+
+namespace situated::branch_detector {
+
+using namespace std::chrono_literals;
+
+NodeConfig default_node_config() { return NodeConfig{}; }
+
+void declare(service::Params& p, NodeConfig& c) {
+  DetectorConfig& d = c.detector;
+  p.add("speed", &d.speed, "m/s, forward speed (paper: 0.3)");
+  p.add("k_p", &d.k_p, "m/s per rad, gain of eq. (1) V_dif = k_p * theta_f");
+  p.add("wheel_base", &d.wheel_base, "m, turns V_dif into a yaw rate");
+  p.add("max_yaw_rate", &d.max_yaw_rate, "rad/s, limit of the commanded yaw rate");
+  p.add("confirm_lag", &d.confirm_lag, "s, Delta T: a new maximum must persist this long to be a branch");
+  p.add("match_gate", &d.match_gate, "rad, largest jump of a tracked maximum between scans");
+  p.add("refractory_distance", &d.refractory_distance, "m, travel after an event during which new maxima are absorbed");
+  p.add("terminal_range", &d.terminal_range, "m, forward range below which the robot is at a dead end");
+  p.add("terminal_half_angle", &d.terminal_half_angle, "rad, half-width of the forward cone of the terminal test");
+  p.add("turn_rate", &d.turn_rate, "rad/s, yaw rate of the 180 degree turn at a terminal point");
+  p.add("turn_tolerance", &d.turn_tolerance, "rad, the turn ends this close to pi");
+  p.add("prefer_rightmost", &d.prefer_rightmost, "with several new maxima at once take the right-most (false: left-most)");
+  p.add("safety_distance", &d.safety_distance, "m, beams closer than this push the robot away");
+  p.add("k_repulse", &d.k_repulse, "rad/s per 1/m, gain of the potential-field push");
+  p.add("slow_distance", &d.slow_distance, "m, below this forward range the speed ramps down");
+  p.add("min_speed_fraction", &d.min_speed_fraction, "fraction of speed kept at the terminal range");
+  p.add("branch_probability", &d.branch_probability, "p(x = 1) of the random wandering policy (paper: 0.5)");
+  p.add("seed", &d.seed, "seed of the random wandering policy");
+  p.add("wait_event_subscribers", &c.wait_event_subscribers, "lock-step: wait for this many /branch_event readers before starting");
+  p.add("odom_wait", &c.odom_wait, "s, lock-step: how long a profile waits for odometry of its time");
+}
+
+namespace {
+const char* check_profile(const msgs::RangeProfile& p) {
+  if (p.profile._length == 0 || p.profile._length != p.ranges._length) return "profile/ranges empty or of different sizes";
+  if (!std::isfinite(p.angle_min) || !std::isfinite(p.angle_increment)) return "angle fields not finite";
+  for (uint32_t i = 0; i < p.profile._length; ++i)
+    if (!std::isfinite(p.profile._buffer[i]) || !std::isfinite(p.ranges._buffer[i])) return "NaN or inf in ranges/profile";
+  for (uint32_t i = 0; i < p.maxima._length; ++i)
+    if (p.maxima._buffer[i] < 0 || static_cast<uint32_t>(p.maxima._buffer[i]) >= p.profile._length)
+      return "maxima index out of range";
+  return nullptr;
+}
+double yaw_of(const msgs::Quaternion& q) {
+  return std::atan2(2.0 * (q.w * q.z + q.x * q.y), 1.0 - 2.0 * (q.y * q.y + q.z * q.z));
+}
+struct StampedOdom {
+  double stamp;
+  Odometry odom;
+};
+// A copy of the parts of a profile the detector needs, so it can wait for its odometry.
+struct PendingProfile {
+  msgs::Header header{};
+  std::string frame;
+  double stamp = 0.0;
+  double angle_min = 0.0, angle_increment = 0.0;
+  std::vector<float> ranges, profile;
+  std::vector<int32_t> maxima;
+};
+}  // namespace
+
+int run(service::Context& ctx, const NodeConfig& cfg) {
+  Detector det(cfg.detector);
+  const bool ls = ctx.lockstep;
+  dds::Writer<msgs::Twist> cmd(ctx.participant, ctx.topic(msgs::topics::kCmdVel), msgs::topics::qos(msgs::topics::kCmdVel, ls));
+  dds::Writer<msgs::BranchEvent> events(ctx.participant, ctx.topic(msgs::topics::kBranchEvent),
+                                        msgs::topics::qos(msgs::topics::kBranchEvent, ls));
+  if (ls) {
+    ctx.log->info("lock-step: waiting for {} and {} reader(s) of {}", cmd.topic_name(), cfg.wait_event_subscribers,
+                  events.topic_name());
+    while (!ctx.shutdown.requested() &&
+           !(cmd.wait_for_matched(1, 200ms) && events.wait_for_matched(cfg.wait_event_subscribers, 200ms))) {}
+  }
+  dds::Reader<msgs::Odometry> odom_in(ctx.participant, ctx.topic(msgs::topics::kOdom), msgs::topics::qos(msgs::topics::kOdom, ls));
+  dds::Reader<msgs::RangeProfile> prof_in(ctx.participant, ctx.topic(msgs::topics::kRangeProfile),
+                                          msgs::topics::qos(msgs::topics::kRangeProfile, ls));
+  dds::WaitSet ws(ctx.participant, &ctx.shutdown);
+  ws.attach(odom_in);
+  ws.attach(prof_in);
+  ctx.log->info("ready: {} + {} -> {} + {}", prof_in.topic_name(), odom_in.topic_name(), cmd.topic_name(), events.topic_name());
+
+  std::deque<StampedOdom> odoms;
+  std::deque<PendingProfile> pending;
+  uint64_t n_events = 0, dropped = 0;
+  auto pending_since = std::chrono::steady_clock::now();
+
+  auto process = [&](const PendingProfile& p, const Odometry& o) {
+    ProfileView v{p.stamp, p.angle_min, p.angle_increment, p.ranges, p.profile, p.maxima};
+    const StepResult r = det.step(v, o);
+    msgs::Twist tw{};
+    tw.linear.x = r.command.linear;
+    tw.angular.z = r.command.angular;
+    cmd.write(tw);
+    if (r.event) {
+      const Event& e = *r.event;
+      msgs::BranchEvent m{};
+      m.header.stamp = msgs::to_stamp(e.stamp);
+      m.header.frame_id = const_cast<char*>(p.frame.c_str());
+      m.seq = e.seq;
+      m.kind = static_cast<uint8_t>(e.kind);
+      m.decision = e.decision;
+      m.decision_source = static_cast<uint8_t>(e.source);
+      m.travel_distance = static_cast<float>(e.travel_distance);
+      std::vector<float> prof = e.profile;
+      msgs::borrow(m.profile, prof);
+      events.write(m);
+      ++n_events;
+      ctx.log->debug("event {} kind {} x={} d={:.2f}", e.seq, m.kind, e.decision, e.travel_distance);
+    }
+  };
+
+  while (ws.wait(200ms)) {
+    odom_in.take_each([&](const msgs::Odometry& m) {
+      const double t = msgs::from_stamp(m.header.stamp);
+      const Odometry o{m.pose.pose.position.x, m.pose.pose.position.y, yaw_of(m.pose.pose.orientation)};
+      if (!std::isfinite(t) || !std::isfinite(o.x) || !std::isfinite(o.y) || !std::isfinite(o.yaw)) {
+        ++dropped;
+        ctx.log->warn("dropped an odometry message: non-finite stamp or pose");
+        return;
+      }
+      odoms.push_back({t, o});
+      while (odoms.size() > 256) odoms.pop_front();
+    });
+    prof_in.take_each([&](const msgs::RangeProfile& m) {
+      if (const char* why = check_profile(m)) {
+        ++dropped;
+        ctx.log->warn("dropped a range profile: {}", why);
+        return;
+      }
+      PendingProfile p;
+      p.stamp = msgs::from_stamp(m.header.stamp);
+      p.frame = m.header.frame_id ? m.header.frame_id : "";
+      p.angle_min = m.angle_min;
+      p.angle_increment = m.angle_increment;
+      p.ranges.assign(m.ranges._buffer, m.ranges._buffer + m.ranges._length);
+      p.profile.assign(m.profile._buffer, m.profile._buffer + m.profile._length);
+      p.maxima.assign(m.maxima._buffer, m.maxima._buffer + m.maxima._length);
+      if (pending.empty()) pending_since = std::chrono::steady_clock::now();
+      pending.push_back(std::move(p));
+    });
+    // Pair each profile with the odometry of its time (lock-step), or the latest (real time).
+    while (!pending.empty()) {
+      const PendingProfile& p = pending.front();
+      constexpr double kSameStamp = 1e-6;  // s
+      const StampedOdom* match = nullptr;
+      for (const auto& so : odoms)
+        if (std::abs(so.stamp - p.stamp) < kSameStamp) match = &so;
+      if (!match && ls) {
+        const double waited = std::chrono::duration<double>(std::chrono::steady_clock::now() - pending_since).count();
+        if (waited < cfg.odom_wait) break;
+        ctx.log->warn("no odometry for the profile at t={:.3f}s after {:.1f}s: using the latest", p.stamp, waited);
+      }
+      if (!match && odoms.empty()) {
+        if (!ls) break;  // nothing to go by yet
+        process(p, Odometry{});
+      } else {
+        process(p, match ? match->odom : odoms.back().odom);
+      }
+      pending.pop_front();
+      pending_since = std::chrono::steady_clock::now();
+    }
+  }
+  ctx.log->info("published {} events, dropped {} messages", n_events, dropped);
+  return 0;
+}
+
+}  // namespace situated::branch_detector

@@ -1,0 +1,56 @@
+#pragma once
+// The angular range profile of section 3 of the paper: any laser scan resampled onto the
+// frontal arc, cleaned, Gaussian-filtered across beams (R_i) and its local maxima found.
+// Pure math: no DDS, no logging.
+#include <cstdint>
+#include <span>
+#include <vector>
+
+namespace situated::sensor_driver {
+
+struct ProfileConfig {
+  int beams = 24;               // N, beams of the profile (paper: 24)
+  double arc = 2.792526803;     // rad, frontal arc covered (paper: 160 degrees)
+  double range_min = 0.2;       // m, readings below are clamped up (paper: 0.2 m)
+  double range_max = 5.0;       // m, readings above or with no return are clamped down (paper: 5 m)
+  double sigma_beams = 1.0;     // beams, standard deviation of the Gaussian filter across beams
+  double min_prominence = 0.3;  // m, a local maximum must stand this far above its key col
+};
+ProfileConfig default_profile_config();
+
+// A scan as any LaserScan carries it (REP 117: +inf no return, -inf too close, NaN invalid).
+struct ScanView {
+  double angle_min = 0.0;        // rad, direction of ranges[0], counter-clockwise positive
+  double angle_increment = 0.0;  // rad
+  double range_min = 0.0;        // m, the sensor's own limits
+  double range_max = 0.0;        // m
+  std::span<const float> ranges;
+};
+
+struct Profile {
+  double angle_min = 0.0;        // rad, direction of beam 0 (right-most)
+  double angle_increment = 0.0;  // rad
+  std::vector<float> ranges;     // m, r_i resampled and cleaned
+  std::vector<float> profile;    // m, R_i filtered
+  std::vector<int32_t> maxima;   // indices of local maxima of R_i with enough prominence, ascending
+};
+
+// Throws std::invalid_argument naming the field when the config or the scan is unusable
+// (non-positive increment, no beams, arc outside (0, 2 pi], ...).
+void validate(const ProfileConfig& cfg);
+Profile make_profile(const ScanView& scan, const ProfileConfig& cfg);
+
+// Building blocks, exposed for tests.
+// Resamples onto cfg.beams directions over the arc: each output beam is the minimum of the valid
+// input readings inside its angular sector (conservative); a sector holding no input beam takes
+// the nearest valid reading; one whose readings are all invalid is interpolated from its
+// neighbours; clamped to [range_min, range_max].
+std::vector<float> resample(const ScanView& scan, const ProfileConfig& cfg);
+// Gaussian filter across beams with the kernel renormalised at the ends of the arc.
+std::vector<float> gaussian_filter(std::span<const float> r, double sigma_beams);
+// Local maxima (plateau centres) whose topographic prominence is at least min_prominence.
+std::vector<int32_t> local_maxima(std::span<const float> r, double min_prominence);
+// Sub-beam position of a maximum by fitting a parabola through it and its neighbours.
+double refine_peak(std::span<const float> r, int32_t index);
+
+}  // namespace situated::sensor_driver

@@ -1,0 +1,163 @@
+#include "situated/sensor_driver/range_profile.hpp"
+
+#include <gtest/gtest.h>
+
+#include <cmath>
+#include <limits>
+#include <numbers>
+#include <numeric>
+
+namespace sd = situated::sensor_driver;
+
+namespace {
+constexpr float kInf = std::numeric_limits<float>::infinity();
+constexpr float kNaN = std::numeric_limits<float>::quiet_NaN();
+
+sd::ScanView paper_scan(const std::vector<float>& r) {
+  const sd::ProfileConfig c;
+  sd::ScanView s;
+  s.angle_min = -0.5 * c.arc;
+  s.angle_increment = c.arc / (c.beams - 1);
+  s.range_min = 0.2;
+  s.range_max = 5.0;
+  s.ranges = r;
+  return s;
+}
+}  // namespace
+
+TEST(Resample, IdentityOnThePapersBeams) {
+  std::vector<float> r(24);
+  for (int i = 0; i < 24; ++i) r[static_cast<size_t>(i)] = 0.5f + 0.1f * static_cast<float>(i);
+  const auto out = sd::resample(paper_scan(r), sd::ProfileConfig{});
+  ASSERT_EQ(out.size(), 24u);
+  for (size_t i = 0; i < 24; ++i) EXPECT_FLOAT_EQ(out[i], r[i]);
+}
+
+TEST(Resample, Rep117ValuesAreMappedAndGapsInterpolated) {
+  std::vector<float> r(24, 2.0f);
+  r[3] = kInf;    // no return -> range_max
+  r[5] = -kInf;   // too close -> range_min
+  r[10] = kNaN;   // invalid -> interpolated between neighbours
+  r[9] = 1.0f;
+  r[11] = 3.0f;
+  r[20] = 9.0f;   // beyond the sensor's range_max -> range_max
+  const auto out = sd::resample(paper_scan(r), sd::ProfileConfig{});
+  EXPECT_FLOAT_EQ(out[3], 5.0f);
+  EXPECT_FLOAT_EQ(out[5], 0.2f);
+  EXPECT_FLOAT_EQ(out[10], 2.0f);
+  EXPECT_FLOAT_EQ(out[20], 5.0f);
+}
+
+TEST(Resample, AllInvalidIsOpenSpace) {
+  std::vector<float> r(24, kNaN);
+  const auto out = sd::resample(paper_scan(r), sd::ProfileConfig{});
+  for (float v : out) EXPECT_FLOAT_EQ(v, 5.0f);
+}
+
+TEST(Resample, DenseScanTakesTheSectorMinimum) {
+  // A 360-beam scan over 360 degrees, like a ROS 2 robot's lidar: a thin pole at +10 degrees.
+  std::vector<float> r(360, 4.0f);
+  const double inc = 2.0 * std::numbers::pi / 360.0;
+  sd::ScanView s;
+  s.angle_min = -std::numbers::pi;
+  s.angle_increment = inc;
+  s.range_min = 0.1;
+  s.range_max = 12.0;
+  s.ranges = r;
+  r[180 + 10] = 1.0f;  // index of +10 degrees
+  s.ranges = r;
+  const sd::ProfileConfig c;
+  const auto out = sd::resample(s, c);
+  const double step = c.arc / (c.beams - 1);
+  const int j = static_cast<int>(std::lround((10.0 * std::numbers::pi / 180.0 + 0.5 * c.arc) / step));
+  EXPECT_FLOAT_EQ(out[static_cast<size_t>(j)], 1.0f);
+  EXPECT_FLOAT_EQ(out[0], 4.0f);
+}
+
+TEST(Resample, RejectsEmptyAndZeroIncrement) {
+  std::vector<float> none;
+  EXPECT_THROW(sd::resample(paper_scan(none), sd::ProfileConfig{}), std::invalid_argument);
+  std::vector<float> r(24, 1.0f);
+  auto s = paper_scan(r);
+  s.angle_increment = 0.0;
+  EXPECT_THROW(sd::resample(s, sd::ProfileConfig{}), std::invalid_argument);
+}
+
+TEST(GaussianFilter, PreservesConstantsAndMean) {
+  std::vector<float> c(24, 3.0f);
+  for (float v : sd::gaussian_filter(c, 1.5)) EXPECT_NEAR(v, 3.0f, 1e-5);
+  std::vector<float> spike(24, 0.0f);
+  spike[12] = 1.0f;
+  const auto f = sd::gaussian_filter(spike, 1.0);
+  // Interior: weights sum to one, so the spike's mass is preserved, and the result is symmetric.
+  EXPECT_NEAR(std::accumulate(f.begin(), f.end(), 0.0), 1.0, 1e-5);
+  EXPECT_NEAR(f[11], f[13], 1e-6);
+  EXPECT_NEAR(f[12] / f[11], std::exp(0.5), 1e-3);  // exp(-0/2) / exp(-1/2)
+}
+
+TEST(GaussianFilter, ZeroSigmaIsIdentity) {
+  std::vector<float> r{1, 2, 3, 4};
+  const auto f = sd::gaussian_filter(r, 0.0);
+  EXPECT_EQ(f, r);
+}
+
+TEST(LocalMaxima, FindsPeaksPlateausAndEdges) {
+  //                    0    1    2    3    4    5    6    7    8    9
+  std::vector<float> r{3.0f, 2.0f, 1.0f, 4.0f, 4.0f, 4.0f, 1.0f, 2.5f, 1.0f, 0.5f};
+  const auto m = sd::local_maxima(r, 0.3);
+  ASSERT_EQ(m.size(), 3u);
+  EXPECT_EQ(m[0], 0);  // edge maximum: higher than its only neighbour
+  EXPECT_EQ(m[1], 4);  // plateau 3..5 -> its centre
+  EXPECT_EQ(m[2], 7);
+}
+
+TEST(LocalMaxima, ProminenceFiltersSmallBumps) {
+  std::vector<float> r{1.0f, 2.0f, 1.9f, 2.05f, 1.0f};
+  // The bump at 3 rises 0.15 above the col at 2: filtered at 0.3, kept at 0.1.
+  EXPECT_EQ(sd::local_maxima(r, 0.3), (std::vector<int32_t>{3}));
+  EXPECT_EQ(sd::local_maxima(r, 0.1), (std::vector<int32_t>{1, 3}));
+}
+
+TEST(LocalMaxima, FlatProfileHasOneMaximumInTheMiddle) {
+  std::vector<float> r(24, 5.0f);
+  EXPECT_EQ(sd::local_maxima(r, 0.3), (std::vector<int32_t>{11}));
+}
+
+TEST(RefinePeak, ParabolaVertex) {
+  // y = -(x - 0.25)^2 sampled at -1, 0, 1 around index 5.
+  std::vector<float> r(11, -10.0f);
+  auto y = [](double x) { return static_cast<float>(-(x - 0.25) * (x - 0.25)); };
+  r[4] = y(-1);
+  r[5] = y(0);
+  r[6] = y(1);
+  EXPECT_NEAR(sd::refine_peak(r, 5), 5.25, 1e-5);
+  EXPECT_DOUBLE_EQ(sd::refine_peak(r, 0), 0.0);
+}
+
+TEST(MakeProfile, CorridorWithOpeningToTheLeft) {
+  // Walls at ~1 m on both sides, open ahead and a side opening on the left (beams 18-21).
+  std::vector<float> r(24);
+  for (int i = 0; i < 24; ++i) {
+    const double a = -80.0 + i * 160.0 / 23.0;
+    const double ca = std::abs(std::sin(a * std::numbers::pi / 180.0));
+    r[static_cast<size_t>(i)] = static_cast<float>(std::min(5.0, 0.5 / std::max(ca, 1e-3)));
+  }
+  for (int i = 18; i <= 21; ++i) r[static_cast<size_t>(i)] = 4.0f;
+  const auto p = sd::make_profile(paper_scan(r), sd::ProfileConfig{});
+  ASSERT_EQ(p.profile.size(), 24u);
+  ASSERT_EQ(p.maxima.size(), 2u);
+  EXPECT_NEAR(p.maxima[0], 11.5, 1.0);  // ahead
+  EXPECT_GE(p.maxima[1], 18);           // the opening
+  EXPECT_LE(p.maxima[1], 21);
+}
+
+TEST(Validate, NamesTheField) {
+  sd::ProfileConfig c;
+  c.beams = 1;
+  try {
+    sd::validate(c);
+    FAIL() << "expected a throw";
+  } catch (const std::invalid_argument& e) {
+    EXPECT_NE(std::string(e.what()).find("profile.beams"), std::string::npos);
+  }
+}

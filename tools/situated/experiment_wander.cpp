@@ -1,0 +1,232 @@
+#include "experiment_wander.hpp"
+
+#include <CLI/CLI.hpp>
+#include <nlohmann/json.hpp>
+#include <unistd.h>
+
+#include <chrono>
+#include <cmath>
+#include <cstring>
+#include <filesystem>
+#include <fstream>
+#include <iostream>
+#include <map>
+
+#include "command.hpp"
+#include "plots.hpp"
+#include "situated/dds/dds.hpp"
+#include "situated/launch/process.hpp"
+#include "situated/msgs/stamp.hpp"
+#include "situated/msgs/topics.hpp"
+#include "situated/msgs/types.hpp"
+#include "situated/workspace/workspace.hpp"
+
+namespace situated::tools {
+
+namespace fs = std::filesystem;
+using json = nlohmann::json;
+using namespace std::chrono_literals;
+
+namespace {
+// FNV-1a 64 over the bytes of the event sequence.
+struct Fnv {
+  uint64_t h = 0xcbf29ce484222325ull;
+  void add(const void* p, size_t n) {
+    const auto* b = static_cast<const unsigned char*>(p);
+    for (size_t i = 0; i < n; ++i) {
+      h ^= b[i];
+      h *= 0x100000001b3ull;
+    }
+  }
+  template <class T>
+  void add(const T& v) { add(&v, sizeof v); }
+};
+}  // namespace
+
+int run_wander(const WanderOptions& o) {
+  const std::string ws_path = workspace::resolve_workspace(o.workspace);
+  const workspace::Workspace ws = workspace::load_workspace(ws_path);  // fails early on a bad map
+  fs::create_directories(fs::path(o.out) / "logs");
+  const int domain = o.domain >= 0 ? o.domain : 150 + static_cast<int>(getpid() % 80);
+  const std::string dom = std::to_string(domain);
+  const std::string seed = std::to_string(o.seed);
+  const bool ls = !o.realtime;
+
+  dds::Participant participant(static_cast<dds_domainid_t>(domain));
+  namespace t = msgs::topics;
+  dds::Reader<msgs::BranchEvent> ev_in(participant, dds::ros_topic_name("", t::kBranchEvent), t::qos(t::kBranchEvent, ls));
+  dds::Reader<msgs::Odometry> gt_in(participant, dds::ros_topic_name("", t::kGroundTruth), t::qos(t::kGroundTruth, ls));
+  dds::Reader<msgs::RangeProfile> prof_in(participant, dds::ros_topic_name("", t::kRangeProfile),
+                                          dds::QosProfile::reader_for(t::qos(t::kRangeProfile, ls)));
+  dds::WaitSet waitset(participant);
+  waitset.attach(ev_in);
+  waitset.attach(gt_in);
+
+  std::vector<std::string> common{"--domain", dom};
+  if (ls) common.push_back("--lockstep");
+  auto spec = [&](const std::string& name, std::vector<std::string> extra) {
+    launch::ProcessSpec s;
+    s.name = name;
+    s.program = launch::find_binary(name);
+    s.args = common;
+    s.args.insert(s.args.end(), extra.begin(), extra.end());
+    s.log_file = (fs::path(o.out) / "logs" / (name + ".log")).string();
+    fs::remove(s.log_file);
+    return s;
+  };
+  const std::string summary = (fs::path(o.out) / "sim_summary.json").string();
+  fs::remove(summary);
+  std::vector<std::string> sim_args{"--workspace", ws_path, "--seed", seed, "--summary_file", summary,
+                                    "--range_finder.noise_sigma", std::to_string(o.noise_sigma),
+                                    "--slip_sigma", std::to_string(o.slip_sigma)};
+  if (!o.start.empty()) sim_args.insert(sim_args.end(), {"--start", o.start});
+
+  std::cerr << "wander: " << ws.name << " (" << ws_path << "), " << o.events << " events, seed " << o.seed
+            << ", domain " << domain << (ls ? ", lock-step" : ", real time") << "\n";
+  std::vector<launch::Process> procs;
+  procs.emplace_back(spec("branch_detector", {"--seed", seed, "--wait_event_subscribers", "1"}));
+  procs.emplace_back(spec("sensor_driver", {}));
+  procs.emplace_back(spec("world_simulator", sim_args));
+
+  struct Ev {
+    uint32_t seq;
+    uint8_t kind, decision, source;
+    float distance;
+    double stamp;
+  };
+  std::vector<Ev> events;
+  std::vector<std::array<double, 3>> traj;  // t, x, y
+  std::vector<std::vector<float>> flow;     // one profile per scan (downsampled later)
+  std::vector<double> flow_t;
+  Fnv digest;
+  const auto wall0 = std::chrono::steady_clock::now();
+  std::optional<std::chrono::steady_clock::time_point> first_scan;
+  std::chrono::steady_clock::time_point last_event_wall = wall0;
+  int last_report = 0;
+  std::string failure;
+
+  while (static_cast<int>(events.size()) < o.events) {
+    waitset.wait(200ms);
+    gt_in.take_each([&](const msgs::Odometry& m) {
+      if (!first_scan) first_scan = std::chrono::steady_clock::now();
+      traj.push_back({msgs::from_stamp(m.header.stamp), m.pose.pose.position.x, m.pose.pose.position.y});
+    });
+    prof_in.take_each([&](const msgs::RangeProfile& m) {
+      flow.emplace_back(m.profile._buffer, m.profile._buffer + m.profile._length);
+      flow_t.push_back(msgs::from_stamp(m.header.stamp));
+    });
+    ev_in.take_each([&](const msgs::BranchEvent& m) {
+      if (static_cast<int>(events.size()) >= o.events) return;
+      events.push_back({m.seq, m.kind, m.decision, m.decision_source, m.travel_distance, msgs::from_stamp(m.header.stamp)});
+      digest.add(m.seq);
+      digest.add(m.kind);
+      digest.add(m.decision);
+      digest.add(m.decision_source);
+      digest.add(m.travel_distance);
+      digest.add(m.header.stamp.sec);
+      digest.add(m.header.stamp.nanosec);
+      digest.add(m.profile._buffer, sizeof(float) * m.profile._length);
+      last_event_wall = std::chrono::steady_clock::now();
+    });
+    const int n = static_cast<int>(events.size());
+    if (n >= last_report + 10 || n == o.events) {
+      std::cerr << "  " << n << "/" << o.events << " events, t_sim " << (traj.empty() ? 0.0 : traj.back()[0]) << " s\n";
+      last_report = n - n % 10;
+    }
+    for (auto& p : procs)
+      if (!p.running()) failure = p.name() + " exited with code " + std::to_string(p.exit_code().value_or(-1));
+    if (!failure.empty()) break;
+    if (std::chrono::duration<double>(std::chrono::steady_clock::now() - wall0).count() > o.timeout) {
+      failure = "timeout after " + std::to_string(o.timeout) + " s with " + std::to_string(events.size()) + " events";
+      break;
+    }
+  }
+  const double wall = std::chrono::duration<double>(last_event_wall - first_scan.value_or(wall0)).count();
+  // The simulator writes its summary when it stops.
+  for (auto it = procs.rbegin(); it != procs.rend(); ++it) it->stop();
+  json sim = json::object();
+  if (std::ifstream in(summary); in) sim = json::parse(in, nullptr, false);
+  if (!failure.empty()) {
+    std::cerr << "wander: failed: " << failure << " (logs in " << (fs::path(o.out) / "logs").string() << ")\n";
+    return 1;
+  }
+
+  const double t_end = events.back().stamp;
+  size_t scans = 0;
+  for (const auto& p : traj) scans += p[0] <= t_end + 1e-9 ? 1 : 0;
+  int branches = 0, terminals = 0;
+  json evj = json::array();
+  auto pose_at = [&](double st) {
+    // Ground truth at the event's scan time.
+    for (const auto& p : traj)
+      if (std::abs(p[0] - st) < 1e-6) return std::array<double, 2>{p[1], p[2]};
+    return std::array<double, 2>{NAN, NAN};
+  };
+  for (const Ev& e : events) {
+    (e.kind == msgs::branch_event::kTerminal ? terminals : branches)++;
+    const auto xy = pose_at(e.stamp);
+    evj.push_back({{"seq", e.seq}, {"kind", e.kind == msgs::branch_event::kTerminal ? "terminal" : "branch"},
+                   {"decision", e.decision}, {"source", e.source}, {"travel_distance", e.distance}, {"stamp", e.stamp},
+                   {"x", xy[0]}, {"y", xy[1]}});
+  }
+  char hex[17];
+  std::snprintf(hex, sizeof hex, "%016llx", static_cast<unsigned long long>(digest.h));
+  const uint64_t collisions = sim.value("collisions", uint64_t{0});
+  json out{{"workspace", ws.name},
+           {"workspace_path", ws_path},
+           {"seed", o.seed},
+           {"clock", ls ? "lockstep" : "realtime"},
+           {"domain", domain},
+           {"events", events.size()},
+           {"branch_events", branches},
+           {"terminal_events", terminals},
+           {"collisions", collisions},
+           {"sim_seconds", t_end},
+           {"wall_seconds", wall},
+           {"scans", scans},
+           {"scans_per_wall_second", wall > 0 ? static_cast<double>(scans) / wall : 0.0},
+           {"event_digest", hex},
+           {"path_m", sim.value("path_m", 0.0)},
+           {"event_list", evj}};
+  {
+    std::ofstream f(fs::path(o.out) / "wander.json");
+    f << out.dump(2) << "\n";
+  }
+  if (o.plot) {
+    json traj_j = json::array();
+    for (const auto& p : traj)
+      if (p[0] <= t_end + 1e-9) traj_j.push_back({p[0], p[1], p[2]});
+    json flow_j = json::array();
+    for (size_t i = 0; i < flow.size(); ++i)
+      if (flow_t[i] <= t_end + 1e-9) flow_j.push_back({{"t", flow_t[i]}, {"profile", flow[i]}});
+    json data{{"trajectory", traj_j}, {"flow", flow_j}, {"map", workspace::occupancy_json(ws, 0.02)}};
+    const auto data_path = fs::path(o.out) / "trajectory_data.json";
+    std::ofstream(data_path) << data.dump() << "\n";
+    run_plot("wander_plot.py", {data_path.string(), (fs::path(o.out) / "wander.json").string(),
+                                (fs::path(o.out) / "trajectory.png").string()});
+  }
+  std::cout << "events " << events.size() << " (branch " << branches << ", terminal " << terminals << "), collisions "
+            << collisions << ", sim " << t_end << " s, wall " << wall << " s, " << out["scans_per_wall_second"].get<double>()
+            << " scans/s, digest " << hex << "\n";
+  std::cout << "wrote " << (fs::path(o.out) / "wander.json").string() << "\n";
+  return collisions == 0 ? 0 : 3;
+}
+
+void add_experiment_wander_command(CLI::App& experiment) {
+  auto* o = new WanderOptions();  // lives as long as the CLI app (process lifetime)
+  CLI::App* c = experiment.add_subcommand("wander", "wander a workspace under random branching; write wander.json + trajectory.png");
+  c->add_option("--workspace", o->workspace, "workspace name (deploy/workspaces) or path (.yaml map_server, .txtpb)")->required();
+  c->add_option("--events", o->events, "stop after this many branch/terminal events")->capture_default_str();
+  c->add_option("--seed", o->seed, "seed of the wandering policy, noise and picked start")->capture_default_str();
+  c->add_option("--out", o->out, "output directory")->capture_default_str();
+  c->add_option("--start", o->start, "start pose x,y,theta (m, m, rad)");
+  c->add_option("--domain", o->domain, "DDS domain (default: one of its own from the PID)");
+  c->add_flag("--realtime", o->realtime, "real-time clock (150 ms per scan) instead of lock-step");
+  c->add_option("--timeout", o->timeout, "s of wall time before giving up")->capture_default_str();
+  c->add_option("--noise", o->noise_sigma, "m, Gaussian range noise of the simulator")->capture_default_str();
+  c->add_option("--slip", o->slip_sigma, "wheel slip fraction of the simulator")->capture_default_str();
+  c->add_flag("!--no-plot", o->plot, "skip trajectory.png");
+  set_action(*c, [o] { return run_wander(*o); });
+}
+
+}  // namespace situated::tools
