@@ -1,4 +1,11 @@
+add_library(situated_core INTERFACE)
+target_include_directories(situated_core INTERFACE ${CMAKE_CURRENT_SOURCE_DIR}/core/include)
+
 add_subdirectory(geometry)
 add_subdirectory(workspace)
 add_subdirectory(dds)
 add_subdirectory(msgs)
+if(EXISTS ${CMAKE_CURRENT_SOURCE_DIR}/dds/src)
+  add_subdirectory(service)
+endif()
+add_subdirectory(launch)

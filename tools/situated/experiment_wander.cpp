@@ -44,7 +44,7 @@ struct Fnv {
 }  // namespace
 
 int run_wander(const WanderOptions& o) {
-  const std::string ws_path = workspace::resolve_workspace(o.workspace);
+  const std::string ws_path = workspace::resolve_workspace(o.workspace, workspace::default_search_dirs()).string();
   const workspace::Workspace ws = workspace::load_workspace(ws_path);  // fails early on a bad map
   fs::create_directories(fs::path(o.out) / "logs");
   const int domain = o.domain >= 0 ? o.domain : 150 + static_cast<int>(getpid() % 80);

@@ -23,11 +23,11 @@ T parse_number(const std::string& text, const std::string& where) {
   }
   return v;
 }
+// Shortest text that reads back to the same double (0.3, not 0.29999999999999999).
 std::string format_double(double v) {
-  std::ostringstream os;
-  os.precision(17);
-  os << v;
-  return os.str();
+  char buf[32];
+  const auto r = std::to_chars(buf, buf + sizeof buf, v);
+  return std::string(buf, r.ptr);
 }
 }  // namespace
 

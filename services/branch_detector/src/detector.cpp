@@ -39,6 +39,10 @@ void validate(const DetectorConfig& c) {
   require(c.terminal_half_angle > 0.0, "terminal_half_angle", "must be > 0 rad");
   require(c.turn_rate > 0.0, "turn_rate", "must be > 0 rad/s");
   require(c.safety_distance > 0.0, "safety_distance", "must be > 0 m");
+  require(c.robot_radius > 0.0, "robot_radius", "must be > 0 m");
+  require(c.path_margin >= 0.0, "path_margin", "must be >= 0 m");
+  require(c.path_lookahead > 0.0, "path_lookahead", "must be > 0 m");
+  require(c.heading_step > 0.0, "heading_step", "must be > 0 rad");
   require(c.slow_distance > c.terminal_range, "slow_distance", "must exceed terminal_range");
   require(c.min_speed_fraction > 0.0 && c.min_speed_fraction <= 1.0, "min_speed_fraction", "must be in (0, 1]");
   require(c.branch_probability >= 0.0 && c.branch_probability <= 1.0, "branch_probability", "must be in [0, 1]");
@@ -101,9 +105,39 @@ Event Detector::make_event(EventKind kind, uint8_t decision, DecisionSource sour
   return e;
 }
 
+double Detector::clear_heading(const ProfileView& p, double focus) const {
+  const double need = cfg_.robot_radius + cfg_.path_margin;
+  // A heading h is clear when no beam end point lies ahead along h (0 < along < lookahead)
+  // closer than `need` to the straight path.
+  auto clear = [&](double h) {
+    for (size_t i = 0; i < p.ranges.size(); ++i) {
+      const double a = p.angle_min + static_cast<double>(i) * p.angle_increment;
+      const double r = p.ranges[i];
+      const double along = r * std::cos(a - h);
+      const double lateral = std::abs(r * std::sin(a - h));
+      if (along > 0.0 && along < cfg_.path_lookahead && lateral < need) return false;
+      // Points beside the robot's own position count too (they would be swept by the body).
+      if (along <= 0.0 && r < need) return false;
+    }
+    return true;
+  };
+  if (clear(focus)) return focus;
+  const double half = 0.5 * std::numbers::pi;
+  const int steps = static_cast<int>(std::ceil(half / cfg_.heading_step));
+  for (int k = 1; k <= 2 * steps; ++k) {
+    for (int sgn : {1, -1}) {
+      const double h = focus + sgn * k * cfg_.heading_step;
+      if (std::abs(h) <= half && clear(h)) return h;
+    }
+  }
+  return focus;
+}
+
 Command Detector::steer(const ProfileView& p, double focus) const {
+  // The control level heads for the focus maximum along the nearest clear heading.
+  const double heading = clear_heading(p, focus);
   // eq. (1): V_dif = k_p * theta_f, as a yaw rate V_dif / wheel_base.
-  double yaw_rate = cfg_.k_p * focus / cfg_.wheel_base;
+  double yaw_rate = cfg_.k_p * heading / cfg_.wheel_base;
   // Potential-field repulsion: beams closer than the safety distance push away from their side.
   double forward = std::numeric_limits<double>::infinity();
   for (size_t i = 0; i < p.ranges.size(); ++i) {
@@ -113,11 +147,13 @@ Command Detector::steer(const ProfileView& p, double focus) const {
     if (std::abs(a) <= cfg_.terminal_half_angle) forward = std::min(forward, r);
   }
   yaw_rate = std::clamp(yaw_rate, -cfg_.max_yaw_rate, cfg_.max_yaw_rate);
-  // Slow down linearly from slow_distance to terminal_range (forward range).
+  // Slow down linearly from slow_distance to terminal_range (forward range), and in sharp
+  // turns: a tight turn sweeps less of the space beside the robot, which the arc cannot see.
   double frac = 1.0;
   if (forward < cfg_.slow_distance)
     frac = std::clamp((forward - cfg_.terminal_range) / (cfg_.slow_distance - cfg_.terminal_range),
                       cfg_.min_speed_fraction, 1.0);
+  frac = std::min(frac, std::max(cfg_.min_speed_fraction, std::cos(std::min(std::abs(heading), 0.5 * std::numbers::pi))));
   return {cfg_.speed * frac, yaw_rate};
 }
 

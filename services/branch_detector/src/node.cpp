@@ -7,6 +7,7 @@
 #include <deque>
 
 #include "situated/msgs/stamp.hpp"
+#include "situated/msgs/borrow.hpp"
 #include "situated/msgs/topics.hpp"
 #include "situated/msgs/types.hpp"
 
@@ -32,6 +33,10 @@ void declare(service::Params& p, NodeConfig& c) {
   p.add("prefer_rightmost", &d.prefer_rightmost, "with several new maxima at once take the right-most (false: left-most)");
   p.add("safety_distance", &d.safety_distance, "m, beams closer than this push the robot away");
   p.add("k_repulse", &d.k_repulse, "rad/s per 1/m, gain of the potential-field push");
+  p.add("robot_radius", &d.robot_radius, "m, robot radius for the clear-path test of a heading");
+  p.add("path_margin", &d.path_margin, "m, extra lateral clearance the path of a heading keeps");
+  p.add("path_lookahead", &d.path_lookahead, "m, length of the straight path tested for a heading");
+  p.add("heading_step", &d.heading_step, "rad, resolution of the search for a clear heading");
   p.add("slow_distance", &d.slow_distance, "m, below this forward range the speed ramps down");
   p.add("min_speed_fraction", &d.min_speed_fraction, "fraction of speed kept at the terminal range");
   p.add("branch_probability", &d.branch_probability, "p(x = 1) of the random wandering policy (paper: 0.5)");

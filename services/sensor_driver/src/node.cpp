@@ -5,6 +5,7 @@
 #include <chrono>
 #include <cmath>
 
+#include "situated/msgs/borrow.hpp"
 #include "situated/msgs/topics.hpp"
 #include "situated/msgs/types.hpp"
 

@@ -13,6 +13,7 @@
 #include "situated/msgs/stamp.hpp"
 #include "situated/msgs/topics.hpp"
 #include "situated/msgs/types.hpp"
+#include "situated/geometry/free_pose.hpp"
 #include "situated/workspace/workspace.hpp"
 
 namespace situated::world_simulator {
@@ -95,7 +96,7 @@ const char* check_obstacle(const msgs::Obstacle& o) {
 
 int run(service::Context& ctx, const NodeConfig& cfg) {
   validate(cfg.sim);
-  workspace::Workspace ws = workspace::load_workspace(workspace::resolve_workspace(cfg.workspace));
+  workspace::Workspace ws = workspace::load_workspace(workspace::resolve_workspace(cfg.workspace, workspace::default_search_dirs()).string());
   geometry::Pose2 start;
   if (!cfg.start.empty()) start = parse_pose(cfg.start);
   else if (ws.start) start = *ws.start;
@@ -186,12 +187,13 @@ int run(service::Context& ctx, const NodeConfig& cfg) {
     }, ls ? 1 : 64);
   };
   const bool limited = cfg.max_sim_time > 0.0;
-  const auto wall0 = std::chrono::steady_clock::now();
+  auto wall0 = std::chrono::steady_clock::now();
 
   if (ls) {
     ctx.log->info("lock-step: waiting for a {} reader and a {} writer", scan_out.topic_name(), cmd_in.topic_name());
     while (!ctx.shutdown.requested() && !(scan_out.wait_for_matched(1, 200ms) && cmd_in.wait_for_matched(1, 200ms))) {}
     ctx.log->info("ready (lock-step)");
+    wall0 = std::chrono::steady_clock::now();
     while (!ctx.shutdown.requested() && !(limited && s.time >= cfg.max_sim_time)) {
       publish();
       bool got = false;

@@ -98,7 +98,11 @@ StepReport step(const SimConfig& cfg, const geometry::World& world, SimState& s)
   for (int k = 0; k < n_sub; ++k) {
     const geometry::Pose2 next = integrate(s.pose, v, w, dt);
     const double clear = world.clearance(geometry::Vec2(next.x, next.y), search);
-    if (clear < cfg.robot.radius && v != 0.0) {
+    // A move is blocked if it ends in contact, unless it moves away from what it touches
+    // (so a robot that touched a wall can back off or slide out, never go deeper).
+    const bool into_wall = clear < cfg.robot.radius &&
+                           clear <= world.clearance(geometry::Vec2(s.pose.x, s.pose.y), search);
+    if (into_wall && v != 0.0) {
       // Blocked: the disc would overlap a wall. Rotate in place, do not translate.
       if (!s.blocked) {
         ++s.collisions;

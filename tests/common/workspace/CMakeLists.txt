@@ -1,1 +1,6 @@
-# owned by its component; filled in as the component lands
+situated_add_test(test_workspace
+  SOURCES
+    test_map_server.cpp
+    test_polygon_workspace.cpp
+    test_real_maps.cpp
+  LIBS situated_workspace situated_proto PNG::PNG)

@@ -32,6 +32,10 @@ struct DetectorConfig {
   bool prefer_rightmost = true;       // with several new maxima at once take the right-most (else left-most)
   double safety_distance = 0.45;      // m, beams closer than this push the robot away
   double k_repulse = 0.12;            // rad/s per 1/m, gain of that push
+  double robot_radius = 0.18;         // m, for the clear-path test of a heading
+  double path_margin = 0.08;          // m, extra lateral clearance a heading's path must keep
+  double path_lookahead = 0.8;        // m, length of the straight path tested for a heading
+  double heading_step = 0.0175;       // rad, resolution of the search for a clear heading (1 deg)
   double slow_distance = 0.7;         // m, below this forward range the speed ramps down
   double min_speed_fraction = 0.3;    // of speed, at the terminal range
   double branch_probability = 0.5;    // p(x = 1) of the random wandering policy
@@ -103,6 +107,11 @@ class Detector {
   std::vector<double> maxima_angles(const ProfileView& p) const;
   void reset_tracks(const std::vector<double>& angles, double stamp, bool focus_ahead);
   Command steer(const ProfileView& p, double focus) const;
+ public:
+  // The clear heading nearest to `focus`: a straight path of path_lookahead along it keeps
+  // robot_radius + path_margin from every beam's end point; `focus` itself if none is clear.
+  double clear_heading(const ProfileView& p, double focus) const;
+ private:
 
   DetectorConfig cfg_;
   Rng rng_;

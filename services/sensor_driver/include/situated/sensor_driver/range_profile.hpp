@@ -3,6 +3,7 @@
 // frontal arc, cleaned, Gaussian-filtered across beams (R_i) and its local maxima found.
 // Pure math: no DDS, no logging.
 #include <cstdint>
+#include <numbers>
 #include <span>
 #include <vector>
 
@@ -10,7 +11,7 @@ namespace situated::sensor_driver {
 
 struct ProfileConfig {
   int beams = 24;               // N, beams of the profile (paper: 24)
-  double arc = 2.792526803;     // rad, frontal arc covered (paper: 160 degrees)
+  double arc = 160.0 * std::numbers::pi / 180.0;  // rad, frontal arc covered (paper: 160 degrees)
   double range_min = 0.2;       // m, readings below are clamped up (paper: 0.2 m)
   double range_max = 5.0;       // m, readings above or with no return are clamped down (paper: 5 m)
   double sigma_beams = 1.0;     // beams, standard deviation of the Gaussian filter across beams

@@ -4,6 +4,7 @@
 // The constant model (SimConfig + the world's static map) is kept apart from the mutable state;
 // step() advances one sensor period. No DDS, no logging.
 #include <cstdint>
+#include <numbers>
 #include <vector>
 
 #include "situated/core/random.hpp"
@@ -19,7 +20,7 @@ struct RobotConfig {
 
 struct RangeFinderConfig {
   int beams = 24;                 // paper: 24 directions
-  double arc = 2.792526803;       // rad, paper: 160 degrees, centred on the heading
+  double arc = 160.0 * std::numbers::pi / 180.0;  // rad, paper: 160 degrees, centred on the heading
   double range_min = 0.2;         // m, paper: 0.2 m; closer returns read -inf (REP 117)
   double range_max = 5.0;         // m, paper: 5.0 m; no return reads +inf
   double period = 0.15;           // s, paper: one scan per 150 ms

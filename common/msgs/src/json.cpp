@@ -1,0 +1,247 @@
+#include "situated/msgs/json.hpp"
+
+#include "situated/dds/config.hpp"
+#include "situated/dds/reader.hpp"
+#include "situated/msgs/topics.hpp"
+
+#include <charconv>
+#include <cmath>
+#include <cstdint>
+#include <utility>
+
+using nlohmann::json;
+using situated::msgs::json_number;
+
+namespace {
+
+std::string str(const char* s) { return s != nullptr ? std::string(s) : std::string(); }
+
+template <class Seq>
+json sequence_numbers(const Seq& s) {
+  json out = json::array();
+  if (s._buffer == nullptr) return out;
+  out.get_ref<json::array_t&>().reserve(s._length);
+  for (uint32_t i = 0; i < s._length; ++i) out.push_back(json_number(s._buffer[i]));
+  return out;
+}
+
+template <size_t N>
+json array_numbers(const double (&a)[N]) {
+  json out = json::array();
+  out.get_ref<json::array_t&>().reserve(N);
+  for (const double v : a) out.push_back(json_number(v));
+  return out;
+}
+
+}  // namespace
+
+namespace situated::msgs {
+
+json json_number(float v) {
+  if (!std::isfinite(v)) return nullptr;
+  // The shortest decimal that reads back as v, as a double: 0.1f -> 0.1, not 0.100000001490116.
+  char buffer[32];
+  const auto written = std::to_chars(buffer, buffer + sizeof buffer, v);
+  double d = static_cast<double>(v);
+  if (written.ec == std::errc()) std::from_chars(buffer, written.ptr, d);
+  return d;
+}
+
+json json_number(double v) {
+  if (!std::isfinite(v)) return nullptr;
+  return v;
+}
+
+}  // namespace situated::msgs
+
+void to_json(json& j, const dds_sequence_float& s) { j = sequence_numbers(s); }
+
+void to_json(json& j, const dds_sequence_int32& s) {
+  j = json::array();
+  if (s._buffer == nullptr) return;
+  for (uint32_t i = 0; i < s._length; ++i) j.push_back(s._buffer[i]);
+}
+
+void to_json(json& j, const builtin_interfaces_msg_dds__Time_& m) {
+  j = json{{"sec", m.sec}, {"nanosec", m.nanosec}};
+}
+
+void to_json(json& j, const std_msgs_msg_dds__Header_& m) {
+  j = json{{"stamp", m.stamp}, {"frame_id", str(m.frame_id)}};
+}
+
+void to_json(json& j, const geometry_msgs_msg_dds__Vector3_& m) {
+  j = json{{"x", json_number(m.x)}, {"y", json_number(m.y)}, {"z", json_number(m.z)}};
+}
+
+void to_json(json& j, const geometry_msgs_msg_dds__Point_& m) {
+  j = json{{"x", json_number(m.x)}, {"y", json_number(m.y)}, {"z", json_number(m.z)}};
+}
+
+void to_json(json& j, const geometry_msgs_msg_dds__Quaternion_& m) {
+  j = json{{"x", json_number(m.x)},
+           {"y", json_number(m.y)},
+           {"z", json_number(m.z)},
+           {"w", json_number(m.w)}};
+}
+
+void to_json(json& j, const geometry_msgs_msg_dds__Pose_& m) {
+  j = json{{"position", m.position}, {"orientation", m.orientation}};
+}
+
+void to_json(json& j, const geometry_msgs_msg_dds__Twist_& m) {
+  j = json{{"linear", m.linear}, {"angular", m.angular}};
+}
+
+void to_json(json& j, const geometry_msgs_msg_dds__PoseWithCovariance_& m) {
+  j = json{{"pose", m.pose}, {"covariance", array_numbers(m.covariance)}};
+}
+
+void to_json(json& j, const geometry_msgs_msg_dds__TwistWithCovariance_& m) {
+  j = json{{"twist", m.twist}, {"covariance", array_numbers(m.covariance)}};
+}
+
+void to_json(json& j, const sensor_msgs_msg_dds__LaserScan_& m) {
+  j = json{{"header", m.header},
+           {"angle_min", json_number(m.angle_min)},
+           {"angle_max", json_number(m.angle_max)},
+           {"angle_increment", json_number(m.angle_increment)},
+           {"time_increment", json_number(m.time_increment)},
+           {"scan_time", json_number(m.scan_time)},
+           {"range_min", json_number(m.range_min)},
+           {"range_max", json_number(m.range_max)},
+           {"ranges", m.ranges},
+           {"intensities", m.intensities}};
+}
+
+void to_json(json& j, const nav_msgs_msg_dds__Odometry_& m) {
+  j = json{{"header", m.header},
+           {"child_frame_id", str(m.child_frame_id)},
+           {"pose", m.pose},
+           {"twist", m.twist}};
+}
+
+void to_json(json& j, const situated_msgs_msg_dds__RangeProfile_& m) {
+  j = json{{"header", m.header},
+           {"angle_min", json_number(m.angle_min)},
+           {"angle_increment", json_number(m.angle_increment)},
+           {"range_min", json_number(m.range_min)},
+           {"range_max", json_number(m.range_max)},
+           {"ranges", m.ranges},
+           {"profile", m.profile},
+           {"maxima", m.maxima}};
+}
+
+void to_json(json& j, const situated_msgs_msg_dds__BranchEvent_& m) {
+  j = json{{"header", m.header},
+           {"seq", m.seq},
+           {"kind", m.kind},
+           {"decision", m.decision},
+           {"decision_source", m.decision_source},
+           {"travel_distance", json_number(m.travel_distance)},
+           {"profile", m.profile}};
+}
+
+void to_json(json& j, const situated_msgs_msg_dds__Collision_& m) {
+  j = json{{"header", m.header},
+           {"count", m.count},
+           {"x", json_number(m.x)},
+           {"y", json_number(m.y)}};
+}
+
+void to_json(json& j, const situated_msgs_msg_dds__Obstacle_& m) {
+  j = json{{"header", m.header},
+           {"id", m.id},
+           {"action", m.action},
+           {"shape", m.shape},
+           {"x", json_number(m.x)},
+           {"y", json_number(m.y)},
+           {"radius", json_number(m.radius)},
+           {"size_x", json_number(m.size_x)},
+           {"size_y", json_number(m.size_y)},
+           {"yaw", json_number(m.yaw)}};
+}
+
+// ---- AnyTopicReader
+
+namespace situated::msgs {
+
+struct AnyTopicReader::Impl {
+  std::string ros_name;
+  std::string dds_name;
+  std::string_view type_name;
+  dds::QosProfile qos;
+
+  Impl(std::string ros, std::string dds_topic, std::string_view type, const dds::QosProfile& q)
+      : ros_name(std::move(ros)), dds_name(std::move(dds_topic)), type_name(type), qos(q) {}
+  virtual ~Impl() = default;
+  Impl(const Impl&) = delete;
+  Impl& operator=(const Impl&) = delete;
+
+  virtual size_t take_each(const Callback& f, size_t max_per_call) = 0;
+  virtual const dds::detail::ReaderBase& reader() const = 0;
+};
+
+namespace {
+
+template <class T>
+struct TypedImpl final : AnyTopicReader::Impl {
+  dds::Reader<T> typed;
+
+  TypedImpl(const dds::Participant& participant, std::string ros, std::string dds_topic,
+            std::string_view type, const dds::QosProfile& q)
+      : Impl(std::move(ros), std::move(dds_topic), type, q), typed(participant, dds_name, q) {}
+
+  size_t take_each(const AnyTopicReader::Callback& f, size_t max_per_call) override {
+    return typed.take_each(
+        [&f](const T& sample, const dds_sample_info_t& info) {
+          const json j = sample;
+          f(j, info);
+        },
+        max_per_call);
+  }
+  const dds::detail::ReaderBase& reader() const override { return typed; }
+};
+
+}  // namespace
+
+AnyTopicReader::AnyTopicReader(const dds::Participant& participant, std::string_view ros_name,
+                               std::string_view ns, bool lockstep)
+    : AnyTopicReader(participant, ros_name, ns,
+                     dds::QosProfile::reader_for(topics::qos(ros_name, lockstep))) {}
+
+AnyTopicReader::AnyTopicReader(const dds::Participant& participant, std::string_view ros_name,
+                               std::string_view ns, const dds::QosProfile& reader_qos) {
+  const topics::Info& info = topics::get(ros_name);  // throws UnknownTopic
+  topics::for_each([&](const auto& spec) {
+    using T = typename std::remove_cvref_t<decltype(spec)>::type;
+    if (impl_ != nullptr || spec.name != info.name) return;
+    impl_ = std::make_unique<TypedImpl<T>>(participant, std::string(info.name),
+                                           dds::ros_topic_name(ns, info.name), info.type_name,
+                                           reader_qos);
+  });
+}
+
+AnyTopicReader::~AnyTopicReader() = default;
+AnyTopicReader::AnyTopicReader(AnyTopicReader&&) noexcept = default;
+AnyTopicReader& AnyTopicReader::operator=(AnyTopicReader&&) noexcept = default;
+
+size_t AnyTopicReader::take_each(const Callback& f, size_t max_per_call) {
+  return impl_->take_each(f, max_per_call);
+}
+
+uint32_t AnyTopicReader::matched() const { return impl_->reader().matched(); }
+
+bool AnyTopicReader::wait_for_matched(uint32_t n, std::chrono::milliseconds timeout) const {
+  return impl_->reader().wait_for_matched(n, timeout);
+}
+
+void AnyTopicReader::attach_to(dds::WaitSet& waitset) const { waitset.attach_reader(handle()); }
+
+dds_entity_t AnyTopicReader::handle() const { return impl_->reader().handle(); }
+const std::string& AnyTopicReader::ros_name() const { return impl_->ros_name; }
+const std::string& AnyTopicReader::dds_name() const { return impl_->dds_name; }
+std::string_view AnyTopicReader::type_name() const { return impl_->type_name; }
+const dds::QosProfile& AnyTopicReader::qos() const { return impl_->qos; }
+
+}  // namespace situated::msgs

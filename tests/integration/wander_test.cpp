@@ -1,0 +1,169 @@
+// The body over DDS, end to end: `situated experiment wander` starts world_simulator,
+// sensor_driver and branch_detector as processes on loopback DDS in lock-step mode.
+#include <dds/dds.h>
+#include <gtest/gtest.h>
+#include <nlohmann/json.hpp>
+
+#include <chrono>
+#include <cmath>
+#include <filesystem>
+#include <fstream>
+#include <set>
+#include <thread>
+
+#include "situated/dds/dds.hpp"
+#include "situated/launch/process.hpp"
+
+namespace fs = std::filesystem;
+using json = nlohmann::json;
+namespace launch = situated::launch;
+
+namespace {
+const std::string kBin = SITUATED_BIN_DIR;
+const std::string kShared = SITUATED_SOURCE_DIR "/../shared/maps";
+
+fs::path out_dir(const std::string& name) {
+  const fs::path p = fs::path(SITUATED_BIN_DIR) / ".." / "test-runs" / name;
+  fs::remove_all(p);
+  fs::create_directories(p);
+  return p;
+}
+
+// Runs the wander experiment; returns wander.json (or fails the test).
+json wander(const std::string& workspace, int domain, uint64_t seed, int events, const std::string& tag) {
+  const fs::path out = out_dir(tag);
+  launch::ProcessSpec spec;
+  spec.name = "situated experiment wander";
+  spec.program = kBin + "/situated";
+  spec.args = {"experiment", "wander", "--workspace", workspace, "--events", std::to_string(events), "--seed",
+               std::to_string(seed), "--domain", std::to_string(domain), "--out", out.string(), "--timeout", "240",
+               "--no-plot"};
+  spec.log_file = (out / "experiment.log").string();
+  launch::Process p(spec);
+  const auto rc = p.wait(std::chrono::seconds(300));
+  if (!rc) p.stop();
+  std::ifstream log(out / "experiment.log");
+  const std::string text((std::istreambuf_iterator<char>(log)), std::istreambuf_iterator<char>());
+  EXPECT_TRUE(rc.has_value()) << "wander did not finish:\n" << text;
+  EXPECT_EQ(rc.value_or(-1), 0) << text;
+  std::ifstream in(out / "wander.json");
+  if (!in) {
+    ADD_FAILURE() << "no wander.json for " << workspace << ":\n" << text;
+    return json::object();
+  }
+  return json::parse(in);
+}
+
+void expect_well_formed(const json& w, int events) {
+  ASSERT_TRUE(w.contains("event_list")) << w.dump();
+  EXPECT_EQ(w["events"].get<int>(), events);
+  EXPECT_EQ(w["collisions"].get<int>(), 0) << "the robot touched a wall";
+  EXPECT_GT(w["branch_events"].get<int>(), 0);
+  EXPECT_GT(w["terminal_events"].get<int>(), 0);
+  EXPECT_EQ(w["branch_events"].get<int>() + w["terminal_events"].get<int>(), events);
+  EXPECT_GT(w["sim_seconds"].get<double>(), 0.0);
+  EXPECT_GT(w["scans_per_wall_second"].get<double>(), 0.0);
+  EXPECT_EQ(w["event_digest"].get<std::string>().size(), 16u);
+  const auto& list = w["event_list"];
+  ASSERT_EQ(static_cast<int>(list.size()), events);
+  double last_stamp = -1.0;
+  for (size_t i = 0; i < list.size(); ++i) {
+    const auto& e = list[i];
+    EXPECT_EQ(e["seq"].get<size_t>(), i);
+    const std::string kind = e["kind"];
+    EXPECT_TRUE(kind == "branch" || kind == "terminal");
+    const int x = e["decision"];
+    EXPECT_TRUE(x == 0 || x == 1);
+    const double d = e["travel_distance"];
+    EXPECT_TRUE(std::isfinite(d) && d >= 0.0 && d < 50.0) << d;
+    EXPECT_GT(e["stamp"].get<double>(), last_stamp);
+    last_stamp = e["stamp"];
+    EXPECT_FALSE(e["x"].is_null()) << "no ground truth at the event's time";
+  }
+}
+}  // namespace
+
+struct WanderCase {
+  std::string workspace;
+  int domain;
+};
+
+class WanderWorkspaces : public ::testing::TestWithParam<WanderCase> {};
+
+TEST_P(WanderWorkspaces, HundredEventsNoCollisionBothKinds) {
+  const WanderCase& c = GetParam();
+  const std::string tag = "wander-" + fs::path(c.workspace).stem().string();
+  const json w = wander(c.workspace, c.domain, 1, 100, tag);
+  expect_well_formed(w, 100);
+}
+
+INSTANTIATE_TEST_SUITE_P(Shipped, WanderWorkspaces,
+                         ::testing::Values(WanderCase{"paper-room", 30}, WanderCase{"t-maze", 31},
+                                           WanderCase{"loop-corridors", 32},
+                                           WanderCase{kShared + "/turtlebot3_world.yaml", 33},
+                                           WanderCase{kShared + "/depot.yaml", 34}),
+                         [](const auto& param_info) {
+                           std::string n = fs::path(param_info.param.workspace).stem().string();
+                           for (char& ch : n)
+                             if (!std::isalnum(static_cast<unsigned char>(ch))) ch = '_';
+                           return n;
+                         });
+
+TEST(WanderDeterminism, SameSeedSameEventSequence) {
+  const json a = wander("paper-room", 35, 7, 60, "det-a");
+  const json b = wander("paper-room", 36, 7, 60, "det-b");
+  const json c = wander("paper-room", 37, 8, 60, "det-c");
+  ASSERT_TRUE(a.contains("event_digest") && b.contains("event_digest") && c.contains("event_digest"));
+  EXPECT_EQ(a["event_digest"], b["event_digest"]);
+  EXPECT_EQ(a["event_list"], b["event_list"]);
+  EXPECT_NE(a["event_digest"], c["event_digest"]);
+}
+
+// /ground_truth is for evaluation only: with the body's services running, no reader of it exists.
+TEST(GroundTruth, NoServiceSubscribesToIt) {
+  const int domain = 38;
+  const std::string dom = std::to_string(domain);
+  std::vector<launch::Process> procs;
+  const fs::path out = out_dir("ground-truth");
+  for (const std::string name : {"world_simulator", "sensor_driver", "branch_detector"}) {
+    launch::ProcessSpec s;
+    s.name = name;
+    s.program = kBin + "/" + name;
+    s.args = {"--domain", dom};
+    s.log_file = (out / (name + ".log")).string();
+    procs.emplace_back(s);
+  }
+  situated::dds::Participant participant(domain);
+  const dds_entity_t sub_reader = dds_create_reader(participant.handle(), DDS_BUILTIN_TOPIC_DCPSSUBSCRIPTION, nullptr, nullptr);
+  ASSERT_GT(sub_reader, 0);
+  const dds_entity_t pub_reader = dds_create_reader(participant.handle(), DDS_BUILTIN_TOPIC_DCPSPUBLICATION, nullptr, nullptr);
+  ASSERT_GT(pub_reader, 0);
+  // Wait until discovery shows every service's endpoints: the simulator's ground-truth writer
+  // and the branch detector's range-profile reader.
+  std::set<std::string> readers, writers;
+  const auto until = std::chrono::steady_clock::now() + std::chrono::seconds(20);
+  auto collect = [](dds_entity_t rd, std::set<std::string>& names) {
+    void* samples[64] = {nullptr};
+    dds_sample_info_t infos[64];
+    const dds_return_t n = dds_read(rd, samples, infos, 64, 64);
+    for (dds_return_t i = 0; i < n; ++i)
+      if (infos[i].valid_data && infos[i].instance_state == DDS_IST_ALIVE)
+        names.insert(static_cast<dds_builtintopic_endpoint_t*>(samples[i])->topic_name);
+    if (n > 0) dds_return_loan(rd, samples, n);
+  };
+  while (std::chrono::steady_clock::now() < until) {
+    readers.clear();
+    writers.clear();
+    collect(sub_reader, readers);
+    collect(pub_reader, writers);
+    if (writers.count("rt/ground_truth") && readers.count("rt/range_profile") && readers.count("rt/scan") &&
+        readers.count("rt/cmd_vel"))
+      break;
+    std::this_thread::sleep_for(std::chrono::milliseconds(100));
+  }
+  EXPECT_TRUE(writers.count("rt/ground_truth")) << "the simulator's /ground_truth writer was never discovered";
+  EXPECT_TRUE(readers.count("rt/range_profile")) << "the branch detector was never discovered";
+  EXPECT_TRUE(readers.count("rt/odom"));
+  EXPECT_FALSE(readers.count("rt/ground_truth")) << "a service subscribes to /ground_truth";
+  for (auto& p : procs) EXPECT_EQ(p.stop(), 0) << p.name() << " did not stop cleanly on SIGTERM";
+}

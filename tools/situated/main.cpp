@@ -1,0 +1,37 @@
+// situated: command-line tools for the situated robot system.
+//
+// Adding a subcommand: write foo.cpp/.hpp with `void add_foo_command(CLI::App&)` that adds
+// the subcommand and sets its action with set_action() (see command.hpp), add foo.cpp to
+// CMakeLists.txt and call add_foo_command below.
+
+#include "command.hpp"
+#include "bench_pipeline.hpp"
+#include "echo.hpp"
+#include "experiment_wander.hpp"
+#include "map_commands.hpp"
+
+#include <exception>
+#include <iostream>
+
+int main(int argc, char** argv) {
+  CLI::App app{"situated: tools for the situated mobile-robot system (Cyclone DDS, ROS 2 topics)"};
+  app.require_subcommand(1);
+
+  situated::tools::add_echo_command(app);
+  CLI::App& map = situated::tools::add_group(app, "map", "Workspaces and maps");
+  situated::tools::add_map_show_command(map);
+  CLI::App& experiment = situated::tools::add_group(app, "experiment", "Experiments with the services as processes");
+  situated::tools::add_experiment_wander_command(experiment);
+  CLI::App& bench = situated::tools::add_group(app, "bench", "Benchmarks (ratios against baselines measured in the same run)");
+  situated::tools::add_bench_pipeline_command(bench);
+
+  try {
+    app.parse(argc, argv);
+  } catch (const CLI::ParseError& e) {
+    return app.exit(e);
+  } catch (const std::exception& e) {
+    std::cerr << "situated: " << e.what() << '\n';
+    return situated::tools::kExitFailure;
+  }
+  return 0;
+}
