@@ -86,6 +86,7 @@ void expect_well_formed(const json& w, int events) {
 struct WanderCase {
   std::string workspace;
   int domain;
+  uint64_t seed = 1;
 };
 
 class WanderWorkspaces : public ::testing::TestWithParam<WanderCase> {};
@@ -93,7 +94,7 @@ class WanderWorkspaces : public ::testing::TestWithParam<WanderCase> {};
 TEST_P(WanderWorkspaces, HundredEventsNoCollisionBothKinds) {
   const WanderCase& c = GetParam();
   const std::string tag = "wander-" + fs::path(c.workspace).stem().string();
-  const json w = wander(c.workspace, c.domain, 1, 100, tag);
+  const json w = wander(c.workspace, c.domain, c.seed, 100, tag);
   expect_well_formed(w, 100);
 }
 
@@ -101,7 +102,12 @@ INSTANTIATE_TEST_SUITE_P(Shipped, WanderWorkspaces,
                          ::testing::Values(WanderCase{"paper-room", 30}, WanderCase{"t-maze", 31},
                                            WanderCase{"loop-corridors", 32},
                                            WanderCase{kShared + "/turtlebot3_world.yaml", 33},
-                                           WanderCase{kShared + "/depot.yaml", 34}),
+                                           // depot is a 30 x 15 m open warehouse: its only dead
+                                           // ends for this robot are the thin posts among the
+                                           // shelves (x 16-26, y 8-13). Seed 1 starts the robot in
+                                           // the open east and it meets none in 100 events; seed 5
+                                           // starts it among the posts (measured: 2 terminals).
+                                           WanderCase{kShared + "/depot.yaml", 34, 5}),
                          [](const auto& param_info) {
                            std::string n = fs::path(param_info.param.workspace).stem().string();
                            for (char& ch : n)

@@ -5,6 +5,7 @@
 #include <chrono>
 #include <cmath>
 #include <deque>
+#include <limits>
 
 #include "situated/msgs/stamp.hpp"
 #include "situated/msgs/borrow.hpp"
@@ -99,7 +100,15 @@ int run(service::Context& ctx, const NodeConfig& cfg) {
   uint64_t n_events = 0, dropped = 0;
   auto pending_since = std::chrono::steady_clock::now();
 
+  double last_stamp = -std::numeric_limits<double>::infinity();
+  uint64_t duplicates = 0;
   auto process = [&](const PendingProfile& p, const Odometry& o) {
+    // Each stamp is answered once: a scan sent again (lock-step resend) is not a new step.
+    if (p.stamp <= last_stamp) {
+      ++duplicates;
+      return;
+    }
+    last_stamp = p.stamp;
     ProfileView v{p.stamp, p.angle_min, p.angle_increment, p.ranges, p.profile, p.maxima};
     const StepResult r = det.step(v, o);
     msgs::Twist tw{};
@@ -175,7 +184,7 @@ int run(service::Context& ctx, const NodeConfig& cfg) {
       pending_since = std::chrono::steady_clock::now();
     }
   }
-  ctx.log->info("published {} events, dropped {} messages", n_events, dropped);
+  ctx.log->info("published {} events, dropped {} messages, ignored {} repeated profiles", n_events, dropped, duplicates);
   return 0;
 }
 

@@ -42,6 +42,7 @@ void declare(service::Params& p, NodeConfig& c) {
   p.add("substep", &c.sim.substep, "s, integration and collision-check step");
   p.add("max_sim_time", &c.max_sim_time, "s, stop after this much simulated time (0: until stopped)");
   p.add("step_timeout", &c.step_timeout, "s, lock-step: warn when a command takes longer than this");
+  p.add("resend_after", &c.resend_after, "s, lock-step: send the scan again when no command came in this time");
   p.add("summary_file", &c.summary_file, "write a JSON summary here at exit (steps, collisions, path)");
 }
 
@@ -142,8 +143,8 @@ int run(service::Context& ctx, const NodeConfig& cfg) {
       ctx.log->info("obstacle {} {}", o.id, o.action == msgs::obstacle::kAdd ? "added" : "removed");
     });
   };
-  auto publish = [&] {
-    std::vector<float> ranges = scan(cfg.sim, ws.world, s);
+  std::vector<float> ranges;  // the current scan, kept for a lock-step resend
+  auto write_scan = [&] {
     msgs::LaserScan m{};
     m.header.stamp = msgs::to_stamp(s.time);
     m.header.frame_id = const_cast<char*>("base_scan");
@@ -157,8 +158,12 @@ int run(service::Context& ctx, const NodeConfig& cfg) {
     msgs::borrow(m.ranges, ranges);
     // Odometry first: the branch detector pairs each scan with the odometry of its time.
     odom_out.write(odometry(s.odom, s.linear, s.angular, s.time, "odom", "base_link"));
-    truth_out.write(odometry(s.pose, s.linear, s.angular, s.time, "map", "base_link"));
     scan_out.write(m);
+  };
+  auto publish = [&] {
+    ranges = scan(cfg.sim, ws.world, s);
+    truth_out.write(odometry(s.pose, s.linear, s.angular, s.time, "map", "base_link"));
+    write_scan();
   };
   auto advance = [&] {
     apply_obstacles();
@@ -197,14 +202,26 @@ int run(service::Context& ctx, const NodeConfig& cfg) {
     while (!ctx.shutdown.requested() && !(limited && s.time >= cfg.max_sim_time)) {
       publish();
       bool got = false;
-      auto asked = std::chrono::steady_clock::now();
+      const auto asked = std::chrono::steady_clock::now();
+      auto resent = asked;
+      auto warned = asked;
       while (!got && !ctx.shutdown.requested()) {
         take_command(got);
         if (got) break;
-        if (!waitset.wait(200ms)) break;
-        if (std::chrono::steady_clock::now() - asked > std::chrono::duration<double>(cfg.step_timeout)) {
-          ctx.log->warn("no /cmd_vel for the scan at t={:.2f}s after {:.1f}s; still waiting", s.time, cfg.step_timeout);
-          asked = std::chrono::steady_clock::now();
+        if (!waitset.wait(50ms)) break;
+        const auto now = std::chrono::steady_clock::now();
+        // A scan can be missed by a subscriber that matched a moment too late (at start-up,
+        // or after a restart): send the same scan again. The branch detector answers each
+        // stamp once, so a resend never yields a second command.
+        if (now - resent > std::chrono::duration<double>(cfg.resend_after)) {
+          ctx.log->debug("no /cmd_vel for the scan at t={:.2f}s: sending it again", s.time);
+          write_scan();
+          resent = now;
+        }
+        if (now - warned > std::chrono::duration<double>(cfg.step_timeout)) {
+          ctx.log->warn("no /cmd_vel for the scan at t={:.2f}s after {:.1f}s; still waiting",
+                        s.time, std::chrono::duration<double>(now - asked).count());
+          warned = now;
         }
       }
       if (!got) break;

@@ -62,7 +62,8 @@ TEST(Detector, FollowsTheSingleMaximumWithoutEvents) {
   for (int k = 0; k < 20; ++k) {
     const auto r = run.step(s);
     EXPECT_FALSE(r.event.has_value());
-    EXPECT_NEAR(r.command.linear, 0.3, 1e-12);
+    // Full speed, slightly reduced by the heading (speed * cos(theta_f)).
+    EXPECT_NEAR(r.command.linear, 0.3 * std::cos(beam_angle(11)), 1e-12);
     // eq. (1): yaw rate = k_p * theta_f / wheel_base
     EXPECT_NEAR(r.command.angular, 0.3 * beam_angle(11) / 0.3, 1e-9);
   }

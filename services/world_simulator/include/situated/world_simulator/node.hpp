@@ -16,6 +16,7 @@ struct NodeConfig {
   double start_clearance = 0.5;          // m, clearance of a picked start pose
   double max_sim_time = 0.0;             // s, stop after this much simulated time (0: run until stopped)
   double step_timeout = 5.0;             // s, lock-step: warn when a command takes longer than this
+  double resend_after = 0.5;             // s, lock-step: send the same scan again when no command came
   std::string summary_file;              // JSON written at exit: steps, collisions, path, times
 };
 NodeConfig default_node_config();
