@@ -1,0 +1,183 @@
+// Services over loopback DDS: temporary obstacles change what the range finder sees, and bad
+// messages are logged and dropped without a crash. Domains 40-41.
+#include <gtest/gtest.h>
+
+#include <chrono>
+#include <cmath>
+#include <filesystem>
+#include <fstream>
+#include <limits>
+#include <thread>
+
+#include "situated/dds/dds.hpp"
+#include "situated/launch/process.hpp"
+#include "situated/msgs/borrow.hpp"
+#include "situated/msgs/topics.hpp"
+#include "situated/msgs/types.hpp"
+
+namespace fs = std::filesystem;
+namespace launch = situated::launch;
+namespace dds = situated::dds;
+namespace msgs = situated::msgs;
+namespace topics = situated::msgs::topics;
+using namespace std::chrono_literals;
+
+namespace {
+const std::string kBin = SITUATED_BIN_DIR;
+
+fs::path out_dir(const std::string& name) {
+  const fs::path p = fs::path(SITUATED_BIN_DIR) / ".." / "test-runs" / name;
+  fs::remove_all(p);
+  fs::create_directories(p);
+  return p;
+}
+
+launch::Process start(const std::string& name, const fs::path& out, std::vector<std::string> args) {
+  launch::ProcessSpec s;
+  s.name = name;
+  s.program = kBin + "/" + name;
+  s.args = std::move(args);
+  s.log_file = (out / (name + ".log")).string();
+  return launch::Process(s);
+}
+
+std::string read_file(const fs::path& p) {
+  std::ifstream in(p);
+  return {std::istreambuf_iterator<char>(in), std::istreambuf_iterator<char>()};
+}
+
+// The forward beam of the latest scan within the timeout, NaN if none came.
+float latest_forward(dds::Reader<msgs::LaserScan>& rd, std::chrono::milliseconds timeout) {
+  float v = std::numeric_limits<float>::quiet_NaN();
+  const auto until = std::chrono::steady_clock::now() + timeout;
+  while (std::chrono::steady_clock::now() < until) {
+    rd.take_each([&](const msgs::LaserScan& s) {
+      if (s.ranges._length == 24) v = std::min(s.ranges._buffer[11], s.ranges._buffer[12]);
+    });
+    std::this_thread::sleep_for(20ms);
+  }
+  return v;
+}
+}  // namespace
+
+TEST(Obstacles, AddedAndRemovedAtRunTime) {
+  const int domain = 40;
+  const fs::path out = out_dir("obstacles");
+  // paper-room's start is (0.5, 0.5) facing +y; the west corridor is open for 2.5 m ahead.
+  launch::Process sim = start("world_simulator", out, {"--domain", std::to_string(domain), "--workspace", "paper-room"});
+  dds::Participant p(domain);
+  dds::Reader<msgs::LaserScan> scans(p, dds::ros_topic_name("", topics::kScan),
+                                     dds::QosProfile::reader_for(topics::qos(topics::kScan, false)));
+  dds::Writer<msgs::Obstacle> obst(p, dds::ros_topic_name("", topics::kObstacles), topics::qos(topics::kObstacles, false));
+  ASSERT_TRUE(obst.wait_for_matched(1, 10s));
+  const float before = latest_forward(scans, 1500ms);
+  ASSERT_TRUE(std::isfinite(before)) << read_file(out / "world_simulator.log");
+  EXPECT_GT(before, 2.0f);
+
+  msgs::Obstacle o{};
+  o.id = 3;
+  o.action = msgs::obstacle::kAdd;
+  o.shape = msgs::obstacle::kCircle;
+  o.x = 0.5;
+  o.y = 1.5;
+  o.radius = 0.2;
+  obst.write(o);
+  const float blocked = latest_forward(scans, 1500ms);
+  EXPECT_NEAR(blocked, 1.0f - 0.2f, 0.05f);
+
+  msgs::Obstacle bad = o;  // a bad message is dropped, the obstacle stays
+  bad.action = msgs::obstacle::kAdd;
+  bad.radius = std::numeric_limits<double>::quiet_NaN();
+  obst.write(bad);
+  EXPECT_NEAR(latest_forward(scans, 800ms), 0.8f, 0.05f);
+
+  msgs::Obstacle rm{};
+  rm.id = 3;
+  rm.action = msgs::obstacle::kRemove;
+  obst.write(rm);
+  EXPECT_NEAR(latest_forward(scans, 1500ms), before, 0.05f);
+  EXPECT_TRUE(sim.running());
+  EXPECT_EQ(sim.stop(), 0);
+  EXPECT_NE(read_file(out / "world_simulator.log").find("dropped an obstacle message"), std::string::npos);
+}
+
+TEST(BadMessages, ServicesLogAndDropThem) {
+  const int domain = 41;
+  const std::string dom = std::to_string(domain);
+  const fs::path out = out_dir("bad-messages");
+  // Lock-step: reliable readers, so every bad message surely arrives.
+  launch::Process driver = start("sensor_driver", out, {"--domain", dom, "--lockstep"});
+  launch::Process detector = start("branch_detector", out, {"--domain", dom, "--lockstep"});
+  dds::Participant p(domain);
+  dds::Reader<msgs::Twist> cmd_r(p, dds::ros_topic_name("", topics::kCmdVel), topics::qos(topics::kCmdVel, true));
+  dds::Writer<msgs::LaserScan> scan_w(p, dds::ros_topic_name("", topics::kScan), topics::qos(topics::kScan, true));
+  dds::Writer<msgs::RangeProfile> prof_w(p, dds::ros_topic_name("", topics::kRangeProfile), topics::qos(topics::kRangeProfile, true));
+  dds::Writer<msgs::Odometry> odom_w(p, dds::ros_topic_name("", topics::kOdom), topics::qos(topics::kOdom, true));
+  dds::Reader<msgs::RangeProfile> prof_r(p, dds::ros_topic_name("", topics::kRangeProfile),
+                                         dds::QosProfile::reader_for(topics::qos(topics::kRangeProfile, false)));
+  ASSERT_TRUE(cmd_r.wait_for_matched(1, 10s));
+  ASSERT_TRUE(scan_w.wait_for_matched(1, 10s));
+  ASSERT_TRUE(prof_w.wait_for_matched(2, 10s));  // the detector and our own reader
+  ASSERT_TRUE(odom_w.wait_for_matched(1, 10s));
+  ASSERT_TRUE(prof_r.wait_for_matched(1, 10s));
+
+  // A scan with no beams, and one with a NaN increment.
+  msgs::LaserScan empty{};
+  scan_w.write(empty);
+  std::vector<float> r(24, 2.0f);
+  msgs::LaserScan nan_inc{};
+  nan_inc.angle_increment = std::numeric_limits<float>::quiet_NaN();
+  msgs::borrow(nan_inc.ranges, r);
+  scan_w.write(nan_inc);
+  // Profiles of different sizes, with NaN, and with a maximum out of range.
+  std::vector<float> a(24, 1.0f), b(10, 1.0f), c(24, std::numeric_limits<float>::quiet_NaN());
+  std::vector<int32_t> bad_max{99};
+  msgs::RangeProfile sizes{};
+  msgs::borrow(sizes.ranges, a);
+  msgs::borrow(sizes.profile, b);
+  prof_w.write(sizes);
+  msgs::RangeProfile nans{};
+  msgs::borrow(nans.ranges, a);
+  msgs::borrow(nans.profile, c);
+  prof_w.write(nans);
+  msgs::RangeProfile outside{};
+  msgs::borrow(outside.ranges, a);
+  msgs::borrow(outside.profile, a);
+  msgs::borrow(outside.maxima, bad_max);
+  prof_w.write(outside);
+  msgs::Odometry odom_nan{};
+  odom_nan.pose.pose.position.x = std::numeric_limits<double>::quiet_NaN();
+  odom_w.write(odom_nan);
+
+  // Then a good scan still gets through the driver.
+  msgs::LaserScan good{};
+  good.angle_min = static_cast<float>(-80.0 * M_PI / 180.0);
+  good.angle_increment = static_cast<float>(160.0 * M_PI / 180.0 / 23.0);
+  good.range_min = 0.2f;
+  good.range_max = 5.0f;
+  msgs::borrow(good.ranges, r);
+  std::string probe = "probe";
+  msgs::borrow(good.header.frame_id, probe);
+  bool got = false;
+  for (int k = 0; k < 50 && !got; ++k) {
+    scan_w.write(good);
+    std::this_thread::sleep_for(100ms);
+    prof_r.take_each([&](const msgs::RangeProfile& m) {
+      got = got || (m.profile._length == 24 && m.header.frame_id && std::string(m.header.frame_id) == "probe");
+    });
+  }
+  EXPECT_TRUE(got) << "no profile after bad input:\n" << read_file(out / "sensor_driver.log");
+  std::this_thread::sleep_for(300ms);
+  EXPECT_TRUE(driver.running());
+  EXPECT_TRUE(detector.running());
+  EXPECT_EQ(driver.stop(), 0);
+  EXPECT_EQ(detector.stop(), 0);
+  const std::string dlog = read_file(out / "sensor_driver.log");
+  EXPECT_NE(dlog.find("dropped a scan: ranges is empty"), std::string::npos) << dlog;
+  EXPECT_NE(dlog.find("dropped a scan: angle_min/angle_increment"), std::string::npos) << dlog;
+  const std::string blog = read_file(out / "branch_detector.log");
+  EXPECT_NE(blog.find("dropped a range profile: profile/ranges empty or of different sizes"), std::string::npos) << blog;
+  EXPECT_NE(blog.find("dropped a range profile: NaN or inf"), std::string::npos) << blog;
+  EXPECT_NE(blog.find("dropped a range profile: maxima index out of range"), std::string::npos) << blog;
+  EXPECT_NE(blog.find("dropped an odometry message"), std::string::npos) << blog;
+}
