@@ -31,6 +31,13 @@ if(TARGET world_simulator AND TARGET situated)
   add_dependencies(integration_wander_test situated world_simulator sensor_driver branch_detector)
   gtest_discover_tests(integration_wander_test DISCOVERY_TIMEOUT 30 PROPERTIES LABELS integration TIMEOUT 400)
 
+  add_executable(service_docs_test integration/service_docs_test.cpp)
+  target_link_libraries(service_docs_test PRIVATE GTest::gtest GTest::gtest_main situated_warnings)
+  target_compile_definitions(service_docs_test PRIVATE SITUATED_SOURCE_DIR="${SITUATED_SOURCE_DIR}"
+    SITUATED_BIN_DIR="${CMAKE_RUNTIME_OUTPUT_DIRECTORY}")
+  add_dependencies(service_docs_test world_simulator sensor_driver branch_detector)
+  gtest_discover_tests(service_docs_test DISCOVERY_TIMEOUT 30)
+
   add_executable(integration_robustness_test integration/robustness_test.cpp)
   target_link_libraries(integration_robustness_test PRIVATE situated_msgs situated_dds situated_launch
     GTest::gtest GTest::gtest_main situated_warnings)
