@@ -32,7 +32,7 @@ namespace {
 struct BenchOptions {
   std::string json_path = "bench_pipeline.json";
   std::string workspace = "paper-room";
-  double sim_seconds = 300.0;   // s of simulated time through the pipeline (2,000 scans)
+  double sim_seconds = 1500.0;  // s of simulated time through the pipeline (10,000 scans)
   int rays = 2000000;           // rays per ray-casting measurement
   double ddsperf_seconds = 6.0; // s of ping/pong
   int domain = -1;
@@ -73,12 +73,13 @@ double ddsperf_rtt_us(int domain, double seconds, const std::string& logdir) {
   }
   const std::string dom = std::to_string(domain);
   const std::string dur = std::to_string(static_cast<int>(seconds));
-  launch::Process pong({"ddsperf pong", ddsperf, {"-i", dom, "-D", std::to_string(static_cast<int>(seconds) + 4), "pong", "waitset"},
+  // ddsperf's default triggering (a listener), as the services react to data.
+  launch::Process pong({"ddsperf pong", ddsperf, {"-i", dom, "-D", std::to_string(static_cast<int>(seconds) + 4), "pong"},
                         logdir + "/ddsperf-pong.log", env});
   const std::string ping_log = logdir + "/ddsperf-ping.log";
   fs::remove(ping_log);
   launch::Process ping({"ddsperf ping", ddsperf,
-                        {"-i", dom, "-D", dur, "-Qminmatch:1", "-Qinitwait:5", "ping", "waitset"}, ping_log, env});
+                        {"-i", dom, "-D", dur, "-Qminmatch:1", "-Qinitwait:5", "ping"}, ping_log, env});
   ping.wait(std::chrono::seconds(static_cast<int>(seconds) + 15));
   ping.stop();
   pong.stop();
@@ -135,9 +136,9 @@ int run_bench(const BenchOptions& o) {
   out["rays_per_s_grid"] = rays_per_second(grid, o.rays, 1);
   out["grid_resolution_m"] = kGridResolution;
 
+  // The machine's timing drifts: measure the baseline before and after the pipeline run.
   std::cerr << "bench pipeline: ddsperf ping/pong baseline...\n";
-  const double rtt = ddsperf_rtt_us(domain, o.ddsperf_seconds, logdir);
-  out["ddsperf_rtt_us"] = rtt;
+  const double rtt_before = ddsperf_rtt_us(domain, o.ddsperf_seconds, logdir);
 
   std::cerr << "bench pipeline: lock-step pipeline for " << o.sim_seconds << " s of simulated time...\n";
   const std::string dom = std::to_string(domain + 1);
@@ -162,6 +163,12 @@ int run_bench(const BenchOptions& o) {
   const double cycle_us = 1e6 * wall / steps;
   const geometry::Pose2 start_pose = ws.start.value_or(geometry::Pose2{});
   const double compute_us = compute_us_per_scan(ws.world, start_pose, static_cast<int>(steps));
+  std::cerr << "bench pipeline: ddsperf ping/pong baseline again...\n";
+  const double rtt_after = ddsperf_rtt_us(domain, o.ddsperf_seconds, logdir);
+  const double rtt = 0.5 * (rtt_before + rtt_after);
+  out["ddsperf_rtt_us"] = rtt;
+  out["ddsperf_rtt_us_before"] = rtt_before;
+  out["ddsperf_rtt_us_after"] = rtt_after;
   out["scans"] = steps;
   out["scans_per_s"] = steps / wall;
   out["cycle_us_per_scan"] = cycle_us;

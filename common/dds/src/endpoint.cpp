@@ -4,6 +4,7 @@
 #include "situated/dds/participant.hpp"
 
 #include <algorithm>
+#include <cstdio>
 #include <thread>
 #include <utility>
 
@@ -77,14 +78,40 @@ ReaderBase::ReaderBase(const Participant& participant, const dds_topic_descripto
 }
 
 ReaderBase::~ReaderBase() {
+  // Deleting the reader waits for a running listener callback to return.
   if (reader_ > 0) dds_delete(reader_);
+}
+
+namespace {
+void data_available_trampoline(dds_entity_t, void* arg) {
+  try {
+    (*static_cast<std::function<void()>*>(arg))();
+  } catch (const std::exception& e) {
+    std::fprintf(stderr, "situated_dds: data-available callback threw: %s\n", e.what());
+  } catch (...) {
+    std::fprintf(stderr, "situated_dds: data-available callback threw\n");
+  }
+}
+}  // namespace
+
+void ReaderBase::on_data_available(std::function<void()> fn) {
+  auto holder = std::make_unique<std::function<void()>>(std::move(fn));
+  dds_listener_t* listener = dds_create_listener(holder.get());
+  dds_lset_data_available(listener, data_available_trampoline);
+  const dds_return_t rc = dds_set_listener(reader_, listener);
+  dds_delete_listener(listener);
+  check(rc, "dds_set_listener(" + topic_.name() + ")");
+  on_data_ = std::move(holder);
+  // Data that arrived before the listener was set raises no new event: deliver it now.
+  (*on_data_)();
 }
 
 ReaderBase::ReaderBase(ReaderBase&& other) noexcept
     : topic_(std::move(other.topic_)),
       reader_(std::exchange(other.reader_, 0)),
       buffers_(std::move(other.buffers_)),
-      infos_(std::move(other.infos_)) {}
+      infos_(std::move(other.infos_)),
+      on_data_(std::move(other.on_data_)) {}
 
 ReaderBase& ReaderBase::operator=(ReaderBase&& other) noexcept {
   if (this != &other) {
@@ -93,6 +120,7 @@ ReaderBase& ReaderBase::operator=(ReaderBase&& other) noexcept {
     topic_ = std::move(other.topic_);
     buffers_ = std::move(other.buffers_);
     infos_ = std::move(other.infos_);
+    on_data_ = std::move(other.on_data_);
   }
   return *this;
 }

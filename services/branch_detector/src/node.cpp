@@ -6,6 +6,7 @@
 #include <cmath>
 #include <deque>
 #include <limits>
+#include <mutex>
 
 #include "situated/msgs/stamp.hpp"
 #include "situated/msgs/borrow.hpp"
@@ -90,10 +91,6 @@ int run(service::Context& ctx, const NodeConfig& cfg) {
   dds::Reader<msgs::Odometry> odom_in(ctx.participant, ctx.topic(msgs::topics::kOdom), msgs::topics::qos(msgs::topics::kOdom, ls));
   dds::Reader<msgs::RangeProfile> prof_in(ctx.participant, ctx.topic(msgs::topics::kRangeProfile),
                                           msgs::topics::qos(msgs::topics::kRangeProfile, ls));
-  dds::WaitSet ws(ctx.participant, &ctx.shutdown);
-  ws.attach(odom_in);
-  ws.attach(prof_in);
-  ctx.log->info("ready: {} + {} -> {} + {}", prof_in.topic_name(), odom_in.topic_name(), cmd.topic_name(), events.topic_name());
 
   std::deque<StampedOdom> odoms;
   std::deque<PendingProfile> pending;
@@ -133,7 +130,9 @@ int run(service::Context& ctx, const NodeConfig& cfg) {
     }
   };
 
-  while (ws.wait(200ms)) {
+  std::mutex mu;  // one cycle at a time, whichever thread delivers the data
+  auto pump = [&] {
+    std::lock_guard<std::mutex> lock(mu);
     odom_in.take_each([&](const msgs::Odometry& m) {
       const double t = msgs::from_stamp(m.header.stamp);
       const Odometry o{m.pose.pose.position.x, m.pose.pose.position.y, yaw_of(m.pose.pose.orientation)};
@@ -183,7 +182,17 @@ int run(service::Context& ctx, const NodeConfig& cfg) {
       pending.pop_front();
       pending_since = std::chrono::steady_clock::now();
     }
-  }
+  };
+  // Profiles and odometry are handled in Cyclone's delivery thread as they arrive; the main
+  // thread only ends a lock-step wait for odometry that never comes.
+  odom_in.on_data_available(pump);
+  prof_in.on_data_available(pump);
+  ctx.log->info("ready: {} + {} -> {} + {}", prof_in.topic_name(), odom_in.topic_name(), cmd.topic_name(), events.topic_name());
+  dds::WaitSet ws(ctx.participant, &ctx.shutdown);
+  while (ws.wait(200ms)) pump();
+  odom_in.on_data_available([] {});
+  prof_in.on_data_available([] {});
+  std::lock_guard<std::mutex> lock(mu);
   ctx.log->info("published {} events, dropped {} messages, ignored {} repeated profiles", n_events, dropped, duplicates);
   return 0;
 }

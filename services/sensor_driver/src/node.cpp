@@ -4,6 +4,7 @@
 
 #include <chrono>
 #include <cmath>
+#include <mutex>
 
 #include "situated/msgs/borrow.hpp"
 #include "situated/msgs/topics.hpp"
@@ -46,12 +47,10 @@ int run(service::Context& ctx, const NodeConfig& cfg) {
   }
   dds::Reader<msgs::LaserScan> in(ctx.participant, ctx.topic(msgs::topics::kScan),
                                   msgs::topics::qos(msgs::topics::kScan, ctx.lockstep));
-  dds::WaitSet ws(ctx.participant, &ctx.shutdown);
-  ws.attach(in);
-  ctx.log->info("ready: {} -> {}", in.topic_name(), out.topic_name());
-
+  std::mutex mu;  // the callback may run on more than one delivery thread
   uint64_t published = 0, dropped = 0;
-  while (ws.wait(1s)) {
+  auto on_scans = [&] {
+    std::lock_guard<std::mutex> lock(mu);
     in.take_each([&](const msgs::LaserScan& scan) {
       if (const char* why = check_scan(scan)) {
         ++dropped;
@@ -78,7 +77,14 @@ int run(service::Context& ctx, const NodeConfig& cfg) {
       out.write(m);
       ++published;
     });
-  }
+  };
+  // Scans are handled in Cyclone's delivery thread as they arrive: no thread hand-off per hop.
+  in.on_data_available(on_scans);
+  ctx.log->info("ready: {} -> {}", in.topic_name(), out.topic_name());
+  dds::WaitSet ws(ctx.participant, &ctx.shutdown);
+  while (ws.wait(1s)) {}
+  in.on_data_available([] {});
+  std::lock_guard<std::mutex> lock(mu);
   ctx.log->info("published {} profiles, dropped {} scans", published, dropped);
   return 0;
 }

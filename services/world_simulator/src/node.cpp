@@ -6,6 +6,7 @@
 #include <chrono>
 #include <cmath>
 #include <fstream>
+#include <mutex>
 #include <sstream>
 #include <thread>
 
@@ -116,7 +117,6 @@ int run(service::Context& ctx, const NodeConfig& cfg) {
   dds::Reader<msgs::Twist> cmd_in(ctx.participant, ctx.topic(t::kCmdVel), t::qos(t::kCmdVel, ls));
   dds::Reader<msgs::Obstacle> obst_in(ctx.participant, ctx.topic(t::kObstacles), t::qos(t::kObstacles, ls));
   dds::WaitSet waitset(ctx.participant, &ctx.shutdown);
-  waitset.attach(cmd_in);
 
   SimState s = initial_state(cfg.sim, start);
   const RangeFinderConfig& rf = cfg.sim.range_finder;
@@ -198,35 +198,56 @@ int run(service::Context& ctx, const NodeConfig& cfg) {
     ctx.log->info("lock-step: waiting for a {} reader and a {} writer", scan_out.topic_name(), cmd_in.topic_name());
     while (!ctx.shutdown.requested() && !(scan_out.wait_for_matched(1, 200ms) && cmd_in.wait_for_matched(1, 200ms))) {}
     ctx.log->info("ready (lock-step)");
-    wall0 = std::chrono::steady_clock::now();
-    while (!ctx.shutdown.requested() && !(limited && s.time >= cfg.max_sim_time)) {
-      publish();
+    // Each command answers the current scan: step, then publish the next scan, all in the
+    // delivery thread of /cmd_vel (no thread hand-off per cycle). The main thread resends a
+    // scan nobody answered and ends the run.
+    std::mutex mu;
+    bool finished = false;
+    auto answered = std::chrono::steady_clock::now();
+    auto on_commands = [&] {
+      std::lock_guard<std::mutex> lock(mu);
+      if (finished) return;
       bool got = false;
-      const auto asked = std::chrono::steady_clock::now();
-      auto resent = asked;
-      auto warned = asked;
-      while (!got && !ctx.shutdown.requested()) {
-        take_command(got);
-        if (got) break;
-        if (!waitset.wait(50ms)) break;
-        const auto now = std::chrono::steady_clock::now();
-        // A scan can be missed by a subscriber that matched a moment too late (at start-up,
-        // or after a restart): send the same scan again. The branch detector answers each
-        // stamp once, so a resend never yields a second command.
-        if (now - resent > std::chrono::duration<double>(cfg.resend_after)) {
-          ctx.log->debug("no /cmd_vel for the scan at t={:.2f}s: sending it again", s.time);
-          write_scan();
-          resent = now;
-        }
-        if (now - warned > std::chrono::duration<double>(cfg.step_timeout)) {
-          ctx.log->warn("no /cmd_vel for the scan at t={:.2f}s after {:.1f}s; still waiting",
-                        s.time, std::chrono::duration<double>(now - asked).count());
-          warned = now;
-        }
-      }
-      if (!got) break;
+      take_command(got);
+      if (!got) return;
       advance();
+      answered = std::chrono::steady_clock::now();
+      if (limited && s.time >= cfg.max_sim_time) {
+        finished = true;
+        waitset.wake();
+        return;
+      }
+      publish();
+    };
+    {
+      std::lock_guard<std::mutex> lock(mu);
+      wall0 = std::chrono::steady_clock::now();
+      answered = wall0;
+      publish();
     }
+    cmd_in.on_data_available(on_commands);
+    auto resent = wall0;
+    auto warned = wall0;
+    while (waitset.wait(50ms)) {
+      std::lock_guard<std::mutex> lock(mu);
+      if (finished) break;
+      const auto now = std::chrono::steady_clock::now();
+      // A scan can be missed by a subscriber that matched a moment too late (at start-up, or
+      // after a restart): send the same scan again. The branch detector answers each stamp
+      // once, so a resend never yields a second command.
+      const auto since = now - std::max(answered, resent);
+      if (since > std::chrono::duration<double>(cfg.resend_after)) {
+        ctx.log->debug("no /cmd_vel for the scan at t={:.2f}s: sending it again", s.time);
+        write_scan();
+        resent = now;
+      }
+      if (now - std::max(answered, warned) > std::chrono::duration<double>(cfg.step_timeout)) {
+        ctx.log->warn("no /cmd_vel for the scan at t={:.2f}s after {:.1f}s; still waiting", s.time,
+                      std::chrono::duration<double>(now - answered).count());
+        warned = now;
+      }
+    }
+    cmd_in.on_data_available([] {});
   } else {
     ctx.log->info("ready (real time, {:.0f} ms period)", rf.period * 1e3);
     auto next = std::chrono::steady_clock::now();
@@ -237,7 +258,7 @@ int run(service::Context& ctx, const NodeConfig& cfg) {
       while (!ctx.shutdown.requested()) {
         const auto now = std::chrono::steady_clock::now();
         if (now >= next) break;
-        waitset.wait(next - now);
+        waitset.wait(next - now);  // woken early only by shutdown
       }
       bool got = false;
       take_command(got);

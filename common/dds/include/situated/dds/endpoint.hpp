@@ -9,6 +9,8 @@
 #include <chrono>
 #include <cstddef>
 #include <cstdint>
+#include <functional>
+#include <memory>
 #include <string>
 #include <vector>
 
@@ -53,6 +55,12 @@ class ReaderBase {
   dds_entity_t handle() const { return reader_; }
   const std::string& topic_name() const { return topic_.name(); }
 
+  // Calls fn from Cyclone's delivery thread as soon as data arrives (a DATA_AVAILABLE
+  // listener): the lowest-latency way to react, with no wake-up of another thread. fn runs
+  // concurrently with the caller's threads (guard shared state) and must not throw: an
+  // exception is caught and reported on stderr. Replaces any earlier callback.
+  void on_data_available(std::function<void()> fn);
+
  protected:
   using SampleFn = void (*)(void* context, const void* sample, const dds_sample_info_t& info);
 
@@ -75,6 +83,7 @@ class ReaderBase {
   dds_entity_t reader_ = 0;
   std::vector<void*> buffers_;  // reused by take_raw: kMaxPerCall loan pointers
   std::vector<dds_sample_info_t> infos_;
+  std::unique_ptr<std::function<void()>> on_data_;  // stable address for the C listener
 };
 
 }  // namespace detail
