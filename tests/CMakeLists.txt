@@ -14,6 +14,8 @@ endfunction()
 add_subdirectory(common/geometry)
 add_subdirectory(common/workspace)
 add_subdirectory(common/dds)
+add_subdirectory(common/som)
+add_subdirectory(common/rnn)
 
 situated_add_test(range_profile_test SOURCES services/sensor_driver/range_profile_test.cpp LIBS sensor_driver_kernel)
 situated_add_test(detector_test SOURCES services/branch_detector/detector_test.cpp LIBS branch_detector_kernel)

@@ -8,6 +8,7 @@
 #include <chrono>
 #include <filesystem>
 #include <fstream>
+#include <memory>
 #include <iostream>
 #include <regex>
 #include <sstream>
@@ -183,7 +184,7 @@ int run_bench(const BenchOptions& o) {
 }  // namespace
 
 void add_bench_pipeline_command(CLI::App& bench) {
-  auto* o = new BenchOptions();  // lives as long as the CLI app (process lifetime)
+  auto o = std::make_shared<BenchOptions>();  // owned by the action below, which the app keeps
   CLI::App* c = bench.add_subcommand("pipeline", "ray casting, lock-step pipeline scans/s and the ddsperf round trip");
   c->add_option("--json", o->json_path, "write the results here")->capture_default_str();
   c->add_option("--workspace", o->workspace, "polygon workspace (its rasterisation is the grid map)")->capture_default_str();

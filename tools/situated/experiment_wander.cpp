@@ -9,6 +9,7 @@
 #include <cstring>
 #include <filesystem>
 #include <fstream>
+#include <memory>
 #include <iostream>
 #include <map>
 
@@ -213,7 +214,7 @@ int run_wander(const WanderOptions& o) {
 }
 
 void add_experiment_wander_command(CLI::App& experiment) {
-  auto* o = new WanderOptions();  // lives as long as the CLI app (process lifetime)
+  auto o = std::make_shared<WanderOptions>();  // owned by the action below, which the app keeps
   CLI::App* c = experiment.add_subcommand("wander", "wander a workspace under random branching; write wander.json + trajectory.png");
   c->add_option("--workspace", o->workspace, "workspace name (deploy/workspaces) or path (.yaml map_server, .txtpb)")->required();
   c->add_option("--events", o->events, "stop after this many branch/terminal events")->capture_default_str();

@@ -4,6 +4,7 @@
 #include <nlohmann/json.hpp>
 
 #include <fstream>
+#include <memory>
 #include <iostream>
 
 #include "command.hpp"
@@ -36,7 +37,7 @@ int run_map_show(const MapShowOptions& o) {
 }  // namespace
 
 void add_map_show_command(CLI::App& map) {
-  auto* o = new MapShowOptions();  // lives as long as the CLI app (process lifetime)
+  auto o = std::make_shared<MapShowOptions>();  // owned by the action below, which the app keeps
   CLI::App* c = map.add_subcommand("show", "write a workspace as nav_msgs/OccupancyGrid JSON (width, height, resolution, origin, data)");
   c->add_option("--workspace", o->workspace, "workspace name (deploy/workspaces) or path (.yaml map_server, .txtpb)")->required();
   c->add_option("--json", o->json_path, "output file ('-' or none: stdout)");
