@@ -19,12 +19,9 @@ add_subdirectory(common/rnn)
 
 situated_add_test(range_profile_test SOURCES services/sensor_driver/range_profile_test.cpp LIBS sensor_driver_kernel)
 situated_add_test(detector_test SOURCES services/branch_detector/detector_test.cpp LIBS branch_detector_kernel)
-if(TARGET world_simulator_kernel)
-  situated_add_test(sim_test SOURCES services/world_simulator/sim_test.cpp LIBS world_simulator_kernel)
-endif()
+situated_add_test(sim_test SOURCES services/world_simulator/sim_test.cpp LIBS world_simulator_kernel)
 
 # Integration over loopback DDS: real processes, domains 30-49.
-if(TARGET world_simulator AND TARGET situated)
   add_executable(integration_wander_test integration/wander_test.cpp)
   target_link_libraries(integration_wander_test PRIVATE situated_dds situated_launch nlohmann_json::nlohmann_json
     GTest::gtest GTest::gtest_main situated_warnings)
@@ -46,4 +43,3 @@ if(TARGET world_simulator AND TARGET situated)
   target_compile_definitions(integration_robustness_test PRIVATE SITUATED_BIN_DIR="${CMAKE_RUNTIME_OUTPUT_DIRECTORY}")
   add_dependencies(integration_robustness_test world_simulator sensor_driver branch_detector)
   gtest_discover_tests(integration_robustness_test DISCOVERY_TIMEOUT 30 PROPERTIES LABELS integration TIMEOUT 120)
-endif()

@@ -1,11 +1,1 @@
-add_library(branch_detector_kernel STATIC src/detector.cpp)
-target_include_directories(branch_detector_kernel PUBLIC include)
-target_link_libraries(branch_detector_kernel PUBLIC situated_core sensor_driver_kernel PRIVATE situated_warnings)
-
-if(EXISTS ${CMAKE_CURRENT_SOURCE_DIR}/src/node.cpp)
-  add_library(branch_detector_core STATIC src/node.cpp)
-  target_include_directories(branch_detector_core PUBLIC include)
-  target_link_libraries(branch_detector_core PUBLIC branch_detector_kernel situated_service situated_msgs PRIVATE situated_warnings)
-  add_executable(branch_detector src/main.cpp)
-  target_link_libraries(branch_detector PRIVATE branch_detector_core situated_warnings)
-endif()
+situated_add_service(branch_detector KERNEL src/detector.cpp NODE src/node.cpp KERNEL_LIBS sensor_driver_kernel)

@@ -1,11 +1,1 @@
-add_library(sensor_driver_kernel STATIC src/range_profile.cpp)
-target_include_directories(sensor_driver_kernel PUBLIC include)
-target_link_libraries(sensor_driver_kernel PRIVATE situated_warnings)
-
-if(EXISTS ${CMAKE_CURRENT_SOURCE_DIR}/src/node.cpp)
-  add_library(sensor_driver_core STATIC src/node.cpp)
-  target_include_directories(sensor_driver_core PUBLIC include)
-  target_link_libraries(sensor_driver_core PUBLIC sensor_driver_kernel situated_service situated_msgs PRIVATE situated_warnings)
-  add_executable(sensor_driver src/main.cpp)
-  target_link_libraries(sensor_driver PRIVATE sensor_driver_core situated_warnings)
-endif()
+situated_add_service(sensor_driver KERNEL src/range_profile.cpp NODE src/node.cpp)

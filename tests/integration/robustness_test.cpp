@@ -14,6 +14,7 @@
 #include "situated/msgs/borrow.hpp"
 #include "situated/msgs/topics.hpp"
 #include "situated/msgs/types.hpp"
+#include "support.hpp"
 
 namespace fs = std::filesystem;
 namespace launch = situated::launch;
@@ -23,27 +24,10 @@ namespace topics = situated::msgs::topics;
 using namespace std::chrono_literals;
 
 namespace {
-const std::string kBin = SITUATED_BIN_DIR;
-
-fs::path out_dir(const std::string& name) {
-  const fs::path p = fs::path(SITUATED_BIN_DIR) / ".." / "test-runs" / name;
-  fs::remove_all(p);
-  fs::create_directories(p);
-  return p;
-}
-
+using situated::test::out_dir;
+using situated::test::read_file;
 launch::Process start(const std::string& name, const fs::path& out, std::vector<std::string> args) {
-  launch::ProcessSpec s;
-  s.name = name;
-  s.program = kBin + "/" + name;
-  s.args = std::move(args);
-  s.log_file = (out / (name + ".log")).string();
-  return launch::Process(s);
-}
-
-std::string read_file(const fs::path& p) {
-  std::ifstream in(p);
-  return {std::istreambuf_iterator<char>(in), std::istreambuf_iterator<char>()};
+  return situated::test::start_service(name, out, std::move(args));
 }
 
 // The forward beam of the latest scan within the timeout, NaN if none came.

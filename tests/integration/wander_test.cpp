@@ -13,6 +13,7 @@
 
 #include "situated/dds/dds.hpp"
 #include "situated/launch/process.hpp"
+#include "support.hpp"
 
 namespace fs = std::filesystem;
 using json = nlohmann::json;
@@ -22,12 +23,8 @@ namespace {
 const std::string kBin = SITUATED_BIN_DIR;
 const std::string kShared = SITUATED_SOURCE_DIR "/../shared/maps";
 
-fs::path out_dir(const std::string& name) {
-  const fs::path p = fs::path(SITUATED_BIN_DIR) / ".." / "test-runs" / name;
-  fs::remove_all(p);
-  fs::create_directories(p);
-  return p;
-}
+using situated::test::out_dir;
+using situated::test::read_file;
 
 // Runs the wander experiment; returns wander.json (or fails the test).
 json wander(const std::string& workspace, int domain, uint64_t seed, int events, const std::string& tag) {
@@ -42,8 +39,7 @@ json wander(const std::string& workspace, int domain, uint64_t seed, int events,
   launch::Process p(spec);
   const auto rc = p.wait(std::chrono::seconds(300));
   if (!rc) p.stop();
-  std::ifstream log(out / "experiment.log");
-  const std::string text((std::istreambuf_iterator<char>(log)), std::istreambuf_iterator<char>());
+  const std::string text = read_file(out / "experiment.log");
   EXPECT_TRUE(rc.has_value()) << "wander did not finish:\n" << text;
   EXPECT_EQ(rc.value_or(-1), 0) << text;
   std::ifstream in(out / "wander.json");
@@ -131,14 +127,8 @@ TEST(GroundTruth, NoServiceSubscribesToIt) {
   const std::string dom = std::to_string(domain);
   std::vector<launch::Process> procs;
   const fs::path out = out_dir("ground-truth");
-  for (const std::string name : {"world_simulator", "sensor_driver", "branch_detector"}) {
-    launch::ProcessSpec s;
-    s.name = name;
-    s.program = kBin + "/" + name;
-    s.args = {"--domain", dom};
-    s.log_file = (out / (name + ".log")).string();
-    procs.emplace_back(s);
-  }
+  for (const std::string name : {"world_simulator", "sensor_driver", "branch_detector"})
+    procs.push_back(situated::test::start_service(name, out, {"--domain", dom}));
   situated::dds::Participant participant(domain);
   const dds_entity_t sub_reader = dds_create_reader(participant.handle(), DDS_BUILTIN_TOPIC_DCPSSUBSCRIPTION, nullptr, nullptr);
   ASSERT_GT(sub_reader, 0);

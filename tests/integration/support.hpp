@@ -1,0 +1,37 @@
+#pragma once
+// Shared by the integration tests: per-test output folders and services started by PID.
+#include <filesystem>
+#include <fstream>
+#include <string>
+#include <vector>
+
+#include "situated/launch/process.hpp"
+
+namespace situated::test {
+
+// build/<preset>/test-runs/<name>, emptied.
+inline std::filesystem::path out_dir(const std::string& name) {
+  const std::filesystem::path p = std::filesystem::path(SITUATED_BIN_DIR) / ".." / "test-runs" / name;
+  std::filesystem::remove_all(p);
+  std::filesystem::create_directories(p);
+  return p;
+}
+
+inline std::string read_file(const std::filesystem::path& p) {
+  std::ifstream in(p);
+  return {std::istreambuf_iterator<char>(in), std::istreambuf_iterator<char>()};
+}
+
+// Starts build/<preset>/bin/<name> with its output in out/<name>.log; stopped by its PID when
+// the returned Process goes out of scope.
+inline launch::Process start_service(const std::string& name, const std::filesystem::path& out,
+                                     std::vector<std::string> args) {
+  launch::ProcessSpec s;
+  s.name = name;
+  s.program = std::string(SITUATED_BIN_DIR) + "/" + name;
+  s.args = std::move(args);
+  s.log_file = (out / (name + ".log")).string();
+  return launch::Process(s);
+}
+
+}  // namespace situated::test
