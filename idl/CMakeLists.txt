@@ -7,7 +7,7 @@ idlc_generate(TARGET situated_idl
 target_link_libraries(situated_idl INTERFACE CycloneDDS::ddsc)
 
 # Protobuf schemas: on-disk artefacts and the polygon workspace format.
-add_library(situated_proto STATIC workspace.proto)
+add_library(situated_proto STATIC workspace.proto learning.proto)
 protobuf_generate(TARGET situated_proto LANGUAGE cpp IMPORT_DIRS ${CMAKE_CURRENT_SOURCE_DIR}
   PROTOC_OUT_DIR ${CMAKE_CURRENT_BINARY_DIR})
 target_include_directories(situated_proto PUBLIC ${CMAKE_CURRENT_BINARY_DIR})

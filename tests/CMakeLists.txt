@@ -43,3 +43,5 @@ situated_add_test(sim_test SOURCES services/world_simulator/sim_test.cpp LIBS wo
   target_compile_definitions(integration_robustness_test PRIVATE SITUATED_BIN_DIR="${CMAKE_RUNTIME_OUTPUT_DIRECTORY}")
   add_dependencies(integration_robustness_test world_simulator sensor_driver branch_detector)
   gtest_discover_tests(integration_robustness_test DISCOVERY_TIMEOUT 30 PROPERTIES LABELS integration TIMEOUT 120)
+
+situated_add_test(record_file_test SOURCES common/store/record_file_test.cpp LIBS situated_store)
