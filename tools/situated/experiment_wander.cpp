@@ -55,10 +55,16 @@ int run_wander(const WanderOptions& o) {
 
   dds::Participant participant(static_cast<dds_domainid_t>(domain));
   namespace t = msgs::topics;
-  dds::Reader<msgs::BranchEvent> ev_in(participant, dds::ros_topic_name("", t::kBranchEvent), t::qos(t::kBranchEvent, ls));
-  dds::Reader<msgs::Odometry> gt_in(participant, dds::ros_topic_name("", t::kGroundTruth), t::qos(t::kGroundTruth, ls));
-  dds::Reader<msgs::RangeProfile> prof_in(participant, dds::ros_topic_name("", t::kRangeProfile),
-                                          dds::QosProfile::reader_for(t::qos(t::kRangeProfile, ls)));
+  // The recorder keeps everything (keep-all): in lock-step a slow recorder slows the
+  // simulation down through reliable flow control instead of losing samples.
+  auto keep_all = [&](std::string_view topic) {
+    dds::QosProfile q = dds::QosProfile::reader_for(t::qos(topic, ls));
+    if (q.reliability == dds::Reliability::Reliable) q.depth = 0;
+    return q;
+  };
+  dds::Reader<msgs::BranchEvent> ev_in(participant, dds::ros_topic_name("", t::kBranchEvent), keep_all(t::kBranchEvent));
+  dds::Reader<msgs::Odometry> gt_in(participant, dds::ros_topic_name("", t::kGroundTruth), keep_all(t::kGroundTruth));
+  dds::Reader<msgs::RangeProfile> prof_in(participant, dds::ros_topic_name("", t::kRangeProfile), keep_all(t::kRangeProfile));
   dds::WaitSet waitset(participant);
   waitset.attach(ev_in);
   waitset.attach(gt_in);

@@ -55,6 +55,7 @@ json json_number(double v) {
 }  // namespace situated::msgs
 
 void to_json(json& j, const dds_sequence_float& s) { j = sequence_numbers(s); }
+void to_json(json& j, const dds_sequence_double& s) { j = sequence_numbers(s); }
 
 void to_json(json& j, const dds_sequence_int32& s) {
   j = json::array();
@@ -160,6 +161,32 @@ void to_json(json& j, const situated_msgs_msg_dds__Obstacle_& m) {
            {"size_x", json_number(m.size_x)},
            {"size_y", json_number(m.size_y)},
            {"yaw", json_number(m.yaw)}};
+}
+
+void to_json(json& j, const situated_msgs_msg_dds__SensoryInput_& m) {
+  j = json{{"header", m.header},   {"seq", m.seq},       {"kind", m.kind},
+           {"decision", m.decision}, {"winner", m.winner}, {"codebook_version", m.codebook_version},
+           {"p", m.p}};
+}
+
+void to_json(json& j, const situated_msgs_msg_dds__Situation_& m) {
+  j = json{{"header", m.header},         {"seq", m.seq},         {"situated", m.situated},
+           {"steps", m.steps},           {"model_version", m.model_version},
+           {"context", m.context},       {"p", m.p},             {"predicted", m.predicted},
+           {"error", m.error}};
+}
+
+void to_json(json& j, const situated_msgs_msg_dds__Codebook_& m) {
+  j = json{{"header", m.header},       {"version", m.version},   {"dims", m.dims},
+           {"side", m.side},           {"input_dim", m.input_dim},
+           {"address_lo", json_number(m.address_lo)}, {"address_hi", json_number(m.address_hi)},
+           {"weights", m.weights}};
+}
+
+void to_json(json& j, const situated_msgs_msg_dds__Model_& m) {
+  j = json{{"header", m.header},   {"version", m.version}, {"codebook_version", m.codebook_version},
+           {"p_dim", m.p_dim},     {"c_dim", m.c_dim},     {"hidden", m.hidden},
+           {"mse_per_output_unit", json_number(m.mse_per_output_unit)}, {"params", m.params}};
 }
 
 // ---- AnyTopicReader

@@ -47,6 +47,10 @@ TEST(MsgsTopics, RegistryHasEveryProjectTopicWithItsTypeAndQos) {
       {"/branch_event", &situated_msgs_msg_dds__BranchEvent__desc, topics::QosClass::Event},
       {"/collision", &situated_msgs_msg_dds__Collision__desc, topics::QosClass::Event},
       {"/obstacles", &situated_msgs_msg_dds__Obstacle__desc, topics::QosClass::Event},
+      {"/sensory_input", &situated_msgs_msg_dds__SensoryInput__desc, topics::QosClass::Event},
+      {"/situation", &situated_msgs_msg_dds__Situation__desc, topics::QosClass::Event},
+      {"/codebook", &situated_msgs_msg_dds__Codebook__desc, topics::QosClass::Latched},
+      {"/model", &situated_msgs_msg_dds__Model__desc, topics::QosClass::Latched},
   };
   ASSERT_EQ(topics::all().size(), expected.size());
   for (size_t i = 0; i < expected.size(); ++i) {
@@ -88,7 +92,7 @@ TEST(MsgsTopics, LookupIsSlashInsensitiveAndUnknownTopicsListTheKnownOnes) {
   }
   EXPECT_EQ(topics::known_names(),
             "/scan, /cmd_vel, /odom, /ground_truth, /range_profile, /branch_event, /collision, "
-            "/obstacles");
+            "/obstacles, /sensory_input, /situation, /codebook, /model");
 }
 
 TEST(MsgsTopics, TypedEndpointsUseTheRegistry) {

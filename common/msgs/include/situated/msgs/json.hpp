@@ -26,6 +26,7 @@
 // global namespace, so do their to_json overloads.
 void to_json(nlohmann::json& j, const dds_sequence_float& s);
 void to_json(nlohmann::json& j, const dds_sequence_int32& s);
+void to_json(nlohmann::json& j, const dds_sequence_double& s);
 void to_json(nlohmann::json& j, const builtin_interfaces_msg_dds__Time_& m);
 void to_json(nlohmann::json& j, const std_msgs_msg_dds__Header_& m);
 void to_json(nlohmann::json& j, const geometry_msgs_msg_dds__Vector3_& m);
@@ -41,6 +42,10 @@ void to_json(nlohmann::json& j, const situated_msgs_msg_dds__RangeProfile_& m);
 void to_json(nlohmann::json& j, const situated_msgs_msg_dds__BranchEvent_& m);
 void to_json(nlohmann::json& j, const situated_msgs_msg_dds__Collision_& m);
 void to_json(nlohmann::json& j, const situated_msgs_msg_dds__Obstacle_& m);
+void to_json(nlohmann::json& j, const situated_msgs_msg_dds__SensoryInput_& m);
+void to_json(nlohmann::json& j, const situated_msgs_msg_dds__Situation_& m);
+void to_json(nlohmann::json& j, const situated_msgs_msg_dds__Codebook_& m);
+void to_json(nlohmann::json& j, const situated_msgs_msg_dds__Model_& m);
 
 namespace situated::msgs {
 

@@ -34,6 +34,10 @@ inline constexpr std::string_view kRangeProfile = "/range_profile";
 inline constexpr std::string_view kBranchEvent = "/branch_event";
 inline constexpr std::string_view kCollision = "/collision";
 inline constexpr std::string_view kObstacles = "/obstacles";
+inline constexpr std::string_view kSensoryInput = "/sensory_input";
+inline constexpr std::string_view kSituation = "/situation";
+inline constexpr std::string_view kCodebook = "/codebook";
+inline constexpr std::string_view kModel = "/model";
 
 // How a topic's writers are configured.
 enum class QosClass {
@@ -66,6 +70,10 @@ inline constexpr std::tuple kRegistry{
     Spec<BranchEvent>{kBranchEvent, QosClass::Event},
     Spec<Collision>{kCollision, QosClass::Event},
     Spec<Obstacle>{kObstacles, QosClass::Event},
+    Spec<SensoryInput>{kSensoryInput, QosClass::Event},
+    Spec<Situation>{kSituation, QosClass::Event},
+    Spec<Codebook>{kCodebook, QosClass::Latched, 1},
+    Spec<Model>{kModel, QosClass::Latched, 1},
     // e.g. Spec<Plan>{kPlan, QosClass::Latched, 1},
 };
 

@@ -30,6 +30,10 @@ using RangeProfile = ::situated_msgs_msg_dds__RangeProfile_;
 using BranchEvent = ::situated_msgs_msg_dds__BranchEvent_;
 using Collision = ::situated_msgs_msg_dds__Collision_;
 using Obstacle = ::situated_msgs_msg_dds__Obstacle_;
+using SensoryInput = ::situated_msgs_msg_dds__SensoryInput_;
+using Situation = ::situated_msgs_msg_dds__Situation_;
+using Codebook = ::situated_msgs_msg_dds__Codebook_;
+using Model = ::situated_msgs_msg_dds__Model_;
 
 // The IDL constants, typed.
 namespace branch_event {
@@ -66,3 +70,7 @@ SITUATED_DDS_TYPE(situated_msgs_msg_dds__RangeProfile_, situated_msgs_msg_dds__R
 SITUATED_DDS_TYPE(situated_msgs_msg_dds__BranchEvent_, situated_msgs_msg_dds__BranchEvent__desc);
 SITUATED_DDS_TYPE(situated_msgs_msg_dds__Collision_, situated_msgs_msg_dds__Collision__desc);
 SITUATED_DDS_TYPE(situated_msgs_msg_dds__Obstacle_, situated_msgs_msg_dds__Obstacle__desc);
+SITUATED_DDS_TYPE(situated_msgs_msg_dds__SensoryInput_, situated_msgs_msg_dds__SensoryInput__desc);
+SITUATED_DDS_TYPE(situated_msgs_msg_dds__Situation_, situated_msgs_msg_dds__Situation__desc);
+SITUATED_DDS_TYPE(situated_msgs_msg_dds__Codebook_, situated_msgs_msg_dds__Codebook__desc);
+SITUATED_DDS_TYPE(situated_msgs_msg_dds__Model_, situated_msgs_msg_dds__Model__desc);
