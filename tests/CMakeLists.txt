@@ -45,3 +45,6 @@ situated_add_test(sim_test SOURCES services/world_simulator/sim_test.cpp LIBS wo
   gtest_discover_tests(integration_robustness_test DISCOVERY_TIMEOUT 30 PROPERTIES LABELS integration TIMEOUT 120)
 
 situated_add_test(record_file_test SOURCES common/store/record_file_test.cpp LIBS situated_store)
+if(TARGET situated_rnn)
+  situated_add_test(situator_test SOURCES services/situator/situator_test.cpp LIBS situator_kernel)
+endif()
