@@ -24,3 +24,10 @@ if(TARGET situated_rnn)
   target_include_directories(situator_kernel PUBLIC situator/include)
   target_link_libraries(situator_kernel PUBLIC situated_core situated_rnn PRIVATE situated_warnings)
 endif()
+
+# The Kohonen encoder's kernel (its DDS node comes with the learning services).
+if(TARGET situated_som)
+  add_library(kohonen_encoder_kernel STATIC kohonen_encoder/src/encoding.cpp)
+  target_include_directories(kohonen_encoder_kernel PUBLIC kohonen_encoder/include)
+  target_link_libraries(kohonen_encoder_kernel PUBLIC situated_core situated_som PRIVATE situated_warnings)
+endif()

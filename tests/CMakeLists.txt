@@ -48,3 +48,6 @@ situated_add_test(record_file_test SOURCES common/store/record_file_test.cpp LIB
 if(TARGET situated_rnn)
   situated_add_test(situator_test SOURCES services/situator/situator_test.cpp LIBS situator_kernel)
 endif()
+if(TARGET situated_som)
+  situated_add_test(encoding_test SOURCES services/kohonen_encoder/encoding_test.cpp LIBS kohonen_encoder_kernel)
+endif()
