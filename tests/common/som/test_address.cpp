@@ -1,0 +1,77 @@
+// The map's output: the winner's lattice address scaled into the sigmoid range, and back.
+#include "situated/som/som.hpp"
+
+#include <gtest/gtest.h>
+
+namespace situated::som {
+namespace {
+
+// A 3 x 6 codebook in 3-D input space whose node j sits at its own lattice coordinates, so the
+// winner of a point is the lattice point nearest to it.
+Codebook identity_codebook() {
+  Codebook cb;
+  cb.shape = LatticeShape{3, 6};
+  cb.weights = coordinate_table(cb.shape);
+  return cb;
+}
+
+TEST(SomAddress, Scaling) {
+  const LatticeShape shape{3, 6};
+  const Eigen::VectorXd a = node_address(shape, node_index(shape, Eigen::Vector3i(0, 5, 2)));
+  ASSERT_EQ(a.size(), 3);
+  EXPECT_DOUBLE_EQ(a(0), 0.1);
+  EXPECT_DOUBLE_EQ(a(1), 0.9);
+  EXPECT_NEAR(a(2), 0.1 + 0.8 * 2.0 / 5.0, 1e-15);
+  const AddressConfig unit{0.0, 1.0};
+  const Eigen::VectorXd b = node_address(shape, node_index(shape, Eigen::Vector3i(1, 4, 3)), unit);
+  EXPECT_NEAR(b(0), 0.2, 1e-15);
+  EXPECT_NEAR(b(1), 0.8, 1e-15);
+  EXPECT_NEAR(b(2), 0.6, 1e-15);
+  EXPECT_DOUBLE_EQ(address_config_defaults().lo, 0.1);
+  EXPECT_DOUBLE_EQ(address_config_defaults().hi, 0.9);
+}
+
+TEST(SomAddress, AddressOfTheWinner) {
+  const Codebook cb = identity_codebook();
+  const Eigen::VectorXd a = address(cb, Eigen::Vector3d(4.2, 0.1, 2.8));
+  EXPECT_NEAR(a(0), 0.1 + 0.8 * 4.0 / 5.0, 1e-15);
+  EXPECT_NEAR(a(1), 0.1, 1e-15);
+  EXPECT_NEAR(a(2), 0.1 + 0.8 * 3.0 / 5.0, 1e-15);
+  EXPECT_EQ(winner(cb, Eigen::Vector3d(4.2, 0.1, 2.8)),
+            node_index(cb.shape, Eigen::Vector3i(4, 0, 3)));
+}
+
+TEST(SomAddress, InverseRoundTripAndNearest) {
+  const LatticeShape shape{3, 6};
+  const double half_step = 0.5 * 0.8 / 5.0;
+  for (int j = 0; j < node_count(shape); ++j) {
+    const Eigen::VectorXd a = node_address(shape, j);
+    EXPECT_EQ(nearest_node(shape, a), j);
+    // Anything within less than half a step on every axis comes back to the same node.
+    const Eigen::Vector3d nudge(0.9 * half_step, -0.9 * half_step, 0.5 * half_step);
+    EXPECT_EQ(nearest_node(shape, a + nudge), j);  // beyond the edges too (clamped)
+  }
+  // Beyond the grid: clamped to the boundary nodes.
+  EXPECT_EQ(nearest_node(shape, Eigen::Vector3d(-3.0, 0.45, 7.0)),
+            node_index(shape, Eigen::Vector3i(0, 2, 5)));  // 0.45 -> coordinate 2.19 -> 2
+}
+
+TEST(SomAddress, DecodeGivesThePrototype) {
+  const Codebook cb = identity_codebook();
+  const int node = node_index(cb.shape, Eigen::Vector3i(2, 3, 1));
+  const Eigen::VectorXd proto = decode(cb, node_address(cb.shape, node));
+  EXPECT_EQ(proto, cb.weights.row(node).transpose());
+}
+
+TEST(SomAddress, OneDimensionalLattice) {
+  const LatticeShape shape{1, 5};
+  for (int j = 0; j < 5; ++j) {
+    const Eigen::VectorXd a = node_address(shape, j);
+    ASSERT_EQ(a.size(), 1);
+    EXPECT_NEAR(a(0), 0.1 + 0.2 * j, 1e-15);
+    EXPECT_EQ(nearest_node(shape, a), j);
+  }
+}
+
+}  // namespace
+}  // namespace situated::som
