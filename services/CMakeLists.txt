@@ -30,4 +30,8 @@ if(TARGET situated_som)
   add_library(kohonen_encoder_kernel STATIC kohonen_encoder/src/encoding.cpp)
   target_include_directories(kohonen_encoder_kernel PUBLIC kohonen_encoder/include)
   target_link_libraries(kohonen_encoder_kernel PUBLIC situated_core situated_som PRIVATE situated_warnings)
+  # Codebook files: protobuf at the edge, apart from the kernel.
+  add_library(kohonen_encoder_io STATIC kohonen_encoder/src/codebook_io.cpp)
+  target_include_directories(kohonen_encoder_io PUBLIC kohonen_encoder/include)
+  target_link_libraries(kohonen_encoder_io PUBLIC situated_som PRIVATE situated_proto situated_store situated_warnings)
 endif()

@@ -50,4 +50,6 @@ if(TARGET situated_rnn)
 endif()
 if(TARGET situated_som)
   situated_add_test(encoding_test SOURCES services/kohonen_encoder/encoding_test.cpp LIBS kohonen_encoder_kernel)
+  situated_add_test(codebook_io_test SOURCES services/kohonen_encoder/codebook_io_test.cpp
+    LIBS kohonen_encoder_io situated_proto situated_store)
 endif()
