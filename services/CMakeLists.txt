@@ -35,3 +35,8 @@ if(TARGET situated_som)
   target_include_directories(kohonen_encoder_io PUBLIC kohonen_encoder/include)
   target_link_libraries(kohonen_encoder_io PUBLIC situated_som PRIVATE situated_proto situated_store situated_warnings)
 endif()
+
+# The model trainer's dataset files (its DDS node comes with the learning services).
+add_library(model_trainer_io STATIC model_trainer/src/dataset_io.cpp)
+target_include_directories(model_trainer_io PUBLIC model_trainer/include)
+target_link_libraries(model_trainer_io PRIVATE situated_proto situated_store situated_warnings)

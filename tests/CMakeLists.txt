@@ -53,3 +53,4 @@ if(TARGET situated_som)
   situated_add_test(codebook_io_test SOURCES services/kohonen_encoder/codebook_io_test.cpp
     LIBS kohonen_encoder_io situated_proto situated_store)
 endif()
+situated_add_test(dataset_io_test SOURCES services/model_trainer/dataset_io_test.cpp LIBS model_trainer_io)
