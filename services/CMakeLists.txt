@@ -34,6 +34,12 @@ if(TARGET situated_som)
   add_library(kohonen_encoder_io STATIC kohonen_encoder/src/codebook_io.cpp)
   target_include_directories(kohonen_encoder_io PUBLIC kohonen_encoder/include)
   target_link_libraries(kohonen_encoder_io PUBLIC situated_som PRIVATE situated_proto situated_store situated_warnings)
+  add_library(kohonen_encoder_core STATIC kohonen_encoder/src/node.cpp)
+  target_include_directories(kohonen_encoder_core PUBLIC kohonen_encoder/include)
+  target_link_libraries(kohonen_encoder_core PUBLIC kohonen_encoder_kernel situated_service situated_msgs
+    PRIVATE kohonen_encoder_io situated_proto situated_store situated_warnings)
+  add_executable(kohonen_encoder kohonen_encoder/src/main.cpp)
+  target_link_libraries(kohonen_encoder PRIVATE kohonen_encoder_core situated_warnings)
 endif()
 
 # The model trainer's dataset files (its DDS node comes with the learning services).

@@ -30,6 +30,7 @@ inline launch::Process start_service(const std::string& name, const std::filesys
   s.name = name;
   s.program = std::string(SITUATED_BIN_DIR) + "/" + name;
   s.args = std::move(args);
+  std::filesystem::create_directories(out);
   s.log_file = (out / (name + ".log")).string();
   return launch::Process(s);
 }

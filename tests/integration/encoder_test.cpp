@@ -1,0 +1,89 @@
+// The Kohonen encoder over loopback DDS: the body's services wander in lock-step, the encoder
+// collects profiles, trains its map, publishes the codebook transient-local and the sensory
+// input of every event; restarted on the same state directory it keeps what it had. Domain 42.
+#include <gtest/gtest.h>
+
+#include <chrono>
+#include <thread>
+
+#include "situated/dds/dds.hpp"
+#include "situated/msgs/topics.hpp"
+#include "situated/msgs/types.hpp"
+#include "support.hpp"
+
+namespace dds = situated::dds;
+namespace msgs = situated::msgs;
+namespace topics = situated::msgs::topics;
+using namespace std::chrono_literals;
+using situated::test::out_dir;
+using situated::test::read_file;
+using situated::test::start_service;
+
+TEST(KohonenEncoder, TrainsPublishesAndEncodesEveryEvent) {
+  const int domain = 42;
+  const std::string dom = std::to_string(domain);
+  const auto out = out_dir("encoder");
+  const std::string state = (out / "state").string();
+  dds::Participant p(domain);
+  dds::QosProfile keep_all = topics::qos(topics::kSensoryInput, true);
+  keep_all.depth = 0;
+  dds::Reader<msgs::SensoryInput> inputs(p, dds::ros_topic_name("", topics::kSensoryInput), keep_all);
+
+  std::vector<situated::launch::Process> procs;
+  procs.push_back(start_service("kohonen_encoder", out, {"--domain", dom, "--lockstep", "--train_after", "30", "--state_dir", state}));
+  procs.push_back(start_service("branch_detector", out, {"--domain", dom, "--lockstep", "--wait_event_subscribers", "1"}));
+  procs.push_back(start_service("sensor_driver", out, {"--domain", dom, "--lockstep"}));
+  procs.push_back(start_service("world_simulator", out, {"--domain", dom, "--lockstep", "--workspace", "paper-room"}));
+
+  std::vector<std::pair<uint32_t, std::vector<float>>> got;
+  uint32_t version = 0;
+  const auto until = std::chrono::steady_clock::now() + 60s;
+  while (got.size() < 50 && std::chrono::steady_clock::now() < until) {
+    inputs.take_each([&](const msgs::SensoryInput& m) {
+      got.emplace_back(m.seq, std::vector<float>(m.p._buffer, m.p._buffer + m.p._length));
+      version = m.codebook_version;
+    });
+    std::this_thread::sleep_for(20ms);
+  }
+  for (auto it = procs.rbegin(); it != procs.rend(); ++it) EXPECT_EQ(it->stop(), 0) << it->name();
+  ASSERT_GE(got.size(), 50u) << read_file(out / "kohonen_encoder.log");
+  for (size_t i = 0; i < got.size(); ++i) {
+    EXPECT_EQ(got[i].first, i) << "sensory inputs must follow the events in order";
+    ASSERT_EQ(got[i].second.size(), 5u);
+    for (float v : got[i].second) {
+      EXPECT_GE(v, 0.1f - 1e-6f);
+      EXPECT_LE(v, 0.9f + 1e-6f);
+    }
+  }
+  EXPECT_EQ(version, 1u);
+  const std::string log = read_file(out / "kohonen_encoder.log");
+  EXPECT_NE(log.find("trained the 6^3 map on 30 profiles"), std::string::npos) << log;
+
+  // Restarted on its state: the codebook and the profiles are still there, and a late joiner
+  // receives the codebook (transient-local).
+  {
+    auto enc = start_service("kohonen_encoder", out / "restart", {"--domain", dom, "--state_dir", state});
+    dds::Reader<msgs::Codebook> cb(p, dds::ros_topic_name("", topics::kCodebook),
+                                   dds::QosProfile::reader_for(topics::qos(topics::kCodebook, false)));
+    uint32_t cb_version = 0, dims = 0, side = 0;
+    size_t weights = 0;
+    const auto until2 = std::chrono::steady_clock::now() + 20s;
+    while (cb_version == 0 && std::chrono::steady_clock::now() < until2) {
+      cb.take_each([&](const msgs::Codebook& m) {
+        cb_version = m.version;
+        dims = m.dims;
+        side = m.side;
+        weights = m.weights._length;
+      });
+      std::this_thread::sleep_for(50ms);
+    }
+    EXPECT_EQ(enc.stop(), 0);
+    EXPECT_EQ(cb_version, 1u);
+    EXPECT_EQ(dims, 3u);
+    EXPECT_EQ(side, 6u);
+    EXPECT_EQ(weights, 216u * 24u);
+    const std::string log2 = read_file(out / "restart" / "kohonen_encoder.log");
+    EXPECT_NE(log2.find("codebook v1"), std::string::npos) << log2;
+    EXPECT_EQ(log2.find(": 0 profiles"), std::string::npos) << log2;
+  }
+}
