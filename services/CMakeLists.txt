@@ -52,3 +52,9 @@ target_link_libraries(model_trainer_kernel PUBLIC situated_rnn PRIVATE situated_
 add_library(model_trainer_ckpt STATIC model_trainer/src/checkpoint_io.cpp)
 target_include_directories(model_trainer_ckpt PUBLIC model_trainer/include)
 target_link_libraries(model_trainer_ckpt PUBLIC situated_rnn PRIVATE situated_proto situated_store situated_warnings)
+add_library(model_trainer_core STATIC model_trainer/src/node.cpp)
+target_include_directories(model_trainer_core PUBLIC model_trainer/include)
+target_link_libraries(model_trainer_core PUBLIC model_trainer_kernel situated_service situated_msgs
+  PRIVATE model_trainer_io model_trainer_ckpt nlohmann_json::nlohmann_json situated_warnings)
+add_executable(model_trainer model_trainer/src/main.cpp)
+target_link_libraries(model_trainer PRIVATE model_trainer_core situated_warnings)

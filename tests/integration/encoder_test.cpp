@@ -4,6 +4,7 @@
 #include <gtest/gtest.h>
 
 #include <chrono>
+#include <filesystem>
 #include <thread>
 
 #include "situated/dds/dds.hpp"
@@ -15,6 +16,7 @@ namespace dds = situated::dds;
 namespace msgs = situated::msgs;
 namespace topics = situated::msgs::topics;
 using namespace std::chrono_literals;
+namespace fs = std::filesystem;
 using situated::test::out_dir;
 using situated::test::read_file;
 using situated::test::start_service;
@@ -86,4 +88,47 @@ TEST(KohonenEncoder, TrainsPublishesAndEncodesEveryEvent) {
     EXPECT_NE(log2.find("codebook v1"), std::string::npos) << log2;
     EXPECT_EQ(log2.find(": 0 profiles"), std::string::npos) << log2;
   }
+}
+
+// The model trainer downstream of the encoder: it persists every sample, trains at the listed
+// dataset sizes, publishes each model transient-local with a new version, and keeps its
+// dataset across a restart. Domain 43.
+TEST(ModelTrainer, TrainsAtTheListedSizesPublishesAndPersists) {
+  const int domain = 43;
+  const std::string dom = std::to_string(domain);
+  const auto out = out_dir("trainer");
+  const std::string state = (out / "state").string();
+  std::vector<situated::launch::Process> procs;
+  procs.push_back(start_service("model_trainer", out, {"--domain", dom, "--lockstep", "--train_at", "30,60", "--train.iterations",
+                                                       "3000", "--state_dir", state}));
+  procs.push_back(start_service("kohonen_encoder", out, {"--domain", dom, "--lockstep", "--train_after", "20"}));
+  procs.push_back(start_service("branch_detector", out, {"--domain", dom, "--lockstep", "--wait_event_subscribers", "1"}));
+  procs.push_back(start_service("sensor_driver", out, {"--domain", dom, "--lockstep"}));
+  procs.push_back(start_service("world_simulator", out, {"--domain", dom, "--lockstep", "--workspace", "paper-room", "--max_sim_time", "900"}));
+  dds::Participant p(domain);
+  dds::Reader<msgs::Model> models(p, dds::ros_topic_name("", topics::kModel),
+                                  dds::QosProfile::reader_for(topics::qos(topics::kModel, true)));
+  uint32_t version = 0;
+  size_t params = 0;
+  const auto until = std::chrono::steady_clock::now() + 60s;
+  while (version < 2 && std::chrono::steady_clock::now() < until) {
+    models.take_each([&](const msgs::Model& m) {
+      version = std::max(version, m.version);
+      params = m.params._length;
+    });
+    std::this_thread::sleep_for(50ms);
+  }
+  for (auto it = procs.rbegin(); it != procs.rend(); ++it) EXPECT_EQ(it->stop(), 0) << it->name();
+  EXPECT_EQ(version, 2u) << read_file(out / "model_trainer.log");
+  EXPECT_EQ(params, 12u * 10u + 12u + 9u * 12u + 9u);  // the 10-12-9 net
+  const std::string trials = read_file(fs::path(state) / "trials.jsonl");
+  EXPECT_NE(trials.find("\"samples\":30"), std::string::npos) << trials;
+  EXPECT_NE(trials.find("\"samples\":60"), std::string::npos) << trials;
+
+  auto again = start_service("model_trainer", out / "restart", {"--domain", dom, "--state_dir", state});
+  std::this_thread::sleep_for(1s);
+  EXPECT_EQ(again.stop(), 0);
+  const std::string log = read_file(out / "restart" / "model_trainer.log");
+  EXPECT_NE(log.find("model v2"), std::string::npos) << log;
+  EXPECT_EQ(log.find(": 0 samples"), std::string::npos) << log;
 }
