@@ -18,11 +18,16 @@ endfunction()
 add_subdirectory(sensor_driver)
 add_subdirectory(branch_detector)
 add_subdirectory(world_simulator)
-# The situator's kernel (its DDS node comes with the learning services).
+# The situator: kernel, DDS node, main.
 if(TARGET situated_rnn)
   add_library(situator_kernel STATIC situator/src/situator.cpp)
   target_include_directories(situator_kernel PUBLIC situator/include)
   target_link_libraries(situator_kernel PUBLIC situated_core situated_rnn PRIVATE situated_warnings)
+  add_library(situator_core STATIC situator/src/node.cpp)
+  target_include_directories(situator_core PUBLIC situator/include)
+  target_link_libraries(situator_core PUBLIC situator_kernel situated_service situated_msgs PRIVATE situated_warnings)
+  add_executable(situator situator/src/main.cpp)
+  target_link_libraries(situator PRIVATE situator_core situated_warnings)
 endif()
 
 # The Kohonen encoder's kernel (its DDS node comes with the learning services).

@@ -34,7 +34,7 @@ situated_add_test(sim_test SOURCES services/world_simulator/sim_test.cpp LIBS wo
   target_link_libraries(service_docs_test PRIVATE GTest::gtest GTest::gtest_main situated_warnings)
   target_compile_definitions(service_docs_test PRIVATE SITUATED_SOURCE_DIR="${SITUATED_SOURCE_DIR}"
     SITUATED_BIN_DIR="${CMAKE_RUNTIME_OUTPUT_DIRECTORY}")
-  add_dependencies(service_docs_test world_simulator sensor_driver branch_detector kohonen_encoder model_trainer)
+  add_dependencies(service_docs_test world_simulator sensor_driver branch_detector kohonen_encoder model_trainer situator)
   gtest_discover_tests(service_docs_test DISCOVERY_TIMEOUT 30)
 
   add_executable(integration_robustness_test integration/robustness_test.cpp)
@@ -60,7 +60,7 @@ if(TARGET kohonen_encoder)
   target_link_libraries(integration_encoder_test PRIVATE situated_msgs situated_dds situated_launch
     GTest::gtest GTest::gtest_main situated_warnings)
   target_compile_definitions(integration_encoder_test PRIVATE SITUATED_BIN_DIR="${CMAKE_RUNTIME_OUTPUT_DIRECTORY}")
-  add_dependencies(integration_encoder_test kohonen_encoder model_trainer world_simulator sensor_driver branch_detector)
+  add_dependencies(integration_encoder_test kohonen_encoder model_trainer situator world_simulator sensor_driver branch_detector)
   gtest_discover_tests(integration_encoder_test DISCOVERY_TIMEOUT 30 PROPERTIES LABELS integration TIMEOUT 120)
 endif()
 situated_add_test(training_test SOURCES services/model_trainer/training_test.cpp LIBS model_trainer_kernel model_trainer_ckpt)

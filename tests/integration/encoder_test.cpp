@@ -132,3 +132,37 @@ TEST(ModelTrainer, TrainsAtTheListedSizesPublishesAndPersists) {
   EXPECT_NE(log.find("model v2"), std::string::npos) << log;
   EXPECT_EQ(log.find(": 0 samples"), std::string::npos) << log;
 }
+
+// The whole learning chain: once a model is out, the situator follows the robot and becomes
+// situated from its random context (the model here is trained on the very route, so it must).
+// Domain 44.
+TEST(Situator, FollowsTheRobotAndBecomesSituated) {
+  const int domain = 44;
+  const std::string dom = std::to_string(domain);
+  const auto out = out_dir("situator");
+  std::vector<situated::launch::Process> procs;
+  procs.push_back(start_service("situator", out, {"--domain", dom, "--lockstep"}));
+  procs.push_back(start_service("model_trainer", out, {"--domain", dom, "--lockstep", "--train_at", "60", "--train.iterations", "6000"}));
+  procs.push_back(start_service("kohonen_encoder", out, {"--domain", dom, "--lockstep", "--train_after", "40"}));
+  procs.push_back(start_service("branch_detector", out, {"--domain", dom, "--lockstep", "--wait_event_subscribers", "1"}));
+  procs.push_back(start_service("sensor_driver", out, {"--domain", dom, "--lockstep"}));
+  procs.push_back(start_service("world_simulator", out, {"--domain", dom, "--lockstep", "--workspace", "paper-room", "--max_sim_time", "3000"}));
+  dds::Participant p(domain);
+  dds::Reader<msgs::Situation> sit(p, dds::ros_topic_name("", topics::kSituation),
+                                   dds::QosProfile::reader_for(topics::qos(topics::kSituation, true)));
+  int seen = 0;
+  bool situated = false;
+  const auto until = std::chrono::steady_clock::now() + 90s;
+  while (!situated && std::chrono::steady_clock::now() < until) {
+    sit.take_each([&](const msgs::Situation& m) {
+      ++seen;
+      EXPECT_EQ(m.context._length, 4u);
+      EXPECT_EQ(m.p._length, 5u);
+      situated = situated || m.situated;
+    });
+    std::this_thread::sleep_for(50ms);
+  }
+  for (auto it = procs.rbegin(); it != procs.rend(); ++it) EXPECT_EQ(it->stop(), 0) << it->name();
+  EXPECT_GT(seen, 0) << read_file(out / "situator.log");
+  EXPECT_TRUE(situated) << read_file(out / "situator.log");
+}
