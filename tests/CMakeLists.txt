@@ -45,22 +45,16 @@ situated_add_test(sim_test SOURCES services/world_simulator/sim_test.cpp LIBS wo
   gtest_discover_tests(integration_robustness_test DISCOVERY_TIMEOUT 30 PROPERTIES LABELS integration TIMEOUT 120)
 
 situated_add_test(record_file_test SOURCES common/store/record_file_test.cpp LIBS situated_store)
-if(TARGET situated_rnn)
-  situated_add_test(situator_test SOURCES services/situator/situator_test.cpp LIBS situator_kernel)
-endif()
-if(TARGET situated_som)
-  situated_add_test(encoding_test SOURCES services/kohonen_encoder/encoding_test.cpp LIBS kohonen_encoder_kernel)
+situated_add_test(situator_test SOURCES services/situator/situator_test.cpp LIBS situator_kernel)
+situated_add_test(encoding_test SOURCES services/kohonen_encoder/encoding_test.cpp LIBS kohonen_encoder_kernel)
   situated_add_test(codebook_io_test SOURCES services/kohonen_encoder/codebook_io_test.cpp
     LIBS kohonen_encoder_io situated_proto situated_store)
-endif()
 situated_add_test(dataset_io_test SOURCES services/model_trainer/dataset_io_test.cpp LIBS model_trainer_io)
 
-if(TARGET kohonen_encoder)
-  add_executable(integration_encoder_test integration/encoder_test.cpp)
+add_executable(integration_encoder_test integration/encoder_test.cpp)
   target_link_libraries(integration_encoder_test PRIVATE situated_msgs situated_dds situated_launch
     GTest::gtest GTest::gtest_main situated_warnings)
   target_compile_definitions(integration_encoder_test PRIVATE SITUATED_BIN_DIR="${CMAKE_RUNTIME_OUTPUT_DIRECTORY}")
   add_dependencies(integration_encoder_test kohonen_encoder model_trainer situator world_simulator sensor_driver branch_detector)
   gtest_discover_tests(integration_encoder_test DISCOVERY_TIMEOUT 30 PROPERTIES LABELS integration TIMEOUT 120)
-endif()
 situated_add_test(training_test SOURCES services/model_trainer/training_test.cpp LIBS model_trainer_kernel model_trainer_ckpt)
