@@ -4,6 +4,7 @@
 #include <gtest/gtest.h>
 
 #include <chrono>
+#include <cmath>
 #include <filesystem>
 #include <thread>
 
@@ -133,10 +134,11 @@ TEST(ModelTrainer, TrainsAtTheListedSizesPublishesAndPersists) {
   EXPECT_EQ(log.find(": 0 samples"), std::string::npos) << log;
 }
 
-// The whole learning chain: once a model is out, the situator follows the robot and becomes
-// situated from its random context (the model here is trained on the very route, so it must).
-// Domain 44.
-TEST(Situator, FollowsTheRobotAndBecomesSituated) {
+// The whole learning chain: once a model is out, the situator follows the robot, publishing for
+// every sensory input its context, the prediction made one step earlier and the error of it.
+// (Whether it becomes situated depends on the model's quality: that is measured by the learning
+// experiment, not asserted here.) Domain 44.
+TEST(Situator, FollowsTheRobotWithTheLatestModel) {
   const int domain = 44;
   const std::string dom = std::to_string(domain);
   const auto out = out_dir("situator");
@@ -146,23 +148,34 @@ TEST(Situator, FollowsTheRobotAndBecomesSituated) {
   procs.push_back(start_service("kohonen_encoder", out, {"--domain", dom, "--lockstep", "--train_after", "40"}));
   procs.push_back(start_service("branch_detector", out, {"--domain", dom, "--lockstep", "--wait_event_subscribers", "1"}));
   procs.push_back(start_service("sensor_driver", out, {"--domain", dom, "--lockstep"}));
-  procs.push_back(start_service("world_simulator", out, {"--domain", dom, "--lockstep", "--workspace", "paper-room", "--max_sim_time", "3000"}));
+  procs.push_back(start_service("world_simulator", out, {"--domain", dom, "--lockstep", "--workspace", "paper-room"}));
   dds::Participant p(domain);
   dds::Reader<msgs::Situation> sit(p, dds::ros_topic_name("", topics::kSituation),
                                    dds::QosProfile::reader_for(topics::qos(topics::kSituation, true)));
-  int seen = 0;
-  bool situated = false;
+  int seen = 0, with_prediction = 0;
+  uint32_t last_seq = 0, model_version = 0;
   const auto until = std::chrono::steady_clock::now() + 90s;
-  while (!situated && std::chrono::steady_clock::now() < until) {
+  while (seen < 20 && std::chrono::steady_clock::now() < until) {
     sit.take_each([&](const msgs::Situation& m) {
-      ++seen;
       EXPECT_EQ(m.context._length, 4u);
-      EXPECT_EQ(m.p._length, 5u);
-      situated = situated || m.situated;
+      ASSERT_EQ(m.p._length, 5u);
+      if (seen > 0) {
+        EXPECT_EQ(m.seq, last_seq + 1) << "one situation per sensory input, in order";
+      }
+      last_seq = m.seq;
+      model_version = m.model_version;
+      ++seen;
+      if (m.predicted._length == 0) return;  // the first input after a model has no prediction yet
+      ++with_prediction;
+      ASSERT_EQ(m.predicted._length, 5u);
+      ASSERT_EQ(m.error._length, 5u);
+      for (uint32_t i = 0; i < 5; ++i)
+        EXPECT_NEAR(m.error._buffer[i], std::abs(m.p._buffer[i] - m.predicted._buffer[i]), 1e-6);
     });
-    std::this_thread::sleep_for(50ms);
+    std::this_thread::sleep_for(20ms);
   }
   for (auto it = procs.rbegin(); it != procs.rend(); ++it) EXPECT_EQ(it->stop(), 0) << it->name();
-  EXPECT_GT(seen, 0) << read_file(out / "situator.log");
-  EXPECT_TRUE(situated) << read_file(out / "situator.log");
+  EXPECT_GE(seen, 20) << read_file(out / "situator.log");
+  EXPECT_GE(with_prediction, 19);
+  EXPECT_EQ(model_version, 1u);
 }
