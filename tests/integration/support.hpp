@@ -22,17 +22,11 @@ inline std::string read_file(const std::filesystem::path& p) {
   return {std::istreambuf_iterator<char>(in), std::istreambuf_iterator<char>()};
 }
 
-// Starts build/<preset>/bin/<name> with its output in out/<name>.log; stopped by its PID when
-// the returned Process goes out of scope.
+// Starts the service <name> of this build with its output in out/<name>.log; stopped by its
+// PID when the returned Process goes out of scope.
 inline launch::Process start_service(const std::string& name, const std::filesystem::path& out,
                                      std::vector<std::string> args) {
-  launch::ProcessSpec s;
-  s.name = name;
-  s.program = std::string(SITUATED_BIN_DIR) + "/" + name;
-  s.args = std::move(args);
-  std::filesystem::create_directories(out);
-  s.log_file = (out / (name + ".log")).string();
-  return launch::Process(s);
+  return launch::Process(launch::service_spec(name, std::move(args), out.string()));
 }
 
 }  // namespace situated::test

@@ -149,7 +149,7 @@ int run_bench(const BenchOptions& o) {
   auto start = [&](const std::string& name, std::vector<std::string> extra) {
     std::vector<std::string> args{"--domain", dom, "--lockstep", "--log-level", "warn"};
     args.insert(args.end(), extra.begin(), extra.end());
-    procs.emplace_back(launch::ProcessSpec{name, launch::find_binary(name), args, logdir + "/" + name + ".log", {}});
+    procs.emplace_back(launch::service_spec(name, std::move(args), logdir));
   };
   start("branch_detector", {});
   start("sensor_driver", {});

@@ -72,14 +72,9 @@ int run_wander(const WanderOptions& o) {
   std::vector<std::string> common{"--domain", dom};
   if (ls) common.push_back("--lockstep");
   auto spec = [&](const std::string& name, std::vector<std::string> extra) {
-    launch::ProcessSpec s;
-    s.name = name;
-    s.program = launch::find_binary(name);
-    s.args = common;
-    s.args.insert(s.args.end(), extra.begin(), extra.end());
-    s.log_file = (fs::path(o.out) / "logs" / (name + ".log")).string();
-    fs::remove(s.log_file);
-    return s;
+    std::vector<std::string> args = common;
+    args.insert(args.end(), extra.begin(), extra.end());
+    return launch::service_spec(name, std::move(args), (fs::path(o.out) / "logs").string());
   };
   const std::string summary = (fs::path(o.out) / "sim_summary.json").string();
   fs::remove(summary);

@@ -134,4 +134,15 @@ std::string find_binary(const std::string& name) {
                            " (set SITUATED_BIN_DIR)");
 }
 
+ProcessSpec service_spec(const std::string& name, std::vector<std::string> args, const std::string& log_dir) {
+  std::filesystem::create_directories(log_dir);
+  ProcessSpec s;
+  s.name = name;
+  s.program = find_binary(name);
+  s.args = std::move(args);
+  s.log_file = (std::filesystem::path(log_dir) / (name + ".log")).string();
+  std::filesystem::remove(s.log_file);
+  return s;
+}
+
 }  // namespace situated::launch

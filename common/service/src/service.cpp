@@ -5,12 +5,18 @@
 #include <spdlog/sinks/stdout_color_sinks.h>
 #include <spdlog/spdlog.h>
 
+#include <chrono>
 #include <cstdlib>
 #include <iostream>
 
 namespace situated::service {
 
 std::string Context::topic(std::string_view ros_name) const { return dds::ros_topic_name(ns, ros_name); }
+
+void Context::wait_for_shutdown() const {
+  dds::WaitSet ws(participant, &shutdown);
+  while (ws.wait(std::chrono::seconds(1))) {}
+}
 
 namespace {
 int default_domain() {

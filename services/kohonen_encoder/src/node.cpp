@@ -192,8 +192,7 @@ int run(service::Context& ctx, const NodeConfig& cfg) {
   in.on_data_available(on_events);
   ctx.log->info("ready: {} -> {} (+ {}), training after {} profiles", in.topic_name(), out.topic_name(),
                 cb_out.topic_name(), cfg.train_after);
-  dds::WaitSet ws(ctx.participant, &ctx.shutdown);
-  while (ws.wait(1s)) {}
+  ctx.wait_for_shutdown();
   in.on_data_available([] {});
   std::lock_guard<std::mutex> lock(mu);
   ctx.log->info("{} profiles, {} encoded, {} dropped", profiles.size(), encoded, dropped);

@@ -17,6 +17,7 @@
 #include "situated/model_trainer/checkpoint_io.hpp"
 #include "situated/model_trainer/dataset_io.hpp"
 #include "situated/msgs/borrow.hpp"
+#include "situated/msgs/stamp.hpp"
 #include "situated/msgs/topics.hpp"
 #include "situated/msgs/types.hpp"
 
@@ -186,7 +187,7 @@ int run(service::Context& ctx, const NodeConfig& cfg) {
     in.take_each([&](const msgs::SensoryInput& m) {
       SampleRecord s;
       s.seq = m.seq;
-      s.stamp = m.header.stamp.sec + 1e-9 * m.header.stamp.nanosec;
+      s.stamp = msgs::from_stamp(m.header.stamp);
       s.p.assign(m.p._buffer, m.p._buffer + m.p._length);
       s.x = m.decision;
       s.kind = m.kind;
@@ -220,8 +221,7 @@ int run(service::Context& ctx, const NodeConfig& cfg) {
   };
   in.on_data_available(on_inputs);
   ctx.log->info("ready: {} -> {}, training at {} samples", in.topic_name(), model_out.topic_name(), cfg.train_at);
-  dds::WaitSet ws(ctx.participant, &ctx.shutdown);
-  while (ws.wait(1s)) {}
+  ctx.wait_for_shutdown();
   in.on_data_available([] {});
   {
     std::lock_guard<std::mutex> lock(mu);

@@ -93,8 +93,7 @@ int run(service::Context& ctx, const NodeConfig& cfg) {
   models.on_data_available(on_model);
   inputs.on_data_available(on_inputs);
   ctx.log->info("ready: {} + {} -> {}", models.topic_name(), inputs.topic_name(), out.topic_name());
-  dds::WaitSet ws(ctx.participant, &ctx.shutdown);
-  while (ws.wait(1s)) {}
+  ctx.wait_for_shutdown();
   models.on_data_available([] {});
   inputs.on_data_available([] {});
   std::lock_guard<std::mutex> lock(mu);

@@ -47,5 +47,8 @@ class Process {
 std::string executable_dir();
 // A sibling binary of the running executable, or of SITUATED_BIN_DIR when set.
 std::string find_binary(const std::string& name);
+// A situated binary (found by find_binary) with its output in <log_dir>/<name>.log; an old log
+// of that name is removed first.
+ProcessSpec service_spec(const std::string& name, std::vector<std::string> args, const std::string& log_dir);
 
 }  // namespace situated::launch

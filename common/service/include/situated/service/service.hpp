@@ -25,6 +25,8 @@ struct Context {
   std::shared_ptr<spdlog::logger> log;
   // DDS topic name of a ROS topic in this service's namespace: "/scan" -> "rt/<ns>/scan".
   std::string topic(std::string_view ros_name) const;
+  // Blocks until SIGINT/SIGTERM: for services that do all their work in DDS callbacks.
+  void wait_for_shutdown() const;
 };
 
 struct ServiceSpec {
