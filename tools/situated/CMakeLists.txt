@@ -4,6 +4,9 @@ add_executable(situated
   echo.cpp
   map_commands.cpp
   experiment_wander.cpp
+  experiment_common.cpp
+  experiment_learn.cpp
+  learn_eval.cpp
   bench_pipeline.cpp
   plots.cpp)
 target_compile_definitions(situated PRIVATE SITUATED_SOURCE_DIR="${SITUATED_SOURCE_DIR}")

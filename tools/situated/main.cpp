@@ -7,6 +7,7 @@
 #include "command.hpp"
 #include "bench_pipeline.hpp"
 #include "echo.hpp"
+#include "experiment_learn.hpp"
 #include "experiment_wander.hpp"
 #include "map_commands.hpp"
 
@@ -22,6 +23,7 @@ int main(int argc, char** argv) {
   situated::tools::add_map_show_command(map);
   CLI::App& experiment = situated::tools::add_group(app, "experiment", "Experiments with the services as processes");
   situated::tools::add_experiment_wander_command(experiment);
+  situated::tools::add_experiment_learn_command(experiment);
   CLI::App& bench = situated::tools::add_group(app, "bench", "Benchmarks (ratios against baselines measured in the same run)");
   situated::tools::add_bench_pipeline_command(bench);
 

@@ -57,6 +57,18 @@ json json_number(double v) {
 void to_json(json& j, const dds_sequence_float& s) { j = sequence_numbers(s); }
 void to_json(json& j, const dds_sequence_double& s) { j = sequence_numbers(s); }
 
+void to_json(json& j, const dds_sequence_uint8& s) {
+  j = json::array();
+  if (s._buffer == nullptr) return;
+  for (uint32_t i = 0; i < s._length; ++i) j.push_back(s._buffer[i]);
+}
+
+void to_json(json& j, const dds_sequence_uint32& s) {
+  j = json::array();
+  if (s._buffer == nullptr) return;
+  for (uint32_t i = 0; i < s._length; ++i) j.push_back(s._buffer[i]);
+}
+
 void to_json(json& j, const dds_sequence_int32& s) {
   j = json::array();
   if (s._buffer == nullptr) return;
@@ -173,7 +185,7 @@ void to_json(json& j, const situated_msgs_msg_dds__Situation_& m) {
   j = json{{"header", m.header},         {"seq", m.seq},         {"situated", m.situated},
            {"steps", m.steps},           {"model_version", m.model_version},
            {"context", m.context},       {"p", m.p},             {"predicted", m.predicted},
-           {"error", m.error}};
+           {"error", m.error},           {"episode", m.episode}};
 }
 
 void to_json(json& j, const situated_msgs_msg_dds__Codebook_& m) {
@@ -186,7 +198,48 @@ void to_json(json& j, const situated_msgs_msg_dds__Codebook_& m) {
 void to_json(json& j, const situated_msgs_msg_dds__Model_& m) {
   j = json{{"header", m.header},   {"version", m.version}, {"codebook_version", m.codebook_version},
            {"p_dim", m.p_dim},     {"c_dim", m.c_dim},     {"hidden", m.hidden},
-           {"mse_per_output_unit", json_number(m.mse_per_output_unit)}, {"params", m.params}};
+           {"mse_per_output_unit", json_number(m.mse_per_output_unit)}, {"params", m.params},
+           {"samples", m.samples}, {"iterations", m.iterations}, {"runs", m.runs},
+           {"train_seconds", json_number(m.train_seconds)}, {"request_id", m.request_id},
+           {"train_mode", str(m.train_mode)}};
+}
+
+void to_json(json& j, const situated_msgs_msg_dds__TrainRequest_& m) {
+  j = json{{"header", m.header}, {"id", m.id}, {"samples", m.samples}};
+}
+
+void to_json(json& j, const situated_msgs_msg_dds__SituatorCommand_& m) {
+  j = json{{"header", m.header}, {"id", m.id}, {"action", m.action}};
+}
+
+void to_json(json& j, const situated_msgs_msg_dds__LookaheadRequest_& m) {
+  j = json{{"header", m.header}, {"id", m.id}, {"context", m.context}, {"p0", m.p0}, {"program", m.program}};
+}
+
+void to_json(json& j, const situated_msgs_msg_dds__LookaheadReply_& m) {
+  j = json{{"header", m.header},       {"id", m.id},          {"model_version", m.model_version},
+           {"p_dim", m.p_dim},         {"steps", m.steps},    {"predicted", m.predicted},
+           {"contexts", m.contexts},   {"error", str(m.error)}};
+}
+
+void to_json(json& j, const situated_msgs_msg_dds__Plan_& m) {
+  j = json{{"header", m.header},
+           {"id", m.id},
+           {"model_version", m.model_version},
+           {"situation_seq", m.situation_seq},
+           {"planner", str(m.planner)},
+           {"program", m.program},
+           {"predicted", m.predicted},
+           {"goal", m.goal},
+           {"cost", json_number(m.cost)},
+           {"cost_goal", json_number(m.cost_goal)},
+           {"cost_distance", json_number(m.cost_distance)},
+           {"cost_binary", json_number(m.cost_binary)},
+           {"iterations", m.iterations},
+           {"plan_ms", json_number(m.plan_ms)},
+           {"alternatives", m.alternatives},
+           {"alternative_lengths", m.alternative_lengths},
+           {"alternative_costs", m.alternative_costs}};
 }
 
 // ---- AnyTopicReader

@@ -23,6 +23,8 @@ void save_checkpoint(const std::string& path, const Checkpoint& c) {
   m.set_train_mode(c.train_mode);
   m.set_iterations(c.iterations);
   m.set_restarts(c.restarts);
+  m.set_train_seconds(c.train_seconds);
+  m.set_request_id(c.request_id);
   m.set_mse_per_output_unit(c.mse_per_output_unit);
   m.set_samples(c.samples);
   m.set_seed(c.seed);
@@ -73,6 +75,8 @@ Checkpoint load_checkpoint(const std::string& path) {
   c.train_mode = m.train_mode();
   c.iterations = m.iterations();
   c.restarts = m.restarts();
+  c.train_seconds = m.train_seconds();
+  c.request_id = m.request_id();
   c.mse_per_output_unit = m.mse_per_output_unit();
   c.samples = m.samples();
   c.seed = m.seed();

@@ -7,6 +7,7 @@
 #include <chrono>
 #include <cmath>
 #include <condition_variable>
+#include <deque>
 #include <filesystem>
 #include <fstream>
 #include <mutex>
@@ -92,7 +93,12 @@ int run(service::Context& ctx, const NodeConfig& cfg) {
   std::unique_ptr<DatasetWriter> dataset;
   std::optional<Checkpoint> current;
   std::set<size_t> done;           // sizes already trained at
-  std::optional<size_t> request;   // a size to train at
+  struct Job {
+    size_t samples;
+    uint32_t request_id;           // 0: from train_at
+  };
+  std::deque<Job> jobs;            // trainings to run, in order
+  std::vector<Job> waiting;        // requests for more samples than there are yet
   uint32_t run_id = 0;
   int64_t last_seq = -1;
   uint64_t dropped = 0, duplicates = 0;
@@ -122,6 +128,13 @@ int run(service::Context& ctx, const NodeConfig& cfg) {
     m.c_dim = static_cast<uint32_t>(c.sizes.c);
     m.hidden = static_cast<uint32_t>(c.sizes.hidden);
     m.mse_per_output_unit = c.mse_per_output_unit;
+    m.samples = c.samples;
+    m.iterations = c.iterations;
+    m.runs = c.restarts + 1;
+    m.train_seconds = c.train_seconds;
+    m.request_id = c.request_id;
+    std::string mode = c.train_mode;
+    m.train_mode = mode.data();
     std::vector<double> params(c.params.data(), c.params.data() + c.params.size());
     msgs::borrow(m.params, params);
     model_out.write(m);
@@ -134,10 +147,11 @@ int run(service::Context& ctx, const NodeConfig& cfg) {
   std::thread worker([&] {
     std::unique_lock<std::mutex> lock(mu);
     while (true) {
-      cv.wait(lock, [&] { return stopping || request.has_value(); });
+      cv.wait(lock, [&] { return stopping || !jobs.empty(); });
       if (stopping) return;
-      const size_t n = *request;
-      request.reset();
+      const Job job = jobs.front();
+      jobs.pop_front();
+      const size_t n = job.samples;
       rnn::Dataset data;
       data.p.resize(cfg.sizes.p, static_cast<Eigen::Index>(n));
       data.x.resize(static_cast<Eigen::Index>(n));
@@ -157,7 +171,9 @@ int run(service::Context& ctx, const NodeConfig& cfg) {
       c.params = r.best.trained.model.params();
       c.c0 = r.best.trained.c0;
       c.train_mode = cfg.mode;
-      c.iterations = static_cast<uint64_t>(r.best.iterations);
+      c.iterations = static_cast<uint64_t>(r.total_iterations);
+      c.train_seconds = r.seconds;
+      c.request_id = job.request_id;
       c.restarts = static_cast<uint32_t>(r.runs - 1);
       c.mse_per_output_unit = r.best.mse_per_output_unit;
       c.samples = static_cast<uint32_t>(n);
@@ -174,13 +190,41 @@ int run(service::Context& ctx, const NodeConfig& cfg) {
                          {"iterations", r.total_iterations}, {"runs", r.runs},
                          {"restarts", r.runs - 1},          {"mse_per_output_unit", c.mse_per_output_unit},
                          {"converged", r.converged},        {"train_seconds", r.seconds},
-                         {"mode", cfg.mode},                {"codebook_version", cb_version}};
+                         {"mode", cfg.mode},                {"codebook_version", cb_version},
+                         {"request_id", job.request_id}};
         std::ofstream(dir / "trials.jsonl", std::ios::app) << j.dump() << "\n";
       }
       publish(c);
     }
   });
 
+  // Requests wait until the dataset has the samples they ask for.
+  auto release_waiting = [&] {
+    for (auto it = waiting.begin(); it != waiting.end();) {
+      if (it->samples <= samples.size()) {
+        jobs.push_back(*it);
+        cv.notify_one();
+        it = waiting.erase(it);
+      } else {
+        ++it;
+      }
+    }
+  };
+  dds::Reader<msgs::TrainRequest> requests(ctx.participant, ctx.topic(t::kTrainRequest), t::qos(t::kTrainRequest, ls));
+  auto on_requests = [&] {
+    std::lock_guard<std::mutex> lock(mu);
+    requests.take_each([&](const msgs::TrainRequest& m) {
+      if (m.id == 0 || m.samples < 2) {
+        ++dropped;
+        ctx.log->warn("dropped train request {}: id must be > 0 and samples >= 2 (samples {})", m.id, m.samples);
+        return;
+      }
+      ctx.log->info("train request {}: {} samples ({} now)", m.id, m.samples, samples.size());
+      waiting.push_back({m.samples, m.id});
+      release_waiting();
+    });
+  };
+  requests.on_data_available(on_requests);
   dds::Reader<msgs::SensoryInput> in(ctx.participant, ctx.topic(t::kSensoryInput), t::qos(t::kSensoryInput, ls));
   auto on_inputs = [&] {
     std::lock_guard<std::mutex> lock(mu);
@@ -214,15 +258,17 @@ int run(service::Context& ctx, const NodeConfig& cfg) {
       samples.push_back(std::move(s));
       if (train_at.count(samples.size()) && !done.count(samples.size())) {
         done.insert(samples.size());
-        request = samples.size();
+        jobs.push_back({samples.size(), 0});
         cv.notify_one();
       }
+      release_waiting();
     });
   };
   in.on_data_available(on_inputs);
   ctx.log->info("ready: {} -> {}, training at {} samples", in.topic_name(), model_out.topic_name(), cfg.train_at);
   ctx.wait_for_shutdown();
   in.on_data_available([] {});
+  requests.on_data_available([] {});
   {
     std::lock_guard<std::mutex> lock(mu);
     stopping = true;

@@ -27,6 +27,8 @@
 void to_json(nlohmann::json& j, const dds_sequence_float& s);
 void to_json(nlohmann::json& j, const dds_sequence_int32& s);
 void to_json(nlohmann::json& j, const dds_sequence_double& s);
+void to_json(nlohmann::json& j, const dds_sequence_uint8& s);
+void to_json(nlohmann::json& j, const dds_sequence_uint32& s);
 void to_json(nlohmann::json& j, const builtin_interfaces_msg_dds__Time_& m);
 void to_json(nlohmann::json& j, const std_msgs_msg_dds__Header_& m);
 void to_json(nlohmann::json& j, const geometry_msgs_msg_dds__Vector3_& m);
@@ -46,6 +48,11 @@ void to_json(nlohmann::json& j, const situated_msgs_msg_dds__SensoryInput_& m);
 void to_json(nlohmann::json& j, const situated_msgs_msg_dds__Situation_& m);
 void to_json(nlohmann::json& j, const situated_msgs_msg_dds__Codebook_& m);
 void to_json(nlohmann::json& j, const situated_msgs_msg_dds__Model_& m);
+void to_json(nlohmann::json& j, const situated_msgs_msg_dds__TrainRequest_& m);
+void to_json(nlohmann::json& j, const situated_msgs_msg_dds__SituatorCommand_& m);
+void to_json(nlohmann::json& j, const situated_msgs_msg_dds__LookaheadRequest_& m);
+void to_json(nlohmann::json& j, const situated_msgs_msg_dds__LookaheadReply_& m);
+void to_json(nlohmann::json& j, const situated_msgs_msg_dds__Plan_& m);
 
 namespace situated::msgs {
 

@@ -38,6 +38,11 @@ inline constexpr std::string_view kSensoryInput = "/sensory_input";
 inline constexpr std::string_view kSituation = "/situation";
 inline constexpr std::string_view kCodebook = "/codebook";
 inline constexpr std::string_view kModel = "/model";
+inline constexpr std::string_view kTrainRequest = "/train_request";
+inline constexpr std::string_view kSituatorCommand = "/situator_command";
+inline constexpr std::string_view kLookaheadRequest = "/lookahead_request";
+inline constexpr std::string_view kLookaheadReply = "/lookahead_reply";
+inline constexpr std::string_view kPlan = "/plan";
 
 // How a topic's writers are configured.
 enum class QosClass {
@@ -74,7 +79,11 @@ inline constexpr std::tuple kRegistry{
     Spec<Situation>{kSituation, QosClass::Event},
     Spec<Codebook>{kCodebook, QosClass::Latched, 1},
     Spec<Model>{kModel, QosClass::Latched, 1},
-    // e.g. Spec<Plan>{kPlan, QosClass::Latched, 1},
+    Spec<TrainRequest>{kTrainRequest, QosClass::Event},
+    Spec<SituatorCommand>{kSituatorCommand, QosClass::Event},
+    Spec<LookaheadRequest>{kLookaheadRequest, QosClass::Event},
+    Spec<LookaheadReply>{kLookaheadReply, QosClass::Event},
+    Spec<Plan>{kPlan, QosClass::Latched, 1},
 };
 
 // Calls f(spec) for every registry entry, in registry order (spec is a Spec<T>).

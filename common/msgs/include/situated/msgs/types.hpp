@@ -34,6 +34,11 @@ using SensoryInput = ::situated_msgs_msg_dds__SensoryInput_;
 using Situation = ::situated_msgs_msg_dds__Situation_;
 using Codebook = ::situated_msgs_msg_dds__Codebook_;
 using Model = ::situated_msgs_msg_dds__Model_;
+using TrainRequest = ::situated_msgs_msg_dds__TrainRequest_;
+using SituatorCommand = ::situated_msgs_msg_dds__SituatorCommand_;
+using LookaheadRequest = ::situated_msgs_msg_dds__LookaheadRequest_;
+using LookaheadReply = ::situated_msgs_msg_dds__LookaheadReply_;
+using Plan = ::situated_msgs_msg_dds__Plan_;
 
 // The IDL constants, typed.
 namespace branch_event {
@@ -43,6 +48,9 @@ inline constexpr uint8_t kSourceRandom = situated_msgs_msg_dds__SOURCE_RANDOM;
 inline constexpr uint8_t kSourcePlan = situated_msgs_msg_dds__SOURCE_PLAN;
 inline constexpr uint8_t kSourceNone = situated_msgs_msg_dds__SOURCE_NONE;
 }  // namespace branch_event
+namespace situator_command {
+inline constexpr uint8_t kReset = situated_msgs_msg_dds__SITUATOR_RESET;
+}  // namespace situator_command
 namespace obstacle {
 inline constexpr uint8_t kAdd = situated_msgs_msg_dds__OBSTACLE_ADD;
 inline constexpr uint8_t kRemove = situated_msgs_msg_dds__OBSTACLE_REMOVE;
@@ -74,3 +82,8 @@ SITUATED_DDS_TYPE(situated_msgs_msg_dds__SensoryInput_, situated_msgs_msg_dds__S
 SITUATED_DDS_TYPE(situated_msgs_msg_dds__Situation_, situated_msgs_msg_dds__Situation__desc);
 SITUATED_DDS_TYPE(situated_msgs_msg_dds__Codebook_, situated_msgs_msg_dds__Codebook__desc);
 SITUATED_DDS_TYPE(situated_msgs_msg_dds__Model_, situated_msgs_msg_dds__Model__desc);
+SITUATED_DDS_TYPE(situated_msgs_msg_dds__TrainRequest_, situated_msgs_msg_dds__TrainRequest__desc);
+SITUATED_DDS_TYPE(situated_msgs_msg_dds__SituatorCommand_, situated_msgs_msg_dds__SituatorCommand__desc);
+SITUATED_DDS_TYPE(situated_msgs_msg_dds__LookaheadRequest_, situated_msgs_msg_dds__LookaheadRequest__desc);
+SITUATED_DDS_TYPE(situated_msgs_msg_dds__LookaheadReply_, situated_msgs_msg_dds__LookaheadReply__desc);
+SITUATED_DDS_TYPE(situated_msgs_msg_dds__Plan_, situated_msgs_msg_dds__Plan__desc);

@@ -20,8 +20,10 @@ struct Checkpoint {
   Eigen::VectorXd params;
   Eigen::MatrixXd c0;              // C x windows (may be empty)
   std::string train_mode;
-  uint64_t iterations = 0;
-  uint32_t restarts = 0;
+  uint64_t iterations = 0;         // over all runs of the training
+  uint32_t restarts = 0;           // runs - 1
+  double train_seconds = 0.0;      // s, wall time of all runs
+  uint32_t request_id = 0;         // the TrainRequest answered (0: train_at)
   double mse_per_output_unit = 0.0;
   uint32_t samples = 0;
   uint64_t seed = 0;

@@ -1,0 +1,80 @@
+#include "experiment_common.hpp"
+
+#include <unistd.h>
+
+#include <sstream>
+#include <stdexcept>
+
+namespace situated::tools {
+
+namespace fs = std::filesystem;
+
+int experiment_domain(int requested) {
+  constexpr int kFirst = 150, kCount = 80;  // domains 150-229: clear of the tests (10-49)
+  return requested >= 0 ? requested : kFirst + static_cast<int>(getpid() % kCount);
+}
+
+ServiceSet::ServiceSet(const fs::path& out, int domain, bool lockstep) : log_dir_(out / "logs") {
+  fs::create_directories(log_dir_);
+  common_ = {"--domain", std::to_string(domain)};
+  if (lockstep) common_.push_back("--lockstep");
+}
+
+void ServiceSet::start(const std::string& name, const std::vector<std::string>& args) {
+  std::vector<std::string> all = common_;
+  all.insert(all.end(), args.begin(), args.end());
+  procs_.emplace_back(launch::service_spec(name, std::move(all), log_dir_.string()));
+}
+
+std::string ServiceSet::failure() {
+  for (auto& p : procs_)
+    if (!p.running()) return p.name() + " exited with code " + std::to_string(p.exit_code().value_or(-1));
+  return "";
+}
+
+bool ServiceSet::stop() {
+  bool clean = true;
+  for (auto it = procs_.rbegin(); it != procs_.rend(); ++it) clean = it->stop() == 0 && clean;
+  procs_.clear();
+  return clean;
+}
+
+namespace {
+uint64_t parse_u64(const std::string& s, const std::string& what) {
+  size_t used = 0;
+  unsigned long long v = 0;
+  try {
+    v = std::stoull(s, &used);
+  } catch (const std::exception&) {
+    used = 0;
+  }
+  if (s.empty() || used != s.size() || s[0] == '-') throw std::invalid_argument(what + ": '" + s + "' is not a number");
+  return v;
+}
+}  // namespace
+
+std::vector<uint64_t> parse_seed_range(const std::string& text) {
+  const size_t dots = text.find("..");
+  const uint64_t a = parse_u64(text.substr(0, dots), "--seeds");
+  const uint64_t b = dots == std::string::npos ? a : parse_u64(text.substr(dots + 2), "--seeds");
+  if (b < a) throw std::invalid_argument("--seeds: '" + text + "' ends before it starts");
+  std::vector<uint64_t> out;
+  for (uint64_t s = a; s <= b; ++s) out.push_back(s);
+  return out;
+}
+
+std::vector<uint32_t> parse_size_list(const std::string& text, const std::string& option, uint32_t min) {
+  std::vector<uint32_t> out;
+  std::stringstream ss(text);
+  std::string part;
+  while (std::getline(ss, part, ',')) {
+    const uint64_t v = parse_u64(part, option);
+    if (v < min || v > 1000000) throw std::invalid_argument(option + ": " + part + " is out of range");
+    if (!out.empty() && v <= out.back()) throw std::invalid_argument(option + ": sizes must increase");
+    out.push_back(static_cast<uint32_t>(v));
+  }
+  if (out.empty()) throw std::invalid_argument(option + ": no sizes in '" + text + "'");
+  return out;
+}
+
+}  // namespace situated::tools

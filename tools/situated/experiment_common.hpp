@@ -1,0 +1,39 @@
+#pragma once
+// What the experiments share: their own DDS domain, the services as child processes with one
+// log each, and a check that none has died.
+#include <filesystem>
+#include <string>
+#include <vector>
+
+#include "situated/launch/process.hpp"
+
+namespace situated::tools {
+
+// The domain of an experiment: the one asked for, else one of its own from the PID (150-229),
+// so that experiments and tests running side by side never meet.
+int experiment_domain(int requested);
+
+// Starts services with "--domain D [--lockstep]" and their logs in <out>/logs/<name>.log.
+class ServiceSet {
+ public:
+  ServiceSet(const std::filesystem::path& out, int domain, bool lockstep);
+  void start(const std::string& name, const std::vector<std::string>& args);
+  // "" while all run; else which one exited and with what code.
+  std::string failure();
+  // Stops them in the reverse order of their start; returns true if all exited cleanly.
+  bool stop();
+  std::string log_dir() const { return log_dir_.string(); }
+
+ private:
+  std::filesystem::path log_dir_;
+  std::vector<std::string> common_;
+  std::vector<launch::Process> procs_;
+};
+
+// Parses "A..B" or "A" into the seeds A..B; throws std::invalid_argument naming the text.
+std::vector<uint64_t> parse_seed_range(const std::string& text);
+
+// Parses "49,102,193" into sizes >= min; throws std::invalid_argument naming the option.
+std::vector<uint32_t> parse_size_list(const std::string& text, const std::string& option, uint32_t min);
+
+}  // namespace situated::tools
