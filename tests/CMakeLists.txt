@@ -62,4 +62,12 @@ add_executable(integration_encoder_test integration/encoder_test.cpp)
   target_compile_definitions(integration_encoder_test PRIVATE SITUATED_BIN_DIR="${CMAKE_RUNTIME_OUTPUT_DIRECTORY}")
   add_dependencies(integration_encoder_test kohonen_encoder model_trainer situator world_simulator sensor_driver branch_detector)
   gtest_discover_tests(integration_encoder_test DISCOVERY_TIMEOUT 30 PROPERTIES LABELS integration TIMEOUT 120)
+situated_add_test(learn_eval_test SOURCES tools/situated/learn_eval_test.cpp LIBS situated_learn_eval)
 situated_add_test(training_test SOURCES services/model_trainer/training_test.cpp LIBS model_trainer_kernel model_trainer_ckpt)
+
+add_executable(integration_learn_test integration/learn_test.cpp)
+  target_link_libraries(integration_learn_test PRIVATE situated_msgs situated_dds situated_launch situated_rnn
+    nlohmann_json::nlohmann_json GTest::gtest GTest::gtest_main situated_warnings)
+  target_compile_definitions(integration_learn_test PRIVATE SITUATED_BIN_DIR="${CMAKE_RUNTIME_OUTPUT_DIRECTORY}")
+  add_dependencies(integration_learn_test situated kohonen_encoder model_trainer situator world_simulator sensor_driver branch_detector)
+  gtest_discover_tests(integration_learn_test DISCOVERY_TIMEOUT 30 PROPERTIES LABELS integration TIMEOUT 400)

@@ -1,3 +1,8 @@
+# The scoring of the learning experiment (no DDS), tested on its own.
+add_library(situated_learn_eval STATIC learn_eval.cpp)
+target_include_directories(situated_learn_eval PUBLIC ${CMAKE_CURRENT_SOURCE_DIR})
+target_link_libraries(situated_learn_eval PRIVATE situated_warnings)
+
 # The `situated` command-line tool: one executable, one subcommand per file.
 add_executable(situated
   main.cpp
@@ -6,10 +11,9 @@ add_executable(situated
   experiment_wander.cpp
   experiment_common.cpp
   experiment_learn.cpp
-  learn_eval.cpp
   bench_pipeline.cpp
   plots.cpp)
 target_compile_definitions(situated PRIVATE SITUATED_SOURCE_DIR="${SITUATED_SOURCE_DIR}")
 target_link_libraries(situated PRIVATE situated_msgs situated_dds situated_launch situated_workspace
   world_simulator_kernel sensor_driver_kernel branch_detector_kernel
-  nlohmann_json::nlohmann_json CLI11::CLI11 situated_warnings)
+  situated_learn_eval nlohmann_json::nlohmann_json CLI11::CLI11 situated_warnings)

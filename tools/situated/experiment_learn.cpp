@@ -254,6 +254,30 @@ json run_test(Observer& obs, ServiceSet& services, dds::Writer<msgs::SituatorCom
   return t;
 }
 
+// A service's flags: the experiment's own ("--name", "value" pairs), each replaced by a --set
+// entry for that service and parameter, then the other --set entries.
+std::vector<std::string> service_args(const LearnOptions& o, const std::string& service,
+                                      const std::vector<std::string>& own) {
+  std::vector<std::pair<std::string, std::string>> flags;
+  for (size_t i = 0; i + 1 < own.size(); i += 2) flags.emplace_back(own[i], own[i + 1]);
+  for (const std::string& s : o.set) {
+    const size_t dot = s.find('.'), eq = s.find('=');
+    if (dot == std::string::npos || eq == std::string::npos || eq < dot)
+      throw std::invalid_argument("--set: '" + s + "' is not service.param=value");
+    if (s.substr(0, dot) != service) continue;
+    const std::string name = "--" + s.substr(dot + 1, eq - dot - 1), value = s.substr(eq + 1);
+    auto it = std::find_if(flags.begin(), flags.end(), [&](const auto& f) { return f.first == name; });
+    if (it != flags.end()) it->second = value;
+    else flags.emplace_back(name, value);
+  }
+  std::vector<std::string> out;
+  for (const auto& [name, value] : flags) {
+    out.push_back(name);
+    out.push_back(value);
+  }
+  return out;
+}
+
 json run_seed(const LearnOptions& o, uint64_t seed, const fs::path& dir, const std::string& ws_path) {
   const std::vector<uint32_t> sizes = parse_size_list(o.trials, "--trials", 2);
   fs::remove_all(dir / "state");  // a fresh robot: no samples, no map, no model
@@ -275,19 +299,21 @@ json run_seed(const LearnOptions& o, uint64_t seed, const fs::path& dir, const s
   Observer obs(participant, o.timeout);
 
   ServiceSet services(dir, domain, true);
-  services.start("model_trainer", {"--state_dir", (dir / "state" / "trainer").string(), "--train_at", "",
+  services.start("model_trainer", service_args(o, "model_trainer", {"--state_dir", (dir / "state" / "trainer").string(), "--train_at", "",
                                    "--train.mode", o.train_mode, "--train.iterations", std::to_string(o.iterations),
-                                   "--max_runs", std::to_string(o.max_runs), "--train.seed", s});
-  services.start("situator", {"--seed", s});
-  services.start("kohonen_encoder", {"--state_dir", (dir / "state" / "encoder").string(), "--train_after",
-                                     std::to_string(codebook_after), "--train.seed", s});
+                                   "--max_runs", std::to_string(o.max_runs), "--train.seed", s}));
+  services.start("situator", service_args(o, "situator", {"--seed", s}));
+  services.start("kohonen_encoder", service_args(o, "kohonen_encoder", {"--state_dir", (dir / "state" / "encoder").string(), "--train_after",
+                                     std::to_string(codebook_after), "--train.seed", s}));
   // The learning services listen before the robot moves: nothing it senses is missed.
-  if (!train_out.wait_for_matched(1, 20s) || !cmd_out.wait_for_matched(1, 20s) || !look_out.wait_for_matched(1, 20s))
-    throw std::runtime_error("the model trainer or the situator did not come up (logs in " + services.log_dir() + ")");
-  services.start("branch_detector", {"--seed", s, "--wait_event_subscribers", "1"});
-  services.start("sensor_driver", {});
-  services.start("world_simulator", {"--workspace", ws_path, "--seed", s, "--range_finder.noise_sigma",
-                                     std::to_string(o.noise_sigma), "--slip_sigma", std::to_string(o.slip_sigma)});
+  if (!train_out.wait_for_matched(1, 20s) || !cmd_out.wait_for_matched(1, 20s) || !look_out.wait_for_matched(1, 20s)) {
+    if (const std::string f = services.failure(); !f.empty()) throw std::runtime_error(f);
+    throw std::runtime_error("the model trainer or the situator did not come up");
+  }
+  services.start("branch_detector", service_args(o, "branch_detector", {"--seed", s, "--wait_event_subscribers", "1"}));
+  services.start("sensor_driver", service_args(o, "sensor_driver", {}));
+  services.start("world_simulator", service_args(o, "world_simulator", {"--workspace", ws_path, "--seed", s, "--range_finder.noise_sigma",
+                                     std::to_string(o.noise_sigma), "--slip_sigma", std::to_string(o.slip_sigma)}));
 
   json trials = json::array();
   for (size_t k = 0; k < sizes.size(); ++k) {
@@ -350,7 +376,11 @@ json run_seed(const LearnOptions& o, uint64_t seed, const fs::path& dir, const s
     trials.push_back(std::move(trial));
   }
   const bool clean = services.stop();
+  // The sensory-motor sequence the robot lived (the first samples are the training sets).
+  json sequence = json::array();
+  for (const Input& in : obs.inputs) sequence.push_back({{"seq", in.seq}, {"x", in.x}, {"p", vec_json(in.p)}});
   return json{{"seed", seed},
+              {"sequence", sequence},
               {"domain", domain},
               {"codebook_after", codebook_after},
               {"events", obs.inputs.size()},
@@ -510,6 +540,8 @@ void add_experiment_learn_command(CLI::App& experiment) {
   c->add_option("--slip", o->slip_sigma, "wheel slip fraction of the simulator")->capture_default_str();
   c->add_option("--domain", o->domain, "DDS domain (default: one of its own from the PID)");
   c->add_option("--timeout", o->timeout, "s of wall time per seed before giving up")->capture_default_str();
+  c->add_option("--set", o->set, "service.param=value: a parameter for one service (repeatable), e.g. "
+                 "kohonen_encoder.train.sigma1=1.5")->take_all();
   c->add_flag("!--no-plot", o->plot, "skip the figures");
   set_action(*c, [o] { return run_learn(*o); });
 }

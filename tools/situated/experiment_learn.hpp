@@ -8,6 +8,7 @@
 // figures of Figs. 6 and 7 b; --seeds A..B runs many seeds and writes a summary table.
 #include <cstdint>
 #include <string>
+#include <vector>
 
 namespace CLI { class App; }
 
@@ -31,6 +32,7 @@ struct LearnOptions {
   int domain = -1;                       // -1: a domain of its own
   double timeout = 1200.0;               // s of wall time per seed
   bool plot = true;
+  std::vector<std::string> set;          // "service.param=value": extra parameters for one service
 };
 
 int run_learn(const LearnOptions& o);

@@ -87,6 +87,9 @@ TrainResult train_impl(const TrainedModel& start, const Dataset& data, const Tra
   settings.clip_norm = config.clip_norm;
   settings.report_every = report_every;
   settings.random_c0 = !learn_c0;
+  settings.adam = config.adam;
+  settings.beta1 = config.adam_beta1;
+  settings.beta2 = config.adam_beta2;
   Rng context_rng(config.seed ^ kContextStream);
 
   const std::chrono::steady_clock::time_point t0 = std::chrono::steady_clock::now();
@@ -146,7 +149,14 @@ std::vector<Window> make_windows(Eigen::Index samples, const TrainConfig& config
     throw std::invalid_argument("rnn::make_windows: warmup and lookahead must be >= 1");
   const Eigen::Index length = window_length(config);
   if (length < 2) throw std::invalid_argument("rnn::make_windows: a window needs >= 2 samples");
+  if (config.stride < 0) throw std::invalid_argument("rnn::make_windows: stride must be >= 0");
   std::vector<Window> windows;
+  if (config.stride > 0 && config.stride < length) {
+    Eigen::Index s = 0;
+    for (; s + length <= samples; s += config.stride) windows.push_back(Window{s, length});
+    if (!windows.empty() && windows.back().start + length < samples) windows.push_back(Window{samples - length, length});
+    return windows;
+  }
   Eigen::Index start = 0;
   for (; start + length <= samples; start += length) windows.push_back(Window{start, length});
   const Eigen::Index rest = samples - start;

@@ -38,6 +38,8 @@ void declare(service::Params& p, NodeConfig& c) {
   p.add("train.window", &t.window, "samples per sub-sequence (paper: 15)");
   p.add("train.warmup", &t.warmup, "warmup_closed_loop: open-loop steps before the closed loop");
   p.add("train.lookahead", &t.lookahead, "warmup_closed_loop: closed-loop steps after the warmup");
+  p.add("train.adam", &t.adam, "Adam instead of momentum (learning_rate is Adam's step then, ~0.01)");
+  p.add("train.stride", &t.stride, "samples between window starts (0: the window length, no overlap, the paper)");
   p.add("train.iterations", &t.iterations, "BPTT iterations per run (paper: 20000)");
   p.add("train.learning_rate", &t.learning_rate, "gradient step");
   p.add("train.momentum", &t.momentum, "momentum of the gradient descent");

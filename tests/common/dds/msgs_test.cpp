@@ -51,6 +51,11 @@ TEST(MsgsTopics, RegistryHasEveryProjectTopicWithItsTypeAndQos) {
       {"/situation", &situated_msgs_msg_dds__Situation__desc, topics::QosClass::Event},
       {"/codebook", &situated_msgs_msg_dds__Codebook__desc, topics::QosClass::Latched},
       {"/model", &situated_msgs_msg_dds__Model__desc, topics::QosClass::Latched},
+      {"/train_request", &situated_msgs_msg_dds__TrainRequest__desc, topics::QosClass::Event},
+      {"/situator_command", &situated_msgs_msg_dds__SituatorCommand__desc, topics::QosClass::Event},
+      {"/lookahead_request", &situated_msgs_msg_dds__LookaheadRequest__desc, topics::QosClass::Event},
+      {"/lookahead_reply", &situated_msgs_msg_dds__LookaheadReply__desc, topics::QosClass::Event},
+      {"/plan", &situated_msgs_msg_dds__Plan__desc, topics::QosClass::Latched},
   };
   ASSERT_EQ(topics::all().size(), expected.size());
   for (size_t i = 0; i < expected.size(); ++i) {
@@ -92,7 +97,8 @@ TEST(MsgsTopics, LookupIsSlashInsensitiveAndUnknownTopicsListTheKnownOnes) {
   }
   EXPECT_EQ(topics::known_names(),
             "/scan, /cmd_vel, /odom, /ground_truth, /range_profile, /branch_event, /collision, "
-            "/obstacles, /sensory_input, /situation, /codebook, /model");
+            "/obstacles, /sensory_input, /situation, /codebook, /model, /train_request, /situator_command, "
+            "/lookahead_request, /lookahead_reply, /plan");
 }
 
 TEST(MsgsTopics, TypedEndpointsUseTheRegistry) {

@@ -43,6 +43,22 @@ TEST(RnnWindows, ConsecutiveAndTheShortOneKeptWhenLongEnough) {
   EXPECT_THROW(make_windows(193, cfg), std::invalid_argument);
 }
 
+TEST(RnnWindows, OverlappingWithAStride) {
+  TrainConfig cfg = train_config_defaults();
+  cfg.stride = 4;
+  const std::vector<Window> w = make_windows(40, cfg);  // starts 0, 4, ..., 24, then 25 (ends at 39)
+  ASSERT_EQ(w.size(), 8u);
+  for (std::size_t i = 0; i < 7; ++i) EXPECT_EQ(w[i], (Window{static_cast<Eigen::Index>(4 * i), 15}));
+  EXPECT_EQ(w.back(), (Window{25, 15}));
+  cfg.stride = 5;  // starts 0, 5, ..., 25: the last already ends at sample 39
+  EXPECT_EQ(make_windows(40, cfg).back(), (Window{25, 15}));
+  EXPECT_EQ(make_windows(40, cfg).size(), 6u);
+  cfg.stride = 15;  // the window length: the paper's consecutive windows
+  EXPECT_EQ(make_windows(40, cfg).size(), 3u);
+  cfg.stride = -1;
+  EXPECT_THROW(make_windows(40, cfg), std::invalid_argument);
+}
+
 // The kernel's J is eq. (3) over the public rollouts: lookahead (mode 1), open loop (mode 3),
 // open loop then lookahead from a random context (mode 2), window by window.
 TEST(RnnLoss, MatchesThePublicRollouts) {
@@ -196,6 +212,9 @@ TEST(RnnTrain, ClippingKeepsAHugeLearningRateFinite) {
 struct LearningCase {
   TrainMode mode;
   int iterations;
+  bool adam = false;
+  int stride = 0;
+  double learning_rate = 0.1;
 };
 
 class RnnLearning : public ::testing::TestWithParam<LearningCase> {};
@@ -207,6 +226,9 @@ TEST_P(RnnLearning, ReducesTheLossAndLooksAhead) {
   TrainConfig cfg = train_config_defaults();
   cfg.mode = GetParam().mode;
   cfg.iterations = GetParam().iterations;
+  cfg.adam = GetParam().adam;
+  cfg.stride = GetParam().stride;
+  cfg.learning_rate = GetParam().learning_rate;
   const TrainResult r = train(data, sizes_defaults(), cfg);
   const double j0 = r.history.front().loss;
   EXPECT_LT(r.loss, j0 / 50.0) << "J from " << j0 << " to " << r.loss;
@@ -228,7 +250,9 @@ TEST_P(RnnLearning, ReducesTheLossAndLooksAhead) {
 
 INSTANTIATE_TEST_SUITE_P(Modes, RnnLearning,
                          ::testing::Values(LearningCase{TrainMode::kClosedLoopFreeC0, 3000},
-                                           LearningCase{TrainMode::kWarmupClosedLoop, 3000}));
+                                           LearningCase{TrainMode::kWarmupClosedLoop, 3000},
+                                           LearningCase{TrainMode::kWarmupClosedLoop, 3000, true, 0, 0.01},
+                                           LearningCase{TrainMode::kWarmupClosedLoop, 1000, true, 3, 0.01}));
 
 }  // namespace
 }  // namespace situated::rnn

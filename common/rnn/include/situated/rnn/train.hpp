@@ -40,6 +40,9 @@ struct TrainConfig {
   int warmup = 0;          // kWarmupClosedLoop: samples fed in as actual p before the closed loop
   int lookahead = 0;       // kWarmupClosedLoop: closed-loop predictions after the warmup
   int min_window = 0;      // samples: the last, shorter window is kept when at least this long
+  int stride = 0;          // samples between window starts; 0 = the window length (consecutive,
+                           // non-overlapping: the paper). Shorter: overlapping windows, every
+                           // one full length, the last ending at the last sample
   int iterations = 0;      // gradient steps
   double learning_rate = 0.0;  // step per unit of dJ/dtheta (J summed over all windows)
   double momentum = 0.0;       // 0..1: fraction of the previous step kept
@@ -50,6 +53,9 @@ struct TrainConfig {
   std::uint64_t seed = 0;      // initial weights and kWarmupClosedLoop's random contexts
   int report_every = 0;        // iterations between history records and progress calls
   Precision precision = Precision::kFloat;
+  bool adam = false;           // Adam instead of momentum (learning_rate is then Adam's step, ~0.01)
+  double adam_beta1 = 0.9;
+  double adam_beta2 = 0.999;
 };
 
 // Chosen by measurement on 193 samples of synthetic finite-state environments with the 10-12-9
@@ -72,7 +78,8 @@ TrainConfig train_config_defaults();
 int window_length(const TrainConfig& config);
 
 // Consecutive non-overlapping windows of window_length(config) samples from sample 0; the last,
-// shorter one kept when it has at least max(min_window, 2) samples. Throws
+// shorter one kept when it has at least max(min_window, 2) samples. With 0 < stride < length:
+// windows starting every stride samples, all full length, plus one ending at the last sample. Throws
 // std::invalid_argument for a window shorter than 2 samples or a bad warmup / lookahead.
 std::vector<Window> make_windows(Eigen::Index samples, const TrainConfig& config);
 

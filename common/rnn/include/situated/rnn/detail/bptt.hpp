@@ -293,6 +293,9 @@ struct DescentSettings {
   double clip_norm = 0.0;   // 0 = off
   int report_every = 1;
   bool random_c0 = false;   // fresh uniform [0, 1) contexts every iteration (not learned)
+  bool adam = false;        // Adam (Kingma & Ba 2015) instead of momentum
+  double beta1 = 0.9;       // Adam: decay of the first-moment estimate
+  double beta2 = 0.999;     // Adam: decay of the second-moment estimate
 };
 
 // Descends from z = [theta; vec(c0)] (c0 C x windows, learned unless random_c0) in place.
@@ -311,6 +314,10 @@ int descend(Kernel& kernel, Eigen::Ref<Eigen::Matrix<S, Eigen::Dynamic, 1>> z,
   const Eigen::Index n = s.random_c0 ? n_theta : z.size();
   Vec g = Vec::Zero(z.size());
   Vec v = Vec::Zero(z.size());
+  Vec v2 = Vec::Zero(s.adam ? z.size() : 0);  // Adam's second moment
+  const S b1 = static_cast<S>(s.beta1), b2 = static_cast<S>(s.beta2);
+  constexpr S kAdamEps = S(1e-8);              // keeps the step finite where a gradient stays 0
+  S b1t = S(1), b2t = S(1);
   const S lr = static_cast<S>(s.learning_rate);
   const S mu = static_cast<S>(s.momentum);
   const S clip = static_cast<S>(s.clip_norm);
@@ -328,6 +335,17 @@ int descend(Kernel& kernel, Eigen::Ref<Eigen::Matrix<S, Eigen::Dynamic, 1>> z,
     // clipping: g = g min(1, clip / |g|)
     const S norm = g.head(n).norm();
     if (clip > S(0) && norm > clip) g.head(n) *= clip / norm;
+    if (s.adam) {
+      // Adam: m = b1 m + (1 - b1) g, u = b2 u + (1 - b2) g^2, z -= lr m^ / (sqrt(u^) + eps)
+      b1t *= b1;
+      b2t *= b2;
+      v.head(n) = b1 * v.head(n) + (S(1) - b1) * g.head(n);
+      v2.head(n) = b2 * v2.head(n) + (S(1) - b2) * g.head(n).cwiseAbs2();
+      const S step = lr / (S(1) - b1t);
+      const S unbias2 = S(1) / (S(1) - b2t);
+      z.head(n).array() -= step * v.head(n).array() / ((v2.head(n).array() * unbias2).sqrt() + kAdamEps);
+      continue;
+    }
     // momentum: v = mu v - lr g;  z = z + v
     v.head(n) = mu * v.head(n) - lr * g.head(n);
     z.head(n) += v.head(n);
