@@ -11,6 +11,7 @@ add_executable(situated
   experiment_wander.cpp
   experiment_common.cpp
   experiment_learn.cpp
+  status.cpp
   bench_pipeline.cpp
   plots.cpp)
 target_compile_definitions(situated PRIVATE SITUATED_SOURCE_DIR="${SITUATED_SOURCE_DIR}")

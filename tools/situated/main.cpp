@@ -10,6 +10,7 @@
 #include "experiment_learn.hpp"
 #include "experiment_wander.hpp"
 #include "map_commands.hpp"
+#include "status.hpp"
 
 #include <exception>
 #include <iostream>
@@ -19,6 +20,7 @@ int main(int argc, char** argv) {
   app.require_subcommand(1);
 
   situated::tools::add_echo_command(app);
+  situated::tools::add_status_command(app);
   CLI::App& map = situated::tools::add_group(app, "map", "Workspaces and maps");
   situated::tools::add_map_show_command(map);
   CLI::App& experiment = situated::tools::add_group(app, "experiment", "Experiments with the services as processes");

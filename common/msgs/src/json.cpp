@@ -242,6 +242,26 @@ void to_json(json& j, const situated_msgs_msg_dds__Plan_& m) {
            {"alternative_costs", m.alternative_costs}};
 }
 
+void to_json(json& j, const situated_msgs_msg_dds__Health_& m) {
+  j = json{{"header", m.header},         {"service", str(m.service)}, {"ns", str(m.ns)},
+           {"host", str(m.host)},        {"pid", m.pid},              {"state", m.state},
+           {"state_name", situated::msgs::health::state_name(m.state)},
+           {"detail", str(m.detail)},    {"uptime", json_number(m.uptime)},
+           {"heartbeat_period_ms", m.heartbeat_period_ms}};
+}
+
+namespace situated::msgs::health {
+const char* state_name(uint8_t state) {
+  switch (state) {
+    case kStarting: return "starting";
+    case kReady: return "ready";
+    case kDegraded: return "degraded";
+    case kStopped: return "stopped";
+    default: return "unknown";
+  }
+}
+}  // namespace situated::msgs::health
+
 // ---- AnyTopicReader
 
 namespace situated::msgs {

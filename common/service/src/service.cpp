@@ -9,6 +9,8 @@
 #include <cstdlib>
 #include <iostream>
 
+#include "health.hpp"
+
 namespace situated::service {
 
 std::string Context::topic(std::string_view ros_name) const { return dds::ros_topic_name(ns, ros_name); }
@@ -16,6 +18,16 @@ std::string Context::topic(std::string_view ros_name) const { return dds::ros_to
 void Context::wait_for_shutdown() const {
   dds::WaitSet ws(participant, &shutdown);
   while (ws.wait(std::chrono::seconds(1))) {}
+}
+
+void Context::ready(const std::string& detail) const {
+  log->info("ready: {}", detail);
+  if (health) health->set(msgs::health::kReady, detail);
+}
+
+void Context::degraded(const std::string& detail) const {
+  log->warn("degraded: {}", detail);
+  if (health) health->set(msgs::health::kDegraded, detail);
 }
 
 namespace {
@@ -72,9 +84,17 @@ int run_service(int argc, char** argv, const ServiceSpec& spec) {
     // Signals are blocked before the DDS threads start, so that they inherit the mask.
     dds::ShutdownGuard shutdown;
     dds::Participant participant(static_cast<dds_domainid_t>(domain));
-    Context ctx{spec.name, ns, lockstep, participant, shutdown, log};
+    Health health(participant, spec.name, ns);
+    Context ctx{spec.name, ns, lockstep, participant, shutdown, log, &health};
     log->info("starting on domain {} namespace '{}' ({} clock)", domain, ns, lockstep ? "lock-step" : "real-time");
-    const int rc = spec.run(ctx);
+    int rc = 1;
+    try {
+      rc = spec.run(ctx);
+    } catch (...) {
+      health.set(msgs::health::kStopped, "fatal error");
+      throw;
+    }
+    health.set(msgs::health::kStopped, "exit " + std::to_string(rc));
     log->info("stopped (exit {})", rc);
     return rc;
   } catch (const std::exception& e) {

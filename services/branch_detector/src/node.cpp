@@ -187,7 +187,7 @@ int run(service::Context& ctx, const NodeConfig& cfg) {
   // thread only ends a lock-step wait for odometry that never comes.
   odom_in.on_data_available(pump);
   prof_in.on_data_available(pump);
-  ctx.log->info("ready: {} + {} -> {} + {}", prof_in.topic_name(), odom_in.topic_name(), cmd.topic_name(), events.topic_name());
+  ctx.ready(fmt::format("{} + {} -> {} + {}", prof_in.topic_name(), odom_in.topic_name(), cmd.topic_name(), events.topic_name()));
   dds::WaitSet ws(ctx.participant, &ctx.shutdown);
   while (ws.wait(200ms)) pump();
   odom_in.on_data_available([] {});

@@ -190,8 +190,8 @@ int run(service::Context& ctx, const NodeConfig& cfg) {
     if (codebook) encode_pending();
   };
   in.on_data_available(on_events);
-  ctx.log->info("ready: {} -> {} (+ {}), training after {} profiles", in.topic_name(), out.topic_name(),
-                cb_out.topic_name(), cfg.train_after);
+  ctx.ready(fmt::format("{} -> {} (+ {}), training after {} profiles", in.topic_name(), out.topic_name(),
+                cb_out.topic_name(), cfg.train_after));
   ctx.wait_for_shutdown();
   in.on_data_available([] {});
   std::lock_guard<std::mutex> lock(mu);

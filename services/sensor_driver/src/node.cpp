@@ -80,7 +80,7 @@ int run(service::Context& ctx, const NodeConfig& cfg) {
   };
   // Scans are handled in Cyclone's delivery thread as they arrive: no thread hand-off per hop.
   in.on_data_available(on_scans);
-  ctx.log->info("ready: {} -> {}", in.topic_name(), out.topic_name());
+  ctx.ready(fmt::format("{} -> {}", in.topic_name(), out.topic_name()));
   ctx.wait_for_shutdown();
   in.on_data_available([] {});
   std::lock_guard<std::mutex> lock(mu);

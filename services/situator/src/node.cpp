@@ -179,7 +179,7 @@ int run(service::Context& ctx, const NodeConfig& cfg) {
   inputs.on_data_available(on_inputs);
   commands.on_data_available(on_commands);
   lookahead_in.on_data_available(on_lookahead);
-  ctx.log->info("ready: {} + {} -> {}", models.topic_name(), inputs.topic_name(), out.topic_name());
+  ctx.ready(fmt::format("{} + {} -> {}", models.topic_name(), inputs.topic_name(), out.topic_name()));
   ctx.wait_for_shutdown();
   models.on_data_available([] {});
   inputs.on_data_available([] {});

@@ -56,6 +56,7 @@ TEST(MsgsTopics, RegistryHasEveryProjectTopicWithItsTypeAndQos) {
       {"/lookahead_request", &situated_msgs_msg_dds__LookaheadRequest__desc, topics::QosClass::Event},
       {"/lookahead_reply", &situated_msgs_msg_dds__LookaheadReply__desc, topics::QosClass::Event},
       {"/plan", &situated_msgs_msg_dds__Plan__desc, topics::QosClass::Latched},
+      {"/health", &situated_msgs_msg_dds__Health__desc, topics::QosClass::Latched},
   };
   ASSERT_EQ(topics::all().size(), expected.size());
   for (size_t i = 0; i < expected.size(); ++i) {
@@ -98,7 +99,7 @@ TEST(MsgsTopics, LookupIsSlashInsensitiveAndUnknownTopicsListTheKnownOnes) {
   EXPECT_EQ(topics::known_names(),
             "/scan, /cmd_vel, /odom, /ground_truth, /range_profile, /branch_event, /collision, "
             "/obstacles, /sensory_input, /situation, /codebook, /model, /train_request, /situator_command, "
-            "/lookahead_request, /lookahead_reply, /plan");
+            "/lookahead_request, /lookahead_reply, /plan, /health");
 }
 
 TEST(MsgsTopics, TypedEndpointsUseTheRegistry) {

@@ -53,6 +53,7 @@ void to_json(nlohmann::json& j, const situated_msgs_msg_dds__SituatorCommand_& m
 void to_json(nlohmann::json& j, const situated_msgs_msg_dds__LookaheadRequest_& m);
 void to_json(nlohmann::json& j, const situated_msgs_msg_dds__LookaheadReply_& m);
 void to_json(nlohmann::json& j, const situated_msgs_msg_dds__Plan_& m);
+void to_json(nlohmann::json& j, const situated_msgs_msg_dds__Health_& m);
 
 namespace situated::msgs {
 

@@ -43,6 +43,7 @@ inline constexpr std::string_view kSituatorCommand = "/situator_command";
 inline constexpr std::string_view kLookaheadRequest = "/lookahead_request";
 inline constexpr std::string_view kLookaheadReply = "/lookahead_reply";
 inline constexpr std::string_view kPlan = "/plan";
+inline constexpr std::string_view kHealth = "/health";
 
 // How a topic's writers are configured.
 enum class QosClass {
@@ -84,6 +85,7 @@ inline constexpr std::tuple kRegistry{
     Spec<LookaheadRequest>{kLookaheadRequest, QosClass::Event},
     Spec<LookaheadReply>{kLookaheadReply, QosClass::Event},
     Spec<Plan>{kPlan, QosClass::Latched, 1},
+    Spec<Health>{kHealth, QosClass::Latched, 1},
 };
 
 // Calls f(spec) for every registry entry, in registry order (spec is a Spec<T>).

@@ -39,6 +39,7 @@ using SituatorCommand = ::situated_msgs_msg_dds__SituatorCommand_;
 using LookaheadRequest = ::situated_msgs_msg_dds__LookaheadRequest_;
 using LookaheadReply = ::situated_msgs_msg_dds__LookaheadReply_;
 using Plan = ::situated_msgs_msg_dds__Plan_;
+using Health = ::situated_msgs_msg_dds__Health_;
 
 // The IDL constants, typed.
 namespace branch_event {
@@ -51,6 +52,13 @@ inline constexpr uint8_t kSourceNone = situated_msgs_msg_dds__SOURCE_NONE;
 namespace situator_command {
 inline constexpr uint8_t kReset = situated_msgs_msg_dds__SITUATOR_RESET;
 }  // namespace situator_command
+namespace health {
+inline constexpr uint8_t kStarting = situated_msgs_msg_dds__HEALTH_STARTING;
+inline constexpr uint8_t kReady = situated_msgs_msg_dds__HEALTH_READY;
+inline constexpr uint8_t kDegraded = situated_msgs_msg_dds__HEALTH_DEGRADED;
+inline constexpr uint8_t kStopped = situated_msgs_msg_dds__HEALTH_STOPPED;
+const char* state_name(uint8_t state);  // "starting", "ready", "degraded", "stopped", "unknown"
+}  // namespace health
 namespace obstacle {
 inline constexpr uint8_t kAdd = situated_msgs_msg_dds__OBSTACLE_ADD;
 inline constexpr uint8_t kRemove = situated_msgs_msg_dds__OBSTACLE_REMOVE;
@@ -87,3 +95,4 @@ SITUATED_DDS_TYPE(situated_msgs_msg_dds__SituatorCommand_, situated_msgs_msg_dds
 SITUATED_DDS_TYPE(situated_msgs_msg_dds__LookaheadRequest_, situated_msgs_msg_dds__LookaheadRequest__desc);
 SITUATED_DDS_TYPE(situated_msgs_msg_dds__LookaheadReply_, situated_msgs_msg_dds__LookaheadReply__desc);
 SITUATED_DDS_TYPE(situated_msgs_msg_dds__Plan_, situated_msgs_msg_dds__Plan__desc);
+SITUATED_DDS_TYPE(situated_msgs_msg_dds__Health_, situated_msgs_msg_dds__Health__desc);

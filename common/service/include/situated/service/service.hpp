@@ -16,6 +16,8 @@ namespace spdlog { class logger; }
 
 namespace situated::service {
 
+class Health;  // the /health publisher of the skeleton (src/health.hpp)
+
 struct Context {
   std::string name;                       // service name, also the logger's name
   std::string ns;                         // ROS namespace selecting the robot ("" or "/robot1")
@@ -27,6 +29,11 @@ struct Context {
   std::string topic(std::string_view ros_name) const;
   // Blocks until SIGINT/SIGTERM: for services that do all their work in DDS callbacks.
   void wait_for_shutdown() const;
+  // Health on /health (and the log): the service is doing its job / something is wrong. The
+  // skeleton publishes "starting" before run() and "stopped" after it, and a heartbeat.
+  void ready(const std::string& detail) const;
+  void degraded(const std::string& detail) const;
+  Health* health = nullptr;
 };
 
 struct ServiceSpec {

@@ -1,0 +1,78 @@
+// Health over loopback DDS (domain 47): every service publishes its state on /health and a
+// heartbeat; `situated status` shows one line per service with the word `ready`, `lost` for one
+// whose heartbeat stopped while it listened (a hung process), and nothing for one that is gone.
+#include <gtest/gtest.h>
+
+#include <signal.h>
+
+#include <chrono>
+#include <thread>
+
+#include "support.hpp"
+
+using namespace std::chrono_literals;
+using situated::test::out_dir;
+using situated::test::read_file;
+using situated::test::start_service;
+
+namespace {
+struct Status {
+  int rc;
+  std::string out;
+};
+situated::launch::Process start_status(const std::filesystem::path& dir, const std::string& name, const char* wait) {
+  return situated::launch::Process(situated::launch::ProcessSpec{
+      "situated", situated::launch::find_binary("situated"), {"status", "--domain", "47", "--wait", wait},
+      (dir / (name + ".txt")).string(), {}});
+}
+Status status(const std::filesystem::path& dir, const std::string& name, const char* wait = "1.5") {
+  auto p = start_status(dir, name, wait);
+  const std::optional<int> rc = p.wait(30s);
+  return {rc.value_or(-1), read_file(dir / (name + ".txt"))};
+}
+std::string line_of(const std::string& text, const std::string& name) {
+  const size_t at = text.find(name);
+  return at == std::string::npos ? "" : text.substr(at, text.find('\n', at) - at);
+}
+}  // namespace
+
+TEST(Health, StatusShowsReadyServicesAndLosesKilledOnes) {
+  const auto out = out_dir("status");
+  auto sim = start_service("world_simulator", out, {"--domain", "47", "--workspace", "t-maze"});
+  auto drv = start_service("sensor_driver", out, {"--domain", "47"});
+  Status s;
+  for (int i = 0; i < 10; ++i) {  // until both have come up
+    s = status(out, "up");
+    if (s.rc == 0 && s.out.find("sensor_driver") != std::string::npos && s.out.find("world_simulator") != std::string::npos) break;
+  }
+  ASSERT_EQ(s.rc, 0) << s.out;
+  for (const char* name : {"world_simulator", "sensor_driver"}) {
+    const size_t line = s.out.find(name);
+    ASSERT_NE(line, std::string::npos) << s.out;
+    EXPECT_NE(s.out.substr(line, s.out.find('\n', line) - line).find("ready"), std::string::npos) << s.out;
+  }
+  EXPECT_NE(s.out.find(std::to_string(sim.pid())), std::string::npos) << "the PID is shown";
+
+  // Hung (SIGSTOP) while status listens: its heartbeat stops, status calls it lost.
+  {
+    auto watcher = start_status(out, "hung", "6");
+    std::this_thread::sleep_for(1500ms);
+    ASSERT_EQ(::kill(drv.pid(), SIGSTOP), 0);
+    const std::optional<int> rc = watcher.wait(30s);
+    ASSERT_EQ(::kill(drv.pid(), SIGCONT), 0);
+    s = {rc.value_or(-1), read_file(out / "hung.txt")};
+  }
+  EXPECT_EQ(s.rc, 3) << s.out;
+  EXPECT_NE(line_of(s.out, "sensor_driver").find("lost"), std::string::npos) << s.out;
+  EXPECT_NE(line_of(s.out, "world_simulator").find("ready"), std::string::npos) << s.out;
+
+  // Killed: gone, so a fresh status does not list it.
+  ASSERT_EQ(::kill(drv.pid(), SIGKILL), 0);
+  drv.wait(5s);
+  s = status(out, "killed");
+  EXPECT_EQ(s.rc, 0) << s.out;
+  EXPECT_EQ(line_of(s.out, "sensor_driver"), "") << s.out;
+
+  EXPECT_EQ(sim.stop(), 0);
+  EXPECT_NE(read_file(out / "world_simulator.log").find("ready: real time"), std::string::npos);
+}
