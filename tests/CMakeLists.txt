@@ -39,7 +39,7 @@ situated_add_test(sim_test SOURCES services/world_simulator/sim_test.cpp LIBS wo
   target_link_libraries(service_docs_test PRIVATE GTest::gtest GTest::gtest_main situated_warnings)
   target_compile_definitions(service_docs_test PRIVATE SITUATED_SOURCE_DIR="${SITUATED_SOURCE_DIR}"
     SITUATED_BIN_DIR="${CMAKE_RUNTIME_OUTPUT_DIRECTORY}")
-  add_dependencies(service_docs_test world_simulator sensor_driver branch_detector kohonen_encoder model_trainer situator)
+  add_dependencies(service_docs_test world_simulator sensor_driver branch_detector kohonen_encoder model_trainer situator chaotic_planner)
   gtest_discover_tests(service_docs_test DISCOVERY_TIMEOUT 30)
 
   add_executable(integration_robustness_test integration/robustness_test.cpp)
@@ -62,6 +62,7 @@ add_executable(integration_encoder_test integration/encoder_test.cpp)
   target_compile_definitions(integration_encoder_test PRIVATE SITUATED_BIN_DIR="${CMAKE_RUNTIME_OUTPUT_DIRECTORY}")
   add_dependencies(integration_encoder_test kohonen_encoder model_trainer situator world_simulator sensor_driver branch_detector)
   gtest_discover_tests(integration_encoder_test DISCOVERY_TIMEOUT 30 PROPERTIES LABELS integration TIMEOUT 120)
+situated_add_test(planner_policy_test SOURCES services/chaotic_planner/planner_test.cpp LIBS chaotic_planner_kernel)
 situated_add_test(learn_eval_test SOURCES tools/situated/learn_eval_test.cpp LIBS situated_learn_eval)
 situated_add_test(training_test SOURCES services/model_trainer/training_test.cpp LIBS model_trainer_kernel model_trainer_ckpt)
 
@@ -77,3 +78,10 @@ add_executable(integration_status_test integration/status_test.cpp)
   target_compile_definitions(integration_status_test PRIVATE SITUATED_BIN_DIR="${CMAKE_RUNTIME_OUTPUT_DIRECTORY}")
   add_dependencies(integration_status_test situated world_simulator sensor_driver)
   gtest_discover_tests(integration_status_test DISCOVERY_TIMEOUT 30 PROPERTIES LABELS integration TIMEOUT 120)
+
+add_executable(integration_plan_test integration/plan_test.cpp)
+  target_link_libraries(integration_plan_test PRIVATE situated_msgs situated_dds situated_launch situated_rnn
+    GTest::gtest GTest::gtest_main situated_warnings)
+  target_compile_definitions(integration_plan_test PRIVATE SITUATED_BIN_DIR="${CMAKE_RUNTIME_OUTPUT_DIRECTORY}")
+  add_dependencies(integration_plan_test chaotic_planner kohonen_encoder situator world_simulator sensor_driver branch_detector)
+  gtest_discover_tests(integration_plan_test DISCOVERY_TIMEOUT 30 PROPERTIES LABELS integration TIMEOUT 200)

@@ -46,4 +46,4 @@ TEST_P(ServiceDocs, ListEveryParameterWithItsDefault) {
   EXPECT_GT(n, 3);
 }
 
-INSTANTIATE_TEST_SUITE_P(All, ServiceDocs, ::testing::Values("world_simulator", "sensor_driver", "branch_detector", "kohonen_encoder", "model_trainer", "situator"));
+INSTANTIATE_TEST_SUITE_P(All, ServiceDocs, ::testing::Values("world_simulator", "sensor_driver", "branch_detector", "kohonen_encoder", "model_trainer", "situator", "chaotic_planner"));

@@ -6,7 +6,7 @@
 set -euo pipefail
 cd "$(dirname "$0")/../.."
 bin=${1:-build/release/bin}
-for svc in world_simulator sensor_driver branch_detector kohonen_encoder model_trainer situator; do
+for svc in world_simulator sensor_driver branch_detector kohonen_encoder model_trainer situator chaotic_planner; do
   out=docs/services/$svc.md
   summary=$("$bin/$svc" --help | head -1)
   {

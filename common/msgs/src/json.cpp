@@ -152,7 +152,8 @@ void to_json(json& j, const situated_msgs_msg_dds__BranchEvent_& m) {
            {"decision", m.decision},
            {"decision_source", m.decision_source},
            {"travel_distance", json_number(m.travel_distance)},
-           {"profile", m.profile}};
+           {"profile", m.profile},
+           {"awaiting_plan", m.awaiting_plan}};
 }
 
 void to_json(json& j, const situated_msgs_msg_dds__Collision_& m) {
@@ -178,14 +179,15 @@ void to_json(json& j, const situated_msgs_msg_dds__Obstacle_& m) {
 void to_json(json& j, const situated_msgs_msg_dds__SensoryInput_& m) {
   j = json{{"header", m.header},   {"seq", m.seq},       {"kind", m.kind},
            {"decision", m.decision}, {"winner", m.winner}, {"codebook_version", m.codebook_version},
-           {"p", m.p}};
+           {"p", m.p}, {"awaiting_plan", m.awaiting_plan}};
 }
 
 void to_json(json& j, const situated_msgs_msg_dds__Situation_& m) {
   j = json{{"header", m.header},         {"seq", m.seq},         {"situated", m.situated},
            {"steps", m.steps},           {"model_version", m.model_version},
            {"context", m.context},       {"p", m.p},             {"predicted", m.predicted},
-           {"error", m.error},           {"episode", m.episode}};
+           {"error", m.error},           {"episode", m.episode},
+           {"decision", m.decision}, {"awaiting_plan", m.awaiting_plan}};
 }
 
 void to_json(json& j, const situated_msgs_msg_dds__Codebook_& m) {
@@ -225,6 +227,8 @@ void to_json(json& j, const situated_msgs_msg_dds__LookaheadReply_& m) {
 void to_json(json& j, const situated_msgs_msg_dds__Plan_& m) {
   j = json{{"header", m.header},
            {"id", m.id},
+           {"status", m.status},
+           {"goal_id", m.goal_id},
            {"model_version", m.model_version},
            {"situation_seq", m.situation_seq},
            {"planner", str(m.planner)},
@@ -248,6 +252,10 @@ void to_json(json& j, const situated_msgs_msg_dds__Health_& m) {
            {"state_name", situated::msgs::health::state_name(m.state)},
            {"detail", str(m.detail)},    {"uptime", json_number(m.uptime)},
            {"heartbeat_period_ms", m.heartbeat_period_ms}};
+}
+
+void to_json(json& j, const situated_msgs_msg_dds__Goal_& m) {
+  j = json{{"header", m.header}, {"id", m.id}, {"active", m.active}, {"p", m.p}, {"source", str(m.source)}};
 }
 
 namespace situated::msgs::health {

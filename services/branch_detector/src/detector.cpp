@@ -249,6 +249,9 @@ StepResult Detector::step(const ProfileView& p, const Odometry& odom) {
     if (std::abs(a) <= cfg_.terminal_half_angle) forward = std::min(forward, static_cast<double>(p.ranges[i]));
   }
   if (forward < cfg_.terminal_range) {
+    // A terminal point is a step of the plan too (its entry has no effect): the planner's
+    // cascade counts every event, the ones at dead ends included.
+    if (cfg_.plan_steps_terminals && !plan_.empty()) plan_.pop_front();
     out.event = make_event(EventKind::Terminal, 0, DecisionSource::None, p);
     turning_ = true;
     turned_ = 0.0;

@@ -7,6 +7,7 @@
 #include <deque>
 #include <limits>
 #include <mutex>
+#include <optional>
 
 #include "situated/msgs/stamp.hpp"
 #include "situated/msgs/borrow.hpp"
@@ -45,6 +46,8 @@ void declare(service::Params& p, NodeConfig& c) {
   p.add("seed", &d.seed, "seed of the random wandering policy");
   p.add("wait_event_subscribers", &c.wait_event_subscribers, "lock-step: wait for this many /branch_event readers before starting");
   p.add("odom_wait", &c.odom_wait, "s, lock-step: how long a profile waits for odometry of its time");
+  p.add("plan_wait", &c.plan_wait, "s, while a goal is active the robot stops after each event this long at most for /plan (0: never)");
+  p.add("plan_steps_terminals", &d.plan_steps_terminals, "a terminal point takes (and ignores) the plan's next entry");
 }
 
 namespace {
@@ -99,6 +102,32 @@ int run(service::Context& ctx, const NodeConfig& cfg) {
 
   double last_stamp = -std::numeric_limits<double>::infinity();
   uint64_t duplicates = 0;
+  // Planning (section 5.2: "the robot was stopped at the branch A ... Then the robot performed
+  // its planning"): while a goal is active the robot stops after each event until the planner
+  // answers that event on /plan, or plan_wait passes.
+  bool goal_active = false;
+  std::optional<uint32_t> hold_seq;
+  std::chrono::steady_clock::time_point hold_deadline;
+  uint32_t last_event_seq = 0;
+  bool any_event = false;
+  uint64_t plans_applied = 0, plan_timeouts = 0;
+  auto apply_plan = [&](const msgs::Plan& m) {
+    std::vector<uint8_t> program(m.program._buffer, m.program._buffer + m.program._length);
+    for (uint8_t x : program)
+      if (x > 1) throw std::invalid_argument("program entry " + std::to_string(x) + " is not 0 or 1");
+    // The program starts at event situation_seq + 1; drop the entries of events already past.
+    const uint32_t passed = any_event && last_event_seq > m.situation_seq ? last_event_seq - m.situation_seq : 0;
+    if (m.status == msgs::plan_status::kNew) {
+      program.erase(program.begin(), program.begin() + std::min<size_t>(passed, program.size()));
+      det.set_plan(program);
+    } else if (m.status == msgs::plan_status::kNone || m.status == msgs::plan_status::kDone) {
+      det.set_plan({});
+    } else if (m.status != msgs::plan_status::kContinue) {
+      throw std::invalid_argument("unknown status " + std::to_string(m.status));
+    }
+    ++plans_applied;
+    if (hold_seq && m.situation_seq == *hold_seq) hold_seq.reset();
+  };
   auto process = [&](const PendingProfile& p, const Odometry& o) {
     // Each stamp is answered once: a scan sent again (lock-step resend) is not a new step.
     if (p.stamp <= last_stamp) {
@@ -106,6 +135,18 @@ int run(service::Context& ctx, const NodeConfig& cfg) {
       return;
     }
     last_stamp = p.stamp;
+    if (hold_seq && (!goal_active || std::chrono::steady_clock::now() > hold_deadline)) {
+      if (goal_active) {
+        ++plan_timeouts;
+        ctx.log->warn("no plan for event {} within {:.1f}s: going on", *hold_seq, cfg.plan_wait);
+      }
+      hold_seq.reset();
+    }
+    if (hold_seq) {  // stopped at the branch while the planner works
+      msgs::Twist stop{};
+      cmd.write(stop);
+      return;
+    }
     ProfileView v{p.stamp, p.angle_min, p.angle_increment, p.ranges, p.profile, p.maxima};
     const StepResult r = det.step(v, o);
     msgs::Twist tw{};
@@ -124,8 +165,16 @@ int run(service::Context& ctx, const NodeConfig& cfg) {
       m.travel_distance = static_cast<float>(e.travel_distance);
       std::vector<float> prof = e.profile;
       msgs::borrow(m.profile, prof);
+      m.awaiting_plan = goal_active && cfg.plan_wait > 0.0;
       events.write(m);
       ++n_events;
+      last_event_seq = e.seq;
+      any_event = true;
+      if (m.awaiting_plan) {
+        hold_seq = e.seq;
+        hold_deadline = std::chrono::steady_clock::now() +
+                        std::chrono::duration_cast<std::chrono::steady_clock::duration>(std::chrono::duration<double>(cfg.plan_wait));
+      }
       ctx.log->debug("event {} kind {} x={} d={:.2f}", e.seq, m.kind, e.decision, e.travel_distance);
     }
   };
@@ -183,6 +232,32 @@ int run(service::Context& ctx, const NodeConfig& cfg) {
       pending_since = std::chrono::steady_clock::now();
     }
   };
+  dds::Reader<msgs::Goal> goal_in(ctx.participant, ctx.topic(msgs::topics::kGoal),
+                                  dds::QosProfile::reader_for(msgs::topics::qos(msgs::topics::kGoal, ls)));
+  dds::Reader<msgs::Plan> plan_in(ctx.participant, ctx.topic(msgs::topics::kPlan),
+                                  dds::QosProfile::reader_for(msgs::topics::qos(msgs::topics::kPlan, ls)));
+  auto on_goal = [&] {
+    std::lock_guard<std::mutex> lock(mu);
+    goal_in.take_each([&](const msgs::Goal& m) {
+      goal_active = m.active;
+      ctx.log->info("goal {} {}", m.id, m.active ? "active: stopping after each event for the plan" : "cancelled");
+      if (!m.active) det.set_plan({});
+    });
+  };
+  auto on_plan = [&] {
+    std::lock_guard<std::mutex> lock(mu);
+    plan_in.take_each([&](const msgs::Plan& m) {
+      try {
+        apply_plan(m);
+        ctx.log->debug("plan {} for event {}: status {}, {} steps", m.id, m.situation_seq, m.status, m.program._length);
+      } catch (const std::exception& e) {
+        ++dropped;
+        ctx.log->warn("dropped plan {}: {}", m.id, e.what());
+      }
+    });
+  };
+  goal_in.on_data_available(on_goal);
+  plan_in.on_data_available(on_plan);
   // Profiles and odometry are handled in Cyclone's delivery thread as they arrive; the main
   // thread only ends a lock-step wait for odometry that never comes.
   odom_in.on_data_available(pump);
@@ -192,8 +267,11 @@ int run(service::Context& ctx, const NodeConfig& cfg) {
   while (ws.wait(200ms)) pump();
   odom_in.on_data_available([] {});
   prof_in.on_data_available([] {});
+  goal_in.on_data_available([] {});
+  plan_in.on_data_available([] {});
   std::lock_guard<std::mutex> lock(mu);
-  ctx.log->info("published {} events, dropped {} messages, ignored {} repeated profiles", n_events, dropped, duplicates);
+  ctx.log->info("published {} events, dropped {} messages, ignored {} repeated profiles, {} plans applied, {} plan waits timed out",
+                n_events, dropped, duplicates, plans_applied, plan_timeouts);
   return 0;
 }
 

@@ -133,6 +133,7 @@ int run(service::Context& ctx, const NodeConfig& cfg) {
       m.seq = r.seq();
       m.kind = static_cast<uint8_t>(r.kind());
       m.decision = static_cast<uint8_t>(r.decision());
+      m.awaiting_plan = r.awaiting_plan();
       m.winner = static_cast<uint32_t>(e.winner);
       m.codebook_version = codebook->version;
       std::vector<float> p(e.p.data(), e.p.data() + e.p.size());
@@ -182,6 +183,7 @@ int run(service::Context& ctx, const NodeConfig& cfg) {
       r.set_kind(e.kind);
       r.set_decision(e.decision);
       r.set_travel_distance(e.travel_distance);
+      r.set_awaiting_plan(e.awaiting_plan);
       for (uint32_t i = 0; i < e.profile._length; ++i) r.add_profile(e.profile._buffer[i]);
       if (profile_log) profile_log->append(r.SerializeAsString());
       profiles.push_back(std::move(r));

@@ -105,6 +105,8 @@ int run(service::Context& ctx, const NodeConfig& cfg) {
       s.steps = static_cast<uint32_t>(o.steps);
       s.model_version = model_version;
       s.episode = episode;
+      s.decision = m.decision;
+      s.awaiting_plan = m.awaiting_plan;
       std::vector<float> c(o.context.data(), o.context.data() + o.context.size());
       std::vector<float> pv(p.data(), p.data() + p.size());
       std::vector<float> pred, err;

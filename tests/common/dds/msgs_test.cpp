@@ -57,6 +57,7 @@ TEST(MsgsTopics, RegistryHasEveryProjectTopicWithItsTypeAndQos) {
       {"/lookahead_reply", &situated_msgs_msg_dds__LookaheadReply__desc, topics::QosClass::Event},
       {"/plan", &situated_msgs_msg_dds__Plan__desc, topics::QosClass::Latched},
       {"/health", &situated_msgs_msg_dds__Health__desc, topics::QosClass::Latched},
+      {"/goal", &situated_msgs_msg_dds__Goal__desc, topics::QosClass::Latched},
   };
   ASSERT_EQ(topics::all().size(), expected.size());
   for (size_t i = 0; i < expected.size(); ++i) {
@@ -99,7 +100,7 @@ TEST(MsgsTopics, LookupIsSlashInsensitiveAndUnknownTopicsListTheKnownOnes) {
   EXPECT_EQ(topics::known_names(),
             "/scan, /cmd_vel, /odom, /ground_truth, /range_profile, /branch_event, /collision, "
             "/obstacles, /sensory_input, /situation, /codebook, /model, /train_request, /situator_command, "
-            "/lookahead_request, /lookahead_reply, /plan, /health");
+            "/lookahead_request, /lookahead_reply, /plan, /health, /goal");
 }
 
 TEST(MsgsTopics, TypedEndpointsUseTheRegistry) {
@@ -179,9 +180,9 @@ TEST(MsgsJson, BranchEventWithNaN) {
   EXPECT_TRUE(j["profile"][2].is_null());
   EXPECT_TRUE(j["profile"][3].is_null());
   EXPECT_EQ(j["profile"][4], 1.5);
-  EXPECT_EQ(j.size(), 7u);
+  EXPECT_EQ(j.size(), 8u);
   EXPECT_EQ(j.dump(),
-            R"({"decision":1,"decision_source":2,"header":{"frame_id":"odom","stamp":{"nanosec":345,"sec":12}},)"
+            R"({"awaiting_plan":false,"decision":1,"decision_source":2,"header":{"frame_id":"odom","stamp":{"nanosec":345,"sec":12}},)"
             R"("kind":1,"profile":[0.1,null,null,null,1.5],"seq":4,"travel_distance":2.5})");
 }
 

@@ -54,6 +54,7 @@ void to_json(nlohmann::json& j, const situated_msgs_msg_dds__LookaheadRequest_& 
 void to_json(nlohmann::json& j, const situated_msgs_msg_dds__LookaheadReply_& m);
 void to_json(nlohmann::json& j, const situated_msgs_msg_dds__Plan_& m);
 void to_json(nlohmann::json& j, const situated_msgs_msg_dds__Health_& m);
+void to_json(nlohmann::json& j, const situated_msgs_msg_dds__Goal_& m);
 
 namespace situated::msgs {
 

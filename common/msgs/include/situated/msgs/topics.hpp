@@ -44,6 +44,7 @@ inline constexpr std::string_view kLookaheadRequest = "/lookahead_request";
 inline constexpr std::string_view kLookaheadReply = "/lookahead_reply";
 inline constexpr std::string_view kPlan = "/plan";
 inline constexpr std::string_view kHealth = "/health";
+inline constexpr std::string_view kGoal = "/goal";
 
 // How a topic's writers are configured.
 enum class QosClass {
@@ -86,6 +87,7 @@ inline constexpr std::tuple kRegistry{
     Spec<LookaheadReply>{kLookaheadReply, QosClass::Event},
     Spec<Plan>{kPlan, QosClass::Latched, 1},
     Spec<Health>{kHealth, QosClass::Latched, 1},
+    Spec<Goal>{kGoal, QosClass::Latched, 1},
 };
 
 // Calls f(spec) for every registry entry, in registry order (spec is a Spec<T>).

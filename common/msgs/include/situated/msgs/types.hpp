@@ -40,6 +40,7 @@ using LookaheadRequest = ::situated_msgs_msg_dds__LookaheadRequest_;
 using LookaheadReply = ::situated_msgs_msg_dds__LookaheadReply_;
 using Plan = ::situated_msgs_msg_dds__Plan_;
 using Health = ::situated_msgs_msg_dds__Health_;
+using Goal = ::situated_msgs_msg_dds__Goal_;
 
 // The IDL constants, typed.
 namespace branch_event {
@@ -52,6 +53,12 @@ inline constexpr uint8_t kSourceNone = situated_msgs_msg_dds__SOURCE_NONE;
 namespace situator_command {
 inline constexpr uint8_t kReset = situated_msgs_msg_dds__SITUATOR_RESET;
 }  // namespace situator_command
+namespace plan_status {
+inline constexpr uint8_t kNew = situated_msgs_msg_dds__PLAN_NEW;
+inline constexpr uint8_t kContinue = situated_msgs_msg_dds__PLAN_CONTINUE;
+inline constexpr uint8_t kNone = situated_msgs_msg_dds__PLAN_NONE;
+inline constexpr uint8_t kDone = situated_msgs_msg_dds__PLAN_DONE;
+}  // namespace plan_status
 namespace health {
 inline constexpr uint8_t kStarting = situated_msgs_msg_dds__HEALTH_STARTING;
 inline constexpr uint8_t kReady = situated_msgs_msg_dds__HEALTH_READY;
@@ -96,3 +103,4 @@ SITUATED_DDS_TYPE(situated_msgs_msg_dds__LookaheadRequest_, situated_msgs_msg_dd
 SITUATED_DDS_TYPE(situated_msgs_msg_dds__LookaheadReply_, situated_msgs_msg_dds__LookaheadReply__desc);
 SITUATED_DDS_TYPE(situated_msgs_msg_dds__Plan_, situated_msgs_msg_dds__Plan__desc);
 SITUATED_DDS_TYPE(situated_msgs_msg_dds__Health_, situated_msgs_msg_dds__Health__desc);
+SITUATED_DDS_TYPE(situated_msgs_msg_dds__Goal_, situated_msgs_msg_dds__Goal__desc);

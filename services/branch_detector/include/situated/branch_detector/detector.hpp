@@ -40,6 +40,7 @@ struct DetectorConfig {
   double min_speed_fraction = 0.3;    // of speed, at the terminal range
   double branch_probability = 0.5;    // p(x = 1) of the random wandering policy
   uint64_t seed = 1;                  // seeds the random policy
+  bool plan_steps_terminals = true;   // a terminal point takes (and ignores) the plan's next entry
 };
 DetectorConfig default_detector_config();
 void validate(const DetectorConfig& cfg);  // throws std::invalid_argument naming the field

@@ -1,0 +1,88 @@
+// The chaotic planner's decisions per event: the paper's policy (plan once at the first
+// situated event, then continue until the program is executed) and receding horizon.
+#include <gtest/gtest.h>
+
+#include "situated/chaotic_planner/planner.hpp"
+
+namespace cp = situated::chaotic_planner;
+namespace rnn = situated::rnn;
+
+namespace {
+cp::Observation obs(uint32_t seq, bool situated, double pv = 0.5) {
+  return {seq, situated, Eigen::VectorXd::Constant(5, pv), Eigen::VectorXd::Constant(4, 0.5), 1.0};
+}
+cp::PlannerConfig fast(cp::Search s) {
+  cp::PlannerConfig c = cp::default_planner_config();
+  c.search = s;
+  c.csd.iterations = 800;
+  c.exhaustive.max_length = 6;
+  c.cost.tau_max = 6;
+  return c;
+}
+}  // namespace
+
+TEST(ChaoticPlannerPolicy, PaperPlansOnceThenExecutesToTheEnd) {
+  cp::Planner pl(fast(cp::Search::kCsd));
+  EXPECT_EQ(pl.on_event(obs(0, true)).status, cp::Status::kNone) << "no goal";
+  pl.set_goal(Eigen::VectorXd::Constant(5, 0.3));
+  EXPECT_EQ(pl.on_event(obs(1, true)).status, cp::Status::kNone) << "no model yet";
+  pl.set_model(rnn::ForwardModel::random(rnn::sizes_defaults(), 1.0, 5));
+  EXPECT_EQ(pl.on_event(obs(2, false)).status, cp::Status::kNone) << "not situated";
+  const cp::Decision d = pl.on_event(obs(3, true));
+  ASSERT_EQ(d.status, cp::Status::kNew);
+  ASSERT_GE(d.best.tau, 1);
+  ASSERT_LE(d.best.tau, 6);
+  EXPECT_EQ(static_cast<int>(d.best.program.size()), d.best.tau);
+  EXPECT_EQ(d.best.predicted.cols(), d.best.tau);
+  EXPECT_GT(d.plan_ms, 0.0);
+  // Events 4 .. 3 + tau take the program's decisions; the goal is event 4 + tau.
+  for (int k = 0; k < d.best.tau; ++k) EXPECT_EQ(pl.on_event(obs(4 + k, k % 2 == 0)).status, cp::Status::kContinue);
+  EXPECT_EQ(pl.on_event(obs(4 + d.best.tau, true)).status, cp::Status::kDone);
+  EXPECT_FALSE(pl.goal_active());
+}
+
+TEST(ChaoticPlannerPolicy, RecedingHorizonReplansAndStopsAtTheGoalImage) {
+  cp::PlannerConfig c = fast(cp::Search::kExhaustive);
+  c.replan = true;
+  cp::Planner pl(c);
+  pl.set_model(rnn::ForwardModel::random(rnn::sizes_defaults(), 1.0, 5));
+  pl.set_goal(Eigen::VectorXd::Constant(5, 0.2));
+  EXPECT_EQ(pl.on_event(obs(0, true, 0.8)).status, cp::Status::kNew);
+  EXPECT_EQ(pl.on_event(obs(1, false, 0.8)).status, cp::Status::kContinue) << "lost: keep executing";
+  EXPECT_EQ(pl.on_event(obs(2, true, 0.8)).status, cp::Status::kNew) << "plans again";
+  EXPECT_EQ(pl.on_event(obs(3, true, 0.25)).status, cp::Status::kDone) << "within 0.15 of p_d";
+}
+
+TEST(ChaoticPlannerPolicy, SameInputsSamePlanAndEverySearchWorks) {
+  const rnn::ForwardModel m = rnn::ForwardModel::random(rnn::sizes_defaults(), 1.0, 9);
+  for (cp::Search s : {cp::Search::kCsd, cp::Search::kSd, cp::Search::kRandom, cp::Search::kAnnealing, cp::Search::kExhaustive}) {
+    std::string program;
+    for (int rep = 0; rep < 2; ++rep) {
+      cp::Planner pl(fast(s));
+      pl.set_model(m);
+      pl.set_goal(Eigen::VectorXd::Constant(5, 0.7));
+      const cp::Decision d = pl.on_event(obs(0, true));
+      ASSERT_EQ(d.status, cp::Status::kNew) << cp::search_name(s);
+      if (rep == 0) program = d.best.program;
+      else EXPECT_EQ(d.best.program, program) << cp::search_name(s) << ": seeded, deterministic";
+    }
+  }
+}
+
+TEST(ChaoticPlannerPolicy, BadInputIsRefusedWithItsName) {
+  cp::Planner pl(fast(cp::Search::kCsd));
+  pl.set_model(rnn::ForwardModel::random(rnn::sizes_defaults(), 1.0, 5));
+  try {
+    pl.set_goal(Eigen::VectorXd::Constant(3, 0.5));
+    FAIL() << "a goal of 3 units was accepted";
+  } catch (const std::invalid_argument& e) {
+    EXPECT_NE(std::string(e.what()).find("goal"), std::string::npos) << e.what();
+  }
+  Eigen::VectorXd g = Eigen::VectorXd::Constant(5, 0.5);
+  g[2] = std::nan("");
+  EXPECT_THROW(pl.set_goal(g), std::invalid_argument);
+  EXPECT_THROW(cp::parse_search("nope"), std::invalid_argument);
+  cp::PlannerConfig c = cp::default_planner_config();
+  c.goal_tolerance = 0.0;
+  EXPECT_THROW(cp::Planner{c}, std::invalid_argument);
+}
