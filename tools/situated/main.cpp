@@ -6,6 +6,7 @@
 
 #include "command.hpp"
 #include "bench_pipeline.hpp"
+#include "bench_train.hpp"
 #include "echo.hpp"
 #include "experiment_learn.hpp"
 #include "experiment_wander.hpp"
@@ -28,6 +29,7 @@ int main(int argc, char** argv) {
   situated::tools::add_experiment_learn_command(experiment);
   CLI::App& bench = situated::tools::add_group(app, "bench", "Benchmarks (ratios against baselines measured in the same run)");
   situated::tools::add_bench_pipeline_command(bench);
+  situated::tools::add_bench_train_command(bench);
 
   try {
     app.parse(argc, argv);
