@@ -470,7 +470,16 @@ json summarize(const std::vector<json>& runs, const LearnOptions& o, const std::
 
 }  // namespace
 
-int run_learn(const LearnOptions& o) {
+int run_learn(const LearnOptions& options) {
+  LearnOptions o = options;
+  // The recipes of docs/LEARNING.md; --set entries given by the user come after and win.
+  if (o.recipe == "improved") {
+    o.train_mode = "warmup_closed_loop";
+    o.set.insert(o.set.begin(), {"model_trainer.train.stride=2", "model_trainer.train.adam=true",
+                                 "model_trainer.train.learning_rate=0.01"});
+  } else if (o.recipe != "paper") {
+    throw std::invalid_argument("--recipe: '" + o.recipe + "' is not paper or improved");
+  }
   const std::string ws_path = workspace::resolve_workspace(o.workspace, workspace::default_search_dirs()).string();
   const workspace::Workspace ws = workspace::load_workspace(ws_path);  // fails early on a bad map
   parse_size_list(o.trials, "--trials", 2);
@@ -494,7 +503,7 @@ int run_learn(const LearnOptions& o) {
     }
     run["workspace"] = ws.name;
     run["workspace_path"] = ws_path;
-    run["options"] = {{"trials", o.trials},         {"tests", o.tests},         {"lookahead", o.lookahead},
+    run["options"] = {{"recipe", o.recipe}, {"set", o.set}, {"trials", o.trials},         {"tests", o.tests},         {"lookahead", o.lookahead},
                       {"max_steps", o.max_steps},   {"train_mode", o.train_mode}, {"iterations", o.iterations},
                       {"max_runs", o.max_runs},     {"noise_sigma", o.noise_sigma}, {"slip_sigma", o.slip_sigma}};
     const fs::path file = dir / "learning.json";
@@ -530,6 +539,8 @@ void add_experiment_learn_command(CLI::App& experiment) {
   c->add_option("--tests", o->tests, "test travels per trial (paper: 10)")->capture_default_str();
   c->add_option("--lookahead", o->lookahead, "steps of the lookahead compared in each test (paper: 7)")->capture_default_str();
   c->add_option("--max-steps", o->max_steps, "open-loop steps after which a test counts as not situated")->capture_default_str();
+  c->add_option("--recipe", o->recipe, "paper (the paper's training) or improved (warm-up closed loop, "
+                 "overlapping windows, Adam; docs/LEARNING.md)")->capture_default_str();
   c->add_option("--train-mode", o->train_mode, "closed_loop_free_c0 (paper), warmup_closed_loop, teacher_forced")
       ->capture_default_str();
   c->add_option("--iterations", o->iterations, "BPTT iterations per run (paper: 20000)")->capture_default_str();
