@@ -76,3 +76,38 @@ TEST(Health, StatusShowsReadyServicesAndLosesKilledOnes) {
   EXPECT_EQ(sim.stop(), 0);
   EXPECT_NE(read_file(out / "world_simulator.log").find("ready: real time"), std::string::npos);
 }
+
+// Services started by a situated launcher end with it, even when it is killed (domain 49).
+TEST(Launch, ServicesEndWithTheProcessThatStartedThem) {
+  const auto out = out_dir("orphans");
+  situated::launch::Process tool(situated::launch::ProcessSpec{
+      "situated", situated::launch::find_binary("situated"),
+      {"experiment", "wander", "--workspace", "t-maze", "--events", "1000000", "--realtime", "--domain", "49",
+       "--out", (out / "wander").string(), "--no-plot"},
+      (out / "tool.log").string(), {}});
+  std::vector<pid_t> pids;
+  for (int i = 0; i < 20 && pids.size() < 3; ++i) {
+    situated::launch::Process st(situated::launch::ProcessSpec{
+        "situated", situated::launch::find_binary("situated"), {"status", "--domain", "49", "--wait", "1.5"},
+        (out / "status.txt").string(), {}});
+    st.wait(30s);
+    const std::string text = read_file(out / "status.txt");
+    pids.clear();
+    for (const char* name : {"world_simulator", "sensor_driver", "branch_detector"}) {
+      const std::string line = line_of(text, name);
+      if (line.find("ready") == std::string::npos) continue;
+      pids.push_back(static_cast<pid_t>(std::stol(line.substr(line.find("ready") + 5))));
+    }
+  }
+  ASSERT_EQ(pids.size(), 3u) << read_file(out / "status.txt");
+  ASSERT_EQ(::kill(tool.pid(), SIGKILL), 0);
+  tool.wait(5s);
+  const auto until = std::chrono::steady_clock::now() + 15s;
+  bool gone = false;
+  while (!gone && std::chrono::steady_clock::now() < until) {
+    gone = true;
+    for (pid_t p : pids) gone = gone && ::kill(p, 0) != 0;
+    std::this_thread::sleep_for(100ms);
+  }
+  EXPECT_TRUE(gone) << "a service outlived its launcher";
+}

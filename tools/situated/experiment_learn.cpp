@@ -6,6 +6,7 @@
 #include <algorithm>
 #include <chrono>
 #include <cmath>
+#include <deque>
 #include <filesystem>
 #include <fstream>
 #include <iostream>
@@ -128,8 +129,9 @@ class Observer {
     return it == index_.end() ? nullptr : &inputs[it->second];
   }
 
-  std::vector<Input> inputs;
-  std::vector<Sit> sits;
+  // deques: what run_test() points into stays where it is while more arrives
+  std::deque<Input> inputs;
+  std::deque<Sit> sits;
   std::map<uint32_t, ModelInfo> models;  // by request id
   std::map<uint32_t, Reply> replies;     // by request id
 
@@ -169,30 +171,50 @@ double mean_of(const std::vector<double>& v) {
 json run_test(Observer& obs, ServiceSet& services, dds::Writer<msgs::SituatorCommand>& cmd,
               dds::Writer<msgs::LookaheadRequest>& look, uint32_t episode, uint32_t model_version,
               const LearnOptions& o, const Vec& mean, const learn_eval::Memoryless& memoryless) {
-  msgs::SituatorCommand c{};
-  c.id = episode;
-  c.action = msgs::situator_command::kReset;
-  cmd.write(c);
   const size_t k = static_cast<size_t>(o.lookahead);
-  auto episode_sits = [&] {
-    std::vector<const Sit*> out;
-    for (const Sit& s : obs.sits)
-      if (s.episode == episode) out.push_back(&s);
-    return out;
-  };
-  std::optional<size_t> situated_at;
+  // The situations of this episode, collected as they arrive (the list of all of them grows
+  // with every event the robot meets).
   std::vector<const Sit*> es;
-  obs.pump_until(services, [&] {
-    es = episode_sits();
-    for (size_t i = 0; !situated_at && i < es.size(); ++i)
-      if (es[i]->situated) situated_at = i;
-    if (situated_at) return es.size() >= *situated_at + k + 1 && obs.input(es[*situated_at + k - 1]->seq) != nullptr;
-    return es.size() >= static_cast<size_t>(o.max_steps);
-  });
+  size_t scanned = 0;
+  auto collect = [&] {
+    for (; scanned < obs.sits.size(); ++scanned)
+      if (obs.sits[scanned].episode == episode) es.push_back(&obs.sits[scanned]);
+  };
+  long situated_at = -1;  // index in es of the first situated step
+  // A RESET that is not answered within a generous number of events is sent again.
+  constexpr int kResets = 3;
+  const size_t budget = static_cast<size_t>(o.max_steps + o.lookahead) + 100;  // events
+  bool complete = false;
+  for (int attempt = 0; attempt < kResets && !complete; ++attempt) {
+    msgs::SituatorCommand c{};
+    c.id = episode;
+    c.action = msgs::situator_command::kReset;
+    cmd.write(c);
+    scanned = obs.sits.size();
+    const size_t inputs_at_reset = obs.inputs.size();
+    obs.pump_until(services, [&] {
+      collect();
+      for (size_t i = 0; situated_at < 0 && i < es.size(); ++i)
+        if (es[i]->situated) situated_at = static_cast<long>(i);
+      if (situated_at >= 0)
+        complete = es.size() >= static_cast<size_t>(situated_at) + k + 1 &&
+                   obs.input(es[static_cast<size_t>(situated_at) + k - 1]->seq) != nullptr;
+      else
+        complete = es.size() >= static_cast<size_t>(o.max_steps);
+      return complete || obs.inputs.size() > inputs_at_reset + budget;
+    });
+    if (!complete) {
+      std::cerr << "  episode " << episode << ": no answer to the RESET after " << budget << " events"
+                << (attempt + 1 < kResets ? ", sending it again\n" : "\n");
+      es.clear();
+      situated_at = -1;
+    }
+  }
+  if (!complete) throw std::runtime_error("the situator did not answer RESET " + std::to_string(episode));
   for (const Sit* s : es)
     if (s->model_version != model_version) throw std::runtime_error("the situator changed its model during a test");
 
-  json t{{"episode", episode}, {"start_seq", es.front()->seq}, {"situated", situated_at.has_value()}};
+  json t{{"episode", episode}, {"start_seq", es.front()->seq}, {"situated", situated_at >= 0}};
   // The memoryless predictor situated by the same rule on the same travel.
   std::vector<learn_eval::Step> travel;
   for (const Sit* s : es) {
@@ -202,11 +224,12 @@ json run_test(Observer& obs, ServiceSet& services, dds::Writer<msgs::SituatorCom
   const int ml_steps = learn_eval::steps_to_situate(learn_eval::memoryless_errors(memoryless, travel),
                                                     kSituatedThreshold, kSituatedSuccesses);
   t["memoryless_steps"] = ml_steps > 0 ? json(ml_steps) : json(nullptr);
-  if (!situated_at) {
+  if (situated_at < 0) {
     t["steps"] = o.max_steps;
     return t;
   }
-  const Sit& s0 = *es[*situated_at];
+  const size_t at = static_cast<size_t>(situated_at);
+  const Sit& s0 = *es[at];
   t["steps"] = s0.steps;
   t["situated_seq"] = s0.seq;
 
@@ -216,10 +239,10 @@ json run_test(Observer& obs, ServiceSet& services, dds::Writer<msgs::SituatorCom
   std::vector<int> program_i;
   std::vector<Vec> actual, one_step_errors;
   for (size_t j = 0; j < k; ++j) {
-    program.push_back(static_cast<uint8_t>(obs.input(es[*situated_at + j]->seq)->x));
+    program.push_back(static_cast<uint8_t>(obs.input(es[at + j]->seq)->x));
     program_i.push_back(program.back());
-    actual.push_back(es[*situated_at + j + 1]->p);
-    one_step_errors.push_back(es[*situated_at + j + 1]->error);
+    actual.push_back(es[at + j + 1]->p);
+    one_step_errors.push_back(es[at + j + 1]->error);
   }
   msgs::LookaheadRequest r{};
   r.id = episode;

@@ -27,7 +27,11 @@ Process::Process(const ProcessSpec& spec) : name_(spec.name) {
 
   std::vector<std::string> env_s;
   for (char** e = environ; *e; ++e) env_s.emplace_back(*e);
-  for (const auto& kv : spec.env) {
+  // A situated service ends with the process that started it, even one that crashed
+  // (service::run_service asks the kernel for SIGTERM when this PID goes away).
+  std::vector<std::string> env_extra{"SITUATED_PARENT_PID=" + std::to_string(getpid())};
+  env_extra.insert(env_extra.end(), spec.env.begin(), spec.env.end());
+  for (const auto& kv : env_extra) {
     const std::string key = kv.substr(0, kv.find('=') + 1);
     std::erase_if(env_s, [&](const std::string& e) { return e.rfind(key, 0) == 0; });
     env_s.push_back(kv);

@@ -5,6 +5,10 @@
 #include <spdlog/sinks/stdout_color_sinks.h>
 #include <spdlog/spdlog.h>
 
+#include <sys/prctl.h>
+#include <unistd.h>
+
+#include <csignal>
 #include <chrono>
 #include <cstdlib>
 #include <iostream>
@@ -31,6 +35,16 @@ void Context::degraded(const std::string& detail) const {
 }
 
 namespace {
+// Started by a situated launcher (SITUATED_PARENT_PID): SIGTERM when that parent dies, so that
+// a crashed experiment or test leaves no service behind. Returns false if it has died already.
+bool exit_with_parent() {
+  const char* p = std::getenv("SITUATED_PARENT_PID");
+  if (p == nullptr || *p == 0) return true;
+  const long parent = std::atol(p);
+  if (prctl(PR_SET_PDEATHSIG, SIGTERM) != 0) return true;
+  return getppid() == parent;
+}
+
 int default_domain() {
   const char* d = std::getenv("SITUATED_DOMAIN");
   return (d && *d) ? std::atoi(d) : 0;
@@ -80,6 +94,10 @@ int run_service(int argc, char** argv, const ServiceSpec& spec) {
   spdlog::cfg::load_env_levels();
   if (!log_level.empty()) log->set_level(spdlog::level::from_str(log_level));
 
+  if (!exit_with_parent()) {
+    std::cerr << spec.name << ": the process that started it has gone\n";
+    return 1;
+  }
   try {
     // Signals are blocked before the DDS threads start, so that they inherit the mask.
     dds::ShutdownGuard shutdown;
