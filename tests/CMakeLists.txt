@@ -83,5 +83,5 @@ add_executable(integration_plan_test integration/plan_test.cpp)
   target_link_libraries(integration_plan_test PRIVATE situated_msgs situated_dds situated_launch situated_rnn
     GTest::gtest GTest::gtest_main situated_warnings)
   target_compile_definitions(integration_plan_test PRIVATE SITUATED_BIN_DIR="${CMAKE_RUNTIME_OUTPUT_DIRECTORY}")
-  add_dependencies(integration_plan_test chaotic_planner kohonen_encoder situator world_simulator sensor_driver branch_detector)
+  add_dependencies(integration_plan_test situated chaotic_planner kohonen_encoder situator world_simulator sensor_driver branch_detector)
   gtest_discover_tests(integration_plan_test DISCOVERY_TIMEOUT 30 PROPERTIES LABELS integration TIMEOUT 200)

@@ -81,14 +81,10 @@ TEST(ChaoticPlanner, PlansFromTheSituatedStateAndTheDetectorExecutesIt) {
         new_plans.emplace_back(m.situation_seq, std::vector<uint8_t>(m.program._buffer, m.program._buffer + m.program._length));
     });
     if (!goal_sent && seen.size() >= 12) {  // the encoder has a codebook: the situator follows
-      msgs::Goal g{};
-      g.id = 1;
-      g.active = true;
-      std::vector<float> pd{0.1f, 0.9f, 0.5f, 0.3f, 0.9f};
-      msgs::borrow(g.p, pd);
-      std::string src = "test";
-      g.source = src.data();
-      goals.write(g);
+      situated::launch::Process goal(situated::launch::ProcessSpec{
+          "situated", situated::launch::find_binary("situated"),
+          {"goal", "--domain", dom, "--id", "1", "--p", "0.1,0.9,0.5,0.3,0.9"}, (out / "goal.txt").string(), {}});
+      ASSERT_EQ(goal.wait(30s).value_or(-1), 0) << read_file(out / "goal.txt");
       goal_sent = true;
     }
     if (!new_plans.empty() && seen.size() > new_plans.front().first + new_plans.front().second.size() + 2) break;

@@ -12,6 +12,7 @@ add_executable(situated
   experiment_common.cpp
   experiment_learn.cpp
   status.cpp
+  goal.cpp
   bench_pipeline.cpp
   bench_train.cpp
   plots.cpp)
