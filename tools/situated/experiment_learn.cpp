@@ -19,6 +19,7 @@
 #include "command.hpp"
 #include "experiment_common.hpp"
 #include "learn_eval.hpp"
+#include "learn_session.hpp"
 #include "plots.hpp"
 #include "situated/dds/dds.hpp"
 #include "situated/msgs/borrow.hpp"
@@ -33,6 +34,7 @@ namespace fs = std::filesystem;
 using json = nlohmann::json;
 using namespace std::chrono_literals;
 using learn_eval::Vec;
+using namespace learn;
 
 namespace {
 
@@ -49,101 +51,6 @@ struct PaperTrial {
   double steps, mspe;
 };
 constexpr PaperTrial kPaper[] = {{49, 20000, 19.4, 0.131}, {102, 20000, 9.6, 0.072}, {193, 40000, 5.2, 0.009}};
-
-Vec to_vec(const dds_sequence_float& s) { return Vec(s._buffer, s._buffer + s._length); }
-
-struct Input {
-  uint32_t seq;
-  int x;
-  Vec p;
-};
-struct Sit {
-  uint32_t seq, episode, model_version, steps;
-  bool situated;
-  Vec context, p, predicted, error;
-};
-struct ModelInfo {
-  uint32_t version, samples, runs;
-  uint64_t iterations;
-  double mse, seconds;
-  std::string mode;
-};
-struct Reply {
-  uint32_t model_version, p_dim, steps;
-  Vec predicted, contexts;
-  std::string error;
-};
-
-// Everything the experiment reads, taken from DDS as it arrives.
-class Observer {
- public:
-  Observer(const dds::Participant& p, double deadline_s) : deadline_(std::chrono::steady_clock::now() +
-                                                                      std::chrono::duration_cast<std::chrono::steady_clock::duration>(std::chrono::duration<double>(deadline_s))),
-                                                           waitset_(p) {
-    namespace t = msgs::topics;
-    auto keep_all = [](std::string_view topic) {
-      dds::QosProfile q = dds::QosProfile::reader_for(t::qos(topic, true));
-      if (q.reliability == dds::Reliability::Reliable) q.depth = 0;
-      return q;
-    };
-    inputs_in_.emplace(p, dds::ros_topic_name("", t::kSensoryInput), keep_all(t::kSensoryInput));
-    sits_in_.emplace(p, dds::ros_topic_name("", t::kSituation), keep_all(t::kSituation));
-    models_in_.emplace(p, dds::ros_topic_name("", t::kModel), dds::QosProfile::reader_for(t::qos(t::kModel, true)));
-    replies_in_.emplace(p, dds::ros_topic_name("", t::kLookaheadReply), keep_all(t::kLookaheadReply));
-    waitset_.attach(*inputs_in_);
-    waitset_.attach(*sits_in_);
-    waitset_.attach(*models_in_);
-    waitset_.attach(*replies_in_);
-  }
-
-  // Takes what has arrived; throws on timeout or when a service died.
-  void pump(ServiceSet& services) {
-    waitset_.wait(50ms);
-    inputs_in_->take_each([&](const msgs::SensoryInput& m) {
-      index_[m.seq] = inputs.size();
-      inputs.push_back({m.seq, m.decision, to_vec(m.p)});
-    });
-    sits_in_->take_each([&](const msgs::Situation& m) {
-      sits.push_back({m.seq, m.episode, m.model_version, m.steps, m.situated, to_vec(m.context), to_vec(m.p),
-                      to_vec(m.predicted), to_vec(m.error)});
-    });
-    models_in_->take_each([&](const msgs::Model& m) {
-      models[m.request_id] = {m.version, m.samples, m.runs, m.iterations, m.mse_per_output_unit, m.train_seconds,
-                              m.train_mode != nullptr ? m.train_mode : ""};
-    });
-    replies_in_->take_each([&](const msgs::LookaheadReply& m) {
-      replies[m.id] = {m.model_version, m.p_dim, m.steps, to_vec(m.predicted), to_vec(m.contexts),
-                       m.error != nullptr ? m.error : ""};
-    });
-    if (const std::string f = services.failure(); !f.empty()) throw std::runtime_error(f);
-    if (std::chrono::steady_clock::now() > deadline_) throw std::runtime_error("timeout");
-  }
-
-  template <class Pred>
-  void pump_until(ServiceSet& services, Pred done) {
-    while (!done()) pump(services);
-  }
-
-  const Input* input(uint32_t seq) const {
-    auto it = index_.find(seq);
-    return it == index_.end() ? nullptr : &inputs[it->second];
-  }
-
-  // deques: what run_test() points into stays where it is while more arrives
-  std::deque<Input> inputs;
-  std::deque<Sit> sits;
-  std::map<uint32_t, ModelInfo> models;  // by request id
-  std::map<uint32_t, Reply> replies;     // by request id
-
- private:
-  std::chrono::steady_clock::time_point deadline_;
-  dds::WaitSet waitset_;
-  std::optional<dds::Reader<msgs::SensoryInput>> inputs_in_;
-  std::optional<dds::Reader<msgs::Situation>> sits_in_;
-  std::optional<dds::Reader<msgs::Model>> models_in_;
-  std::optional<dds::Reader<msgs::LookaheadReply>> replies_in_;
-  std::map<uint32_t, size_t> index_;
-};
 
 json vec_json(const Vec& v) {
   json j = json::array();
@@ -301,17 +208,18 @@ std::vector<std::string> service_args(const LearnOptions& o, const std::string& 
   return out;
 }
 
-json run_seed(const LearnOptions& o, uint64_t seed, const fs::path& dir, const std::string& ws_path) {
+}  // namespace
+
+json learn::run_seed(const LearnOptions& o, uint64_t seed, const fs::path& dir, const std::string& ws_path,
+                     dds::Participant& participant, int domain, const Hooks& hooks) {
   const std::vector<uint32_t> sizes = parse_size_list(o.trials, "--trials", 2);
   fs::remove_all(dir / "state");  // a fresh robot: no samples, no map, no model
   fs::create_directories(dir / "state");
-  const int domain = experiment_domain(o.domain);
   const std::string s = std::to_string(seed);
   const uint32_t codebook_after = o.codebook_after > 0 ? o.codebook_after : sizes.front();
   std::cerr << "learn: seed " << seed << ", domain " << domain << ", trials " << o.trials << ", "
             << o.train_mode << "\n";
 
-  dds::Participant participant(static_cast<dds_domainid_t>(domain));
   namespace t = msgs::topics;
   dds::Writer<msgs::TrainRequest> train_out(participant, dds::ros_topic_name("", t::kTrainRequest),
                                             t::qos(t::kTrainRequest, true));
@@ -320,6 +228,7 @@ json run_seed(const LearnOptions& o, uint64_t seed, const fs::path& dir, const s
   dds::Writer<msgs::LookaheadRequest> look_out(participant, dds::ros_topic_name("", t::kLookaheadRequest),
                                                t::qos(t::kLookaheadRequest, true));
   Observer obs(participant, o.timeout);
+  obs.on_pump = hooks.on_pump;
 
   ServiceSet services(dir, domain, true);
   services.start("model_trainer", service_args(o, "model_trainer", {"--state_dir", (dir / "state" / "trainer").string(), "--train_at", "",
@@ -333,6 +242,7 @@ json run_seed(const LearnOptions& o, uint64_t seed, const fs::path& dir, const s
     if (const std::string f = services.failure(); !f.empty()) throw std::runtime_error(f);
     throw std::runtime_error("the model trainer or the situator did not come up");
   }
+  for (const auto& [name, args] : hooks.extra_services) services.start(name, service_args(o, name, args));
   services.start("branch_detector", service_args(o, "branch_detector", {"--seed", s, "--wait_event_subscribers", "1"}));
   services.start("sensor_driver", service_args(o, "sensor_driver", {}));
   services.start("world_simulator", service_args(o, "world_simulator", {"--workspace", ws_path, "--seed", s, "--range_finder.noise_sigma",
@@ -398,6 +308,8 @@ json run_seed(const LearnOptions& o, uint64_t seed, const fs::path& dir, const s
               << ", memoryless " << trial["mspe_memoryless"].get<double>() << ")\n";
     trials.push_back(std::move(trial));
   }
+  json after;
+  if (hooks.after_trials) after = hooks.after_trials(obs, services);
   const bool clean = services.stop();
   // The sensory-motor sequence the robot lived (the first samples are the training sets).
   json sequence = json::array();
@@ -408,8 +320,11 @@ json run_seed(const LearnOptions& o, uint64_t seed, const fs::path& dir, const s
               {"codebook_after", codebook_after},
               {"events", obs.inputs.size()},
               {"services_stopped_cleanly", clean},
-              {"trials", trials}};
+              {"trials", trials},
+              {"after", after}};
 }
+
+namespace {
 
 // "median [min, max]" of a trial field over the seeds.
 struct Spread {
@@ -518,7 +433,9 @@ int run_learn(const LearnOptions& options) {
     fs::create_directories(dir);
     json run;
     try {
-      run = run_seed(o, seed, dir, ws_path);
+      const int domain = experiment_domain(o.domain);
+      dds::Participant participant(static_cast<dds_domainid_t>(domain));
+      run = learn::run_seed(o, seed, dir, ws_path, participant, domain);
     } catch (const std::exception& e) {
       std::cerr << "learn: seed " << seed << " failed: " << e.what() << " (logs in " << (dir / "logs").string() << ")\n";
       ++failures;

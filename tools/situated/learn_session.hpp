@@ -1,0 +1,141 @@
+#pragma once
+#include <stdexcept>
+// The learning run shared by the experiments: every service of section 5.1 as a process, the
+// trials of Table 1, and what the experiment reads from DDS as it arrives. experiment_learn.cpp
+// runs it; experiment_plan.cpp runs it and then plans.
+#include <nlohmann/json.hpp>
+
+#include <chrono>
+#include <cstdint>
+#include <deque>
+#include <filesystem>
+#include <functional>
+#include <map>
+#include <optional>
+#include <string>
+#include <utility>
+#include <vector>
+
+#include "experiment_common.hpp"
+#include "experiment_learn.hpp"
+#include "learn_eval.hpp"
+#include "situated/dds/dds.hpp"
+#include "situated/msgs/topics.hpp"
+#include "situated/msgs/types.hpp"
+
+namespace situated::tools::learn {
+
+using learn_eval::Vec;
+using namespace std::chrono_literals;
+
+inline Vec to_vec(const dds_sequence_float& s) { return Vec(s._buffer, s._buffer + s._length); }
+
+struct Input {
+  uint32_t seq;
+  int x;
+  Vec p;
+};
+struct Sit {
+  uint32_t seq, episode, model_version, steps;
+  bool situated;
+  Vec context, p, predicted, error;
+};
+struct ModelInfo {
+  uint32_t version, samples, runs;
+  uint64_t iterations;
+  double mse, seconds;
+  std::string mode;
+};
+struct Reply {
+  uint32_t model_version, p_dim, steps;
+  Vec predicted, contexts;
+  std::string error;
+};
+
+// Everything the experiment reads, taken from DDS as it arrives.
+class Observer {
+ public:
+  Observer(const dds::Participant& p, double deadline_s) : deadline_(std::chrono::steady_clock::now() +
+                                                                      std::chrono::duration_cast<std::chrono::steady_clock::duration>(std::chrono::duration<double>(deadline_s))),
+                                                           waitset_(p) {
+    namespace t = msgs::topics;
+    auto keep_all = [](std::string_view topic) {
+      dds::QosProfile q = dds::QosProfile::reader_for(t::qos(topic, true));
+      if (q.reliability == dds::Reliability::Reliable) q.depth = 0;
+      return q;
+    };
+    inputs_in_.emplace(p, dds::ros_topic_name("", t::kSensoryInput), keep_all(t::kSensoryInput));
+    sits_in_.emplace(p, dds::ros_topic_name("", t::kSituation), keep_all(t::kSituation));
+    models_in_.emplace(p, dds::ros_topic_name("", t::kModel), dds::QosProfile::reader_for(t::qos(t::kModel, true)));
+    replies_in_.emplace(p, dds::ros_topic_name("", t::kLookaheadReply), keep_all(t::kLookaheadReply));
+    waitset_.attach(*inputs_in_);
+    waitset_.attach(*sits_in_);
+    waitset_.attach(*models_in_);
+    waitset_.attach(*replies_in_);
+  }
+
+  // Takes what has arrived; throws on timeout or when a service died.
+  void pump(ServiceSet& services) {
+    waitset_.wait(50ms);
+    inputs_in_->take_each([&](const msgs::SensoryInput& m) {
+      index_[m.seq] = inputs.size();
+      inputs.push_back({m.seq, m.decision, to_vec(m.p)});
+    });
+    sits_in_->take_each([&](const msgs::Situation& m) {
+      sits.push_back({m.seq, m.episode, m.model_version, m.steps, m.situated, to_vec(m.context), to_vec(m.p),
+                      to_vec(m.predicted), to_vec(m.error)});
+    });
+    models_in_->take_each([&](const msgs::Model& m) {
+      models[m.request_id] = {m.version, m.samples, m.runs, m.iterations, m.mse_per_output_unit, m.train_seconds,
+                              m.train_mode != nullptr ? m.train_mode : ""};
+    });
+    replies_in_->take_each([&](const msgs::LookaheadReply& m) {
+      replies[m.id] = {m.model_version, m.p_dim, m.steps, to_vec(m.predicted), to_vec(m.contexts),
+                       m.error != nullptr ? m.error : ""};
+    });
+    if (on_pump) on_pump();
+    if (const std::string f = services.failure(); !f.empty()) throw std::runtime_error(f);
+    if (std::chrono::steady_clock::now() > deadline_) throw std::runtime_error("timeout");
+  }
+
+  template <class Pred>
+  void pump_until(ServiceSet& services, Pred done) {
+    while (!done()) pump(services);
+  }
+
+  const Input* input(uint32_t seq) const {
+    auto it = index_.find(seq);
+    return it == index_.end() ? nullptr : &inputs[it->second];
+  }
+
+  // deques: what run_test() points into stays where it is while more arrives
+  std::deque<Input> inputs;
+  std::deque<Sit> sits;
+  std::map<uint32_t, ModelInfo> models;  // by request id
+  std::map<uint32_t, Reply> replies;     // by request id
+  std::function<void()> on_pump;         // called after every pump (other experiments' readers)
+
+ private:
+  std::chrono::steady_clock::time_point deadline_;
+  dds::WaitSet waitset_;
+  std::optional<dds::Reader<msgs::SensoryInput>> inputs_in_;
+  std::optional<dds::Reader<msgs::Situation>> sits_in_;
+  std::optional<dds::Reader<msgs::Model>> models_in_;
+  std::optional<dds::Reader<msgs::LookaheadReply>> replies_in_;
+  std::map<uint32_t, size_t> index_;
+};
+
+
+// What another experiment adds to the learning run.
+struct Hooks {
+  std::vector<std::pair<std::string, std::vector<std::string>>> extra_services;  // started with the learning services
+  std::function<void()> on_pump;                                     // after every Observer::pump
+  std::function<nlohmann::json(Observer&, ServiceSet&)> after_trials;  // its result goes to "after"
+};
+
+// One seed of the protocol on `participant` (domain `domain`): services started, trials run,
+// hooks called, services stopped. Throws std::runtime_error on timeout or a dead service.
+nlohmann::json run_seed(const LearnOptions& o, uint64_t seed, const std::filesystem::path& dir, const std::string& ws_path,
+                        dds::Participant& participant, int domain, const Hooks& hooks = {});
+
+}  // namespace situated::tools::learn
