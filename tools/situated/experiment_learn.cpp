@@ -408,9 +408,8 @@ json summarize(const std::vector<json>& runs, const LearnOptions& o, const std::
 
 }  // namespace
 
-int run_learn(const LearnOptions& options) {
-  LearnOptions o = options;
-  // The recipes of docs/LEARNING.md; --set entries given by the user come after and win.
+void apply_recipe(LearnOptions& o) {
+  // The recipes of docs/LEARNING.md.
   if (o.recipe == "improved") {
     o.train_mode = "warmup_closed_loop";
     o.set.insert(o.set.begin(), {"model_trainer.train.stride=2", "model_trainer.train.adam=true",
@@ -418,6 +417,11 @@ int run_learn(const LearnOptions& options) {
   } else if (o.recipe != "paper") {
     throw std::invalid_argument("--recipe: '" + o.recipe + "' is not paper or improved");
   }
+}
+
+int run_learn(const LearnOptions& options) {
+  LearnOptions o = options;
+  apply_recipe(o);
   const std::string ws_path = workspace::resolve_workspace(o.workspace, workspace::default_search_dirs()).string();
   const workspace::Workspace ws = workspace::load_workspace(ws_path);  // fails early on a bad map
   parse_size_list(o.trials, "--trials", 2);

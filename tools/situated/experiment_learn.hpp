@@ -36,6 +36,10 @@ struct LearnOptions {
   std::vector<std::string> set;          // "service.param=value": extra parameters for one service
 };
 
+// Expands o.recipe ("paper" or "improved") into the training mode and --set entries; the
+// user's own --set entries come after and win. Throws std::invalid_argument for another recipe.
+void apply_recipe(LearnOptions& o);
+
 int run_learn(const LearnOptions& o);
 void add_experiment_learn_command(CLI::App& experiment);
 

@@ -9,6 +9,7 @@
 #include "bench_train.hpp"
 #include "echo.hpp"
 #include "experiment_learn.hpp"
+#include "experiment_plan.hpp"
 #include "experiment_wander.hpp"
 #include "map_commands.hpp"
 #include "status.hpp"
@@ -29,6 +30,7 @@ int main(int argc, char** argv) {
   CLI::App& experiment = situated::tools::add_group(app, "experiment", "Experiments with the services as processes");
   situated::tools::add_experiment_wander_command(experiment);
   situated::tools::add_experiment_learn_command(experiment);
+  situated::tools::add_experiment_plan_command(experiment);
   CLI::App& bench = situated::tools::add_group(app, "bench", "Benchmarks (ratios against baselines measured in the same run)");
   situated::tools::add_bench_pipeline_command(bench);
   situated::tools::add_bench_train_command(bench);

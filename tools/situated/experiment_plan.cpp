@@ -1,0 +1,313 @@
+// situated experiment plan: learn (the protocol of experiment learn), then K goals: each is a
+// node of the true graph reachable within tau_max from where the robot is, given to the
+// planner as the sensory image the robot itself met there; the robot stops, plans, executes,
+// and the true graph judges the route. Writes DIR/planning.json.
+#include "experiment_plan.hpp"
+
+#include <CLI/CLI.hpp>
+#include <nlohmann/json.hpp>
+
+#include <algorithm>
+#include <cmath>
+#include <deque>
+#include <filesystem>
+#include <fstream>
+#include <iostream>
+#include <map>
+#include <memory>
+
+#include "command.hpp"
+#include "experiment_common.hpp"
+#include "learn_session.hpp"
+#include "situated/core/random.hpp"
+#include "situated/graph/probe.hpp"
+#include "situated/msgs/borrow.hpp"
+#include "situated/msgs/stamp.hpp"
+#include "situated/workspace/workspace.hpp"
+
+namespace situated::tools {
+
+namespace fs = std::filesystem;
+using json = nlohmann::json;
+using namespace std::chrono_literals;
+
+namespace {
+
+// The true pose of the robot at each event, from /ground_truth (evaluation only: nothing of it
+// reaches a service).
+class TruePoses {
+ public:
+  explicit TruePoses(const dds::Participant& p) {
+    namespace t = msgs::topics;
+    dds::QosProfile q = dds::QosProfile::reader_for(t::qos(t::kGroundTruth, true));
+    q.depth = 0;
+    gt_.emplace(p, dds::ros_topic_name("", t::kGroundTruth), q);
+    dds::QosProfile e = dds::QosProfile::reader_for(t::qos(t::kBranchEvent, true));
+    e.depth = 0;
+    ev_.emplace(p, dds::ros_topic_name("", t::kBranchEvent), e);
+    dds::QosProfile pl = dds::QosProfile::reader_for(t::qos(t::kPlan, true));
+    pl.depth = 0;
+    plans_.emplace(p, dds::ros_topic_name("", t::kPlan), pl);
+  }
+  void pump() {
+    gt_->take_each([&](const msgs::Odometry& m) {
+      const auto& q = m.pose.pose.orientation;
+      const double yaw = std::atan2(2.0 * (q.w * q.z + q.x * q.y), 1.0 - 2.0 * (q.y * q.y + q.z * q.z));
+      recent_.push_back({msgs::from_stamp(m.header.stamp), {m.pose.pose.position.x, m.pose.pose.position.y, yaw}});
+      while (recent_.size() > kKeep) recent_.pop_front();
+    });
+    ev_->take_each([&](const msgs::BranchEvent& m) {
+      const double st = msgs::from_stamp(m.header.stamp);
+      Event e{m.seq, m.kind, m.decision, m.decision_source, m.travel_distance, std::nullopt};
+      for (auto it = recent_.rbegin(); it != recent_.rend(); ++it)
+        if (std::abs(it->first - st) < 1e-6) {
+          e.pose = it->second;
+          break;
+        }
+      events[m.seq] = e;
+    });
+    plans_->take_each([&](const msgs::Plan& m) {
+      PlanMsg p{m.id, m.status, m.goal_id, m.situation_seq, std::string(m.program._buffer, m.program._buffer + m.program._length),
+                m.plan_ms, m.cost};
+      for (char& c : p.program) c = c ? '1' : '0';
+      plans.push_back(p);
+    });
+  }
+  struct Event {
+    uint32_t seq;
+    uint8_t kind, decision, source;
+    float distance;
+    std::optional<graph::Pose> pose;
+  };
+  struct PlanMsg {
+    uint32_t id;
+    uint8_t status;
+    uint32_t goal_id, situation_seq;
+    std::string program;
+    double plan_ms, cost;
+  };
+  std::map<uint32_t, Event> events;
+  std::vector<PlanMsg> plans;
+
+ private:
+  static constexpr size_t kKeep = 20000;  // scans of ground truth kept to match events with
+  std::optional<dds::Reader<msgs::Odometry>> gt_;
+  std::optional<dds::Reader<msgs::BranchEvent>> ev_;
+  std::optional<dds::Reader<msgs::Plan>> plans_;
+  std::deque<std::pair<double, graph::Pose>> recent_;
+};
+
+double median(std::vector<double> v) {
+  if (v.empty()) return NAN;
+  std::sort(v.begin(), v.end());
+  const size_t n = v.size();
+  return n % 2 ? v[n / 2] : 0.5 * (v[n / 2 - 1] + v[n / 2]);
+}
+
+json run_pairs(const PlanOptions& o, const graph::Graph& g, const graph::Reachability& reach, learn::Observer& obs,
+               ServiceSet& services, TruePoses& truth, dds::Writer<msgs::Goal>& goal_out, uint64_t seed) {
+  Rng rng(seed * 7919 + 13);
+  auto node_of = [&](uint32_t seq) -> std::optional<int> {
+    auto it = truth.events.find(seq);
+    if (it == truth.events.end() || !it->second.pose) return std::nullopt;
+    return g.locate(*it->second.pose);
+  };
+  // The goal images: the mean sensory input the robot met at each node, from its own travel.
+  auto goal_image = [&](int node) -> std::optional<learn_eval::Vec> {
+    learn_eval::Vec sum;
+    int n = 0;
+    for (const learn::Input& in : obs.inputs) {
+      if (node_of(in.seq) != node) continue;
+      if (sum.empty()) sum.assign(in.p.size(), 0.0);
+      for (size_t i = 0; i < sum.size(); ++i) sum[i] += in.p[i];
+      ++n;
+    }
+    if (n == 0) return std::nullopt;
+    for (double& v : sum) v /= n;
+    return sum;
+  };
+
+  json rows = json::array();
+  std::vector<double> ratios, plan_ms;
+  int successes = 0, reached_any = 0;
+  for (int k = 0; k < o.pairs; ++k) {
+    const uint32_t goal_id = static_cast<uint32_t>(k + 1);
+    // Where the robot is: the node of the last event with a known pose.
+    std::optional<int> here;
+    obs.pump_until(services, [&] {
+      if (truth.events.empty()) return false;
+      here = node_of(truth.events.rbegin()->first);
+      return here.has_value();
+    });
+    std::vector<int> candidates;
+    for (int b = 0; b < g.size(); ++b)
+      if (b != *here && reach.min_steps[static_cast<size_t>(*here)][static_cast<size_t>(b)] >= 1 &&
+          reach.min_steps[static_cast<size_t>(*here)][static_cast<size_t>(b)] <= o.tau_max - 1)
+        candidates.push_back(b);
+    std::optional<learn_eval::Vec> image;
+    int goal = -1;
+    for (int tries = 0; tries < 50 && !image && !candidates.empty(); ++tries) {
+      goal = candidates[rng.below(candidates.size())];
+      image = goal_image(goal);
+    }
+    if (!image) continue;
+    msgs::Goal m{};
+    m.id = goal_id;
+    m.active = true;
+    std::vector<float> pf(image->begin(), image->end());
+    msgs::borrow(m.p, pf);
+    std::string src = "node " + std::to_string(goal);
+    m.source = src.data();
+    goal_out.write(m);
+    // The planner's program for this goal, then its DONE (or give up after many events).
+    const uint32_t first_seq = truth.events.rbegin()->first;
+    const TruePoses::PlanMsg* made = nullptr;
+    const TruePoses::PlanMsg* done = nullptr;
+    const uint32_t budget = static_cast<uint32_t>(o.tau_max) * 3 + 40;  // events
+    obs.pump_until(services, [&] {
+      for (const auto& p : truth.plans) {
+        if (p.goal_id != goal_id) continue;
+        if (!made && p.status == msgs::plan_status::kNew) made = &p;
+        if (p.status == msgs::plan_status::kDone) done = &p;
+      }
+      return done != nullptr || (!truth.events.empty() && truth.events.rbegin()->first > first_seq + budget);
+    });
+    json row{{"goal_id", goal_id}, {"goal_node", goal}, {"robot_node_when_given", *here}};
+    msgs::Goal cancel{};
+    cancel.id = goal_id;
+    cancel.active = false;
+    std::string none = "cancel";
+    cancel.source = none.data();
+    // Copy what the rows need before more plans arrive (the vector grows).
+    const std::optional<TruePoses::PlanMsg> made_v = made ? std::optional<TruePoses::PlanMsg>(*made) : std::nullopt;
+    const std::optional<TruePoses::PlanMsg> done_v = done ? std::optional<TruePoses::PlanMsg>(*done) : std::nullopt;
+    goal_out.write(cancel);
+    if (!made_v || !done_v) {
+      row["result"] = made_v ? "not finished" : "no plan (never situated)";
+      row["success"] = false;
+      rows.push_back(row);
+      continue;
+    }
+    const uint32_t n = made_v->situation_seq, d = done_v->situation_seq;
+    obs.pump_until(services, [&] { return truth.events.count(d) > 0; });
+    const std::optional<int> start = node_of(n + 1), arrived = node_of(d);
+    std::vector<int> visited;
+    double length = 0.0;
+    for (uint32_t s = n + 1; s <= d; ++s) {
+      visited.push_back(node_of(s).value_or(-1));
+      if (s > n + 1 && truth.events.count(s)) length += truth.events.at(s).distance;
+    }
+    const bool success = arrived && *arrived == goal;
+    const bool reached = std::find(visited.begin(), visited.end(), goal) != visited.end();
+    row["program"] = made_v->program;
+    row["planned_at_seq"] = n;
+    row["plan_ms"] = made_v->plan_ms;
+    row["cost"] = made_v->cost;
+    row["start_node"] = start ? json(*start) : json(nullptr);
+    row["arrived_node"] = arrived ? json(*arrived) : json(nullptr);
+    row["visited"] = visited;
+    row["success"] = success;
+    row["reached_on_the_way"] = reached;
+    row["route_length_m"] = length;
+    plan_ms.push_back(made_v->plan_ms);
+    if (start) {
+      if (const auto best = graph::shortest_route(g, *start, goal, graph::RouteMetric::Distance)) {
+        row["shortest_length_m"] = best->distance;
+        row["shortest_program"] = graph::program_string(best->program);
+        row["program_is_shortest"] = made_v->program == graph::program_string(best->program);
+        if (success && best->distance > 0) {
+          row["optimality_ratio"] = length / best->distance;
+          ratios.push_back(length / best->distance);
+        }
+      }
+    }
+    successes += success ? 1 : 0;
+    reached_any += reached ? 1 : 0;
+    std::cerr << "  goal " << goal_id << ": node " << goal << ", plan " << made_v->program << " from event " << n
+              << (success ? ": arrived" : ": missed") << (row.contains("optimality_ratio") ? ", ratio " + std::to_string(row["optimality_ratio"].get<double>()) : "")
+              << "\n";
+    rows.push_back(row);
+    // Let the robot wander a few events before the next goal (a new start).
+    const uint32_t after = truth.events.rbegin()->first + 3;
+    obs.pump_until(services, [&] { return truth.events.rbegin()->first >= after; });
+  }
+  const int given = static_cast<int>(rows.size());
+  return json{{"pairs", rows},
+              {"goals", given},
+              {"success_rate", given > 0 ? static_cast<double>(successes) / given : 0.0},
+              {"reached_on_the_way_rate", given > 0 ? static_cast<double>(reached_any) / given : 0.0},
+              {"median_optimality_ratio", median(ratios)},
+              {"median_plan_ms", median(plan_ms)}};
+}
+
+}  // namespace
+
+int run_plan(const PlanOptions& o) {
+  const std::string ws_path = workspace::resolve_workspace(o.learn.workspace, workspace::default_search_dirs()).string();
+  const workspace::Workspace ws = workspace::load_workspace(ws_path);
+  std::cerr << "plan: probing the true graph of " << ws.name << "\n";
+  const graph::ProbeResult probe = graph::probe(ws.world, ws.name, ws.start, graph::default_probe_config());
+  const graph::Reachability reach = graph::reachability(probe.graph, o.tau_max);
+  const fs::path out(o.learn.out);
+  fs::create_directories(out);
+  const int domain = experiment_domain(o.learn.domain);
+  dds::Participant participant(static_cast<dds_domainid_t>(domain));
+  TruePoses truth(participant);
+  dds::Writer<msgs::Goal> goal_out(participant, dds::ros_topic_name("", msgs::topics::kGoal),
+                                   msgs::topics::qos(msgs::topics::kGoal, true));
+  learn::Hooks hooks;
+  std::vector<std::string> planner_args{"--search", o.search, "--replan", o.replan ? "true" : "false",
+                                        "--cost.tau_max", std::to_string(o.tau_max)};
+  hooks.extra_services.emplace_back("chaotic_planner", planner_args);
+  hooks.on_pump = [&] { truth.pump(); };
+  hooks.after_trials = [&](learn::Observer& obs, ServiceSet& services) {
+    return run_pairs(o, probe.graph, reach, obs, services, truth, goal_out, o.learn.seed);
+  };
+  LearnOptions lo = o.learn;
+  json run = learn::run_seed(lo, lo.seed, out, ws_path, participant, domain, hooks);
+  json result = run["after"];
+  result["workspace"] = ws.name;
+  result["seed"] = lo.seed;
+  result["search"] = o.search;
+  result["replan"] = o.replan;
+  result["graph"] = {{"nodes", probe.graph.size()}, {"edges", probe.graph.edges.size()},
+                     {"agreement", probe.stats.agreement()}};
+  json learned = json::array();
+  for (const json& t : run["trials"])
+    learned.push_back({{"samples", t["samples"]}, {"mspe", t["mspe"]}, {"avg_steps_to_situate", t["avg_steps_to_situate"]}});
+  result["learning"] = learned;
+  std::ofstream(out / "planning.json") << result.dump(1) << "\n";
+  std::cout << "goals " << result["goals"] << ", success rate " << result["success_rate"] << ", median optimality ratio "
+            << result["median_optimality_ratio"] << ", median plan " << result["median_plan_ms"] << " ms\n"
+            << "wrote " << (out / "planning.json").string() << "\n";
+  return 0;
+}
+
+void add_experiment_plan_command(CLI::App& experiment) {
+  auto o = std::make_shared<PlanOptions>();
+  o->learn.trials = "193";
+  o->learn.recipe = "improved";
+  o->learn.out = "runs/plan";
+  CLI::App* c = experiment.add_subcommand(
+      "plan", "learn, then K goals from the true graph: situate, plan (chaotic planner), execute; write planning.json");
+  c->add_option("--workspace", o->learn.workspace, "workspace name or path")->required();
+  c->add_option("--seed", o->learn.seed, "seed of everything random")->capture_default_str();
+  c->add_option("--pairs", o->pairs, "goals to give, one after another")->capture_default_str();
+  c->add_option("--out", o->learn.out, "output directory")->capture_default_str();
+  c->add_option("--trials", o->learn.trials, "learning trials before planning (dataset sizes)")->capture_default_str();
+  c->add_option("--tests", o->learn.tests, "test travels per learning trial")->capture_default_str();
+  c->add_option("--recipe", o->learn.recipe, "training recipe: paper or improved")->capture_default_str();
+  c->add_option("--search", o->search, "planner: csd, sd, random, annealing, exhaustive")->capture_default_str();
+  c->add_flag("--replan", o->replan, "receding horizon: plan again at every situated event");
+  c->add_option("--tau-max", o->tau_max, "longest program (paper: 15)")->capture_default_str();
+  c->add_option("--set", o->learn.set, "service.param=value for one service (repeatable)");
+  c->add_option("--domain", o->learn.domain, "DDS domain (default: one of its own)");
+  c->add_option("--timeout", o->learn.timeout, "s of wall time")->capture_default_str();
+  set_action(*c, [o] {
+    apply_recipe(o->learn);
+    o->learn.plot = false;
+    return run_plan(*o);
+  });
+}
+
+}  // namespace situated::tools

@@ -1,0 +1,25 @@
+#pragma once
+// situated experiment plan: the learning protocol, then K goals taken from the true graph of
+// the workspace (situated map graph), each given to the chaotic planner as the sensory image
+// the robot met at that node; the robot stops at the next situated event, plans, executes the
+// program, and the true graph judges the route. Writes DIR/planning.json.
+#include <string>
+
+#include "experiment_learn.hpp"
+
+namespace CLI { class App; }
+
+namespace situated::tools {
+
+struct PlanOptions {
+  LearnOptions learn;            // the learning run first (trials default "193", recipe improved)
+  int pairs = 10;                // goals, one after another
+  std::string search = "csd";    // the planner's search
+  bool replan = false;           // receding horizon instead of the paper's plan-once
+  int tau_max = 15;              // longest program (paper: 15)
+};
+
+int run_plan(const PlanOptions& o);
+void add_experiment_plan_command(CLI::App& experiment);
+
+}  // namespace situated::tools
