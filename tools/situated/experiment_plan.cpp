@@ -87,7 +87,7 @@ class TruePoses {
     double plan_ms, cost;
   };
   std::map<uint32_t, Event> events;
-  std::vector<PlanMsg> plans;
+  std::deque<PlanMsg> plans;  // a deque: what points into it stays valid while more arrive
 
  private:
   static constexpr size_t kKeep = 20000;  // scans of ground truth kept to match events with
@@ -189,6 +189,7 @@ json run_pairs(const PlanOptions& o, const graph::Graph& g, const graph::Reachab
       continue;
     }
     const uint32_t n = made_v->situation_seq, d = done_v->situation_seq;
+    if (d < n || d - n > budget) throw std::runtime_error("plan answers out of order for goal " + std::to_string(goal_id));
     obs.pump_until(services, [&] { return truth.events.count(d) > 0; });
     const std::optional<int> start = node_of(n + 1), arrived = node_of(d);
     std::vector<int> visited;
