@@ -98,7 +98,9 @@ json run_test(Observer& obs, ServiceSet& services, dds::Writer<msgs::SituatorCom
     c.action = msgs::situator_command::kReset;
     cmd.write(c);
     scanned = obs.sits.size();
-    const size_t inputs_at_reset = obs.inputs.size();
+    // Counted in the situator's answers, not in events: under load it may lag far behind the
+    // robot, and the RESET takes effect at the input it handles next.
+    const size_t sits_at_reset = obs.sits.size();
     obs.pump_until(services, [&] {
       collect();
       for (size_t i = 0; situated_at < 0 && i < es.size(); ++i)
@@ -108,10 +110,10 @@ json run_test(Observer& obs, ServiceSet& services, dds::Writer<msgs::SituatorCom
                    obs.input(es[static_cast<size_t>(situated_at) + k - 1]->seq) != nullptr;
       else
         complete = es.size() >= static_cast<size_t>(o.max_steps);
-      return complete || obs.inputs.size() > inputs_at_reset + budget;
+      return complete || obs.sits.size() > sits_at_reset + budget;
     });
     if (!complete) {
-      std::cerr << "  episode " << episode << ": no answer to the RESET after " << budget << " events"
+      std::cerr << "  episode " << episode << ": no answer to the RESET after " << budget << " situations"
                 << (attempt + 1 < kResets ? ", sending it again\n" : "\n");
       es.clear();
       situated_at = -1;
