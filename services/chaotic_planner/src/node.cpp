@@ -5,6 +5,7 @@
 #include <mutex>
 
 #include "situated/msgs/borrow.hpp"
+#include "situated/msgs/model.hpp"
 #include "situated/msgs/topics.hpp"
 #include "situated/msgs/types.hpp"
 
@@ -141,11 +142,7 @@ int run(service::Context& ctx, const NodeConfig& cfg) {
     std::lock_guard<std::mutex> lock(mu);
     models.take_each([&](const msgs::Model& m) {
       try {
-        const rnn::Sizes s{static_cast<int>(m.p_dim), static_cast<int>(m.c_dim), static_cast<int>(m.hidden)};
-        Eigen::VectorXd params(m.params._length);
-        for (uint32_t i = 0; i < m.params._length; ++i) params[i] = m.params._buffer[i];
-        if (!params.allFinite()) throw std::invalid_argument("NaN or infinity in params");
-        planner.set_model(rnn::ForwardModel(s, std::move(params)));
+        planner.set_model(msgs::forward_model(m));
         model_version = m.version;
         ctx.log->info("model v{}", m.version);
       } catch (const std::exception& e) {

@@ -8,6 +8,7 @@
 #include <optional>
 
 #include "situated/msgs/borrow.hpp"
+#include "situated/msgs/model.hpp"
 #include "situated/msgs/topics.hpp"
 #include "situated/msgs/types.hpp"
 
@@ -68,11 +69,8 @@ int run(service::Context& ctx, const NodeConfig& cfg) {
     std::lock_guard<std::mutex> lock(mu);
     models.take_each([&](const msgs::Model& m) {
       try {
-        rnn::Sizes s{static_cast<int>(m.p_dim), static_cast<int>(m.c_dim), static_cast<int>(m.hidden)};
-        Eigen::VectorXd params(m.params._length);
-        for (uint32_t i = 0; i < m.params._length; ++i) params[i] = m.params._buffer[i];
-        if (!params.allFinite()) throw std::invalid_argument("NaN or infinity in params");
-        situator.emplace(rnn::ForwardModel(s, std::move(params)), cfg.situator);
+        situator.emplace(msgs::forward_model(m), cfg.situator);
+        const rnn::Sizes& s = situator->model().sizes();
         model_version = m.version;
         ctx.log->info("model v{} ({}-{}-{}): situating from a random context", m.version, s.p + 1 + s.c, s.hidden,
                       s.p + s.c);
