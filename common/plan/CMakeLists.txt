@@ -10,3 +10,7 @@ add_library(situated_plan STATIC
   src/search.cpp)
 target_include_directories(situated_plan PUBLIC ${CMAKE_CURRENT_SOURCE_DIR}/include)
 target_link_libraries(situated_plan PUBLIC situated_rnn Eigen3::Eigen situated_core PRIVATE situated_warnings)
+# Unoptimised Eigen code is ~2,000x slower than Release here (one CSD iteration: ~2 us in Release,
+# ~4 ms at -O0 under ASan+UBSan), which makes the planner's tests take minutes in Debug and
+# sanitizer builds; -O1 keeps every sanitizer check and brings it to ~tens of us.
+target_compile_options(situated_plan PRIVATE $<$<CONFIG:Debug>:-O1>)

@@ -107,6 +107,9 @@ TEST(Situator, LookaheadServiceAnswersAndRefusesBadRequests) {
   ASSERT_TRUE(models.wait_for_matched(1, 20s));
   const rnn::ForwardModel model = rnn::ForwardModel::random(rnn::sizes_defaults(), 1.0, 7);
   publish_model(models, model, 3, 1);  // one weight short: dropped
+  // (latched, depth 1: the next model would replace it before delivery, so wait for the verdict)
+  for (int i = 0; i < 200 && read_file(out / "situator.log").find("dropped a model") == std::string::npos; ++i)
+    std::this_thread::sleep_for(50ms);
   publish_model(models, model, 4);
 
   auto ask = [&](uint32_t id, std::vector<float> c, std::vector<float> p0, std::vector<uint8_t> program) {

@@ -15,23 +15,19 @@
 namespace situated::tools {
 
 namespace {
-constexpr const char* kBinary = "situated_bench_train";
-}  // namespace
-
-void add_bench_train_command(CLI::App& bench) {
-  CLI::App* cmd = bench.add_subcommand(
-      "train",
-      "situated_rnn's BPTT training against libtorch, one thread each, and their gradients (runs "
-      "situated_bench_train with these arguments: `situated bench train --help`)");
+// `situated bench NAME ARGS...` runs `BINARY ARGS...` in its place.
+void add_external(CLI::App& bench, const std::string& name, const std::string& binary, const std::string& what) {
+  CLI::App* cmd = bench.add_subcommand(name, what + " (runs " + binary + " with these arguments: `situated bench " +
+                                                 name + " --help`)");
   // Every argument, --help included, goes to situated_bench_train.
   cmd->set_help_flag();
   cmd->prefix_command();
-  set_action(*cmd, [cmd]() -> int {
+  set_action(*cmd, [cmd, name, binary]() -> int {
     std::string program;
     try {
-      program = launch::find_binary(kBinary);
+      program = launch::find_binary(binary);
     } catch (const std::exception& e) {
-      std::cerr << "situated bench train: " << e.what() << '\n';
+      std::cerr << "situated bench " << name << ": " << e.what() << '\n';
       return kExitFailure;
     }
     std::vector<std::string> args{program};
@@ -42,9 +38,20 @@ void add_bench_train_command(CLI::App& bench) {
     std::cout.flush();
     std::cerr.flush();
     ::execv(program.c_str(), argv.data());  // returns only on failure; else its exit code is ours
-    std::cerr << "situated bench train: cannot run " << program << ": " << std::strerror(errno) << '\n';
+    std::cerr << "situated bench " << name << ": cannot run " << program << ": " << std::strerror(errno) << '\n';
     return kExitFailure;
   });
+}
+}  // namespace
+
+void add_bench_train_command(CLI::App& bench) {
+  add_external(bench, "train", "situated_bench_train",
+               "situated_rnn's BPTT training against libtorch, one thread each, and their gradients");
+}
+
+void add_bench_plan_command(CLI::App& bench) {
+  add_external(bench, "plan", "situated_bench_plan",
+               "one 2,500-iteration CSD plan and the whole d2 study, against plain model steps");
 }
 
 }  // namespace situated::tools

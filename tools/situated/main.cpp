@@ -34,6 +34,7 @@ int main(int argc, char** argv) {
   CLI::App& bench = situated::tools::add_group(app, "bench", "Benchmarks (ratios against baselines measured in the same run)");
   situated::tools::add_bench_pipeline_command(bench);
   situated::tools::add_bench_train_command(bench);
+  situated::tools::add_bench_plan_command(bench);
 
   try {
     app.parse(argc, argv);

@@ -53,6 +53,7 @@ struct MapGraphOptions {
   double heading_gap_deg = 10.0;    // deg, a gap this wide in a place's headings splits it (probe.heading_gap)
   int tau_max = 15;                 // steps, paper: tau_max = 15
   bool routes = true;               // write the shortest routes of all pairs within tau_max
+  int routes_max_nodes = 200;       // larger graphs get no all-pairs arrays (min_steps, routes) in graph.json
   int check_pairs = 200;            // random pairs whose shortest route is executed in the simulator
   bool quiet = false;
 };
@@ -110,8 +111,13 @@ int run_map_graph(MapGraphOptions o) {
       "distance: a route is the least total travel distance within tau_max steps (ties: fewer steps); "
       "steps = events passed; program = one decision per step (0 at terminals), what Detector::set_plan takes "
       "(terminal points take an entry); branch_plan = the branch decisions only (plan_steps_terminals off)";
-  j["min_steps"] = reach.min_steps;
-  if (o.routes) j["routes"] = graph::routes_json(g, o.tau_max);
+  if (g.size() <= o.routes_max_nodes) {
+    j["min_steps"] = reach.min_steps;
+    if (o.routes) j["routes"] = graph::routes_json(g, o.tau_max);
+  } else {
+    std::cerr << "map graph: " << g.size() << " nodes > --routes-max-nodes " << o.routes_max_nodes
+              << ": min_steps and routes left out of " << o.out << "\n";
+  }
   {
     std::ofstream f(o.out);
     if (!f) throw std::runtime_error("cannot write " + o.out);
@@ -163,7 +169,8 @@ void add_map_graph_command(CLI::App& map) {
   CLI::App* c = map.add_subcommand(
       "graph",
       "probe the noise-free simulator for the workspace's true topological graph (evaluation ground truth): "
-      "nodes = branch/terminal points with arrival heading, edges = (node, decision) -> next node with distance");
+      "nodes = branch/terminal points with arrival heading, edges = (node, decision) -> next node with distance; "
+      "routes = least total travel distance within --tau-max steps (step counts kept); see tools/graph/README.md");
   graph::ProbeConfig& p = o->probe;
   c->add_option("--workspace", o->workspace, "workspace name (deploy/workspaces) or path (.yaml map_server, .txtpb)")->required();
   c->add_option("--out", o->out, "graph.json to write")->capture_default_str();
@@ -171,6 +178,7 @@ void add_map_graph_command(CLI::App& map) {
   c->add_option("--events-out", o->events_path, "also write every probed event (pose, kind, node) as JSON");
   c->add_option("--seed", p.seed, "seed of the start poses and the random decisions")->capture_default_str();
   c->add_option("--starts", p.starts, "start poses: the workspace's own + seeded free poses")->capture_default_str();
+  c->add_option("--start-clearance", p.start_clearance, "m, clearance of a seeded start pose")->capture_default_str();
   c->add_option("--wander-events", p.wander_events, "events per start under random decisions")->capture_default_str();
   c->add_option("--warmup", p.warmup_events, "first events of each start left out")->capture_default_str();
   c->add_option("--trials", p.trials_per_decision, "trials per (node, decision), at least")->capture_default_str();
@@ -180,6 +188,8 @@ void add_map_graph_command(CLI::App& map) {
   c->add_option("--heading-gap-deg", o->heading_gap_deg, "deg, a gap this wide in the arrival headings at a place splits it into nodes")->capture_default_str();
   c->add_option("--tau-max", o->tau_max, "steps, horizon of the reachable pairs and routes (paper: 15)")->capture_default_str();
   c->add_flag("!--no-routes", o->routes, "leave the all-pairs routes out of graph.json");
+  c->add_option("--routes-max-nodes", o->routes_max_nodes, "graphs with more nodes get no min_steps/routes arrays")
+      ->capture_default_str();
   c->add_option("--check-pairs", o->check_pairs, "random pairs whose shortest route is executed in the simulator (0: none)")
       ->capture_default_str();
   c->add_flag("--quiet", o->quiet, "no progress on stderr");

@@ -69,6 +69,13 @@ SdConfig sd_config_defaults() {
   return c;
 }
 
+SdConfig sd_config_paper() {
+  SdConfig c = sd_config_defaults();
+  c.past_tau = PastTau::kNoForce;
+  c.gradient_clip = 0.0;
+  return c;
+}
+
 CsdConfig csd_config_defaults() {
   CsdConfig c;
   c.iterations = 2500;

@@ -12,6 +12,15 @@
 
 namespace situated::plan::test {
 
+// Unoptimised builds (Debug, the sanitizer build) run rnn::train ~100x slower than Release: the
+// tests that train a model run in Release only, and long searches get fewer iterations there.
+#ifdef NDEBUG
+inline constexpr bool kOptimisedBuild = true;
+#else
+inline constexpr bool kOptimisedBuild = false;
+#endif
+inline int scaled(int iterations) { return kOptimisedBuild ? iterations : iterations / 4; }
+
 // p0, c0 and the goal uniform in [0.1, 0.9] (the range of the project's sensory units).
 inline Problem random_problem(const rnn::Sizes& sizes, Rng& rng) {
   Problem p{Eigen::VectorXd(sizes.p), Eigen::VectorXd(sizes.c), Eigen::VectorXd(sizes.p)};

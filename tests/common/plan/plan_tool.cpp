@@ -5,6 +5,8 @@
 //     goal=3 start=0 seeds=5 iterations=2500 train=4000 d2= kappa= mu= gamma= eps= T=
 //     tau_rule=full|goal motor=raw|clip|squash past=none|bin|freeze integ=explicit|semi clip=
 //     distance=sq|lin sd_eta= sd_alpha= study=1 verbose=1 paper=1
+//     hand=1 (the hand-built model instead of a trained one) gain=20
+//     eval=1: every (start, goal) pair, train seeds 1..3 (1 model with hand=1), CSD seeds 1..seeds
 #include "toy_env.hpp"
 
 #include "situated/plan/plan.hpp"
@@ -53,10 +55,12 @@ int main(int argc, char** argv) {
   const bool verbose = num(args, "verbose", 0) != 0;
   const test::ToyEnv env = test::make_toy_env();
   const auto t0 = std::chrono::steady_clock::now();
+  const bool hand = num(args, "hand", 0) != 0;
   const rnn::ForwardModel model =
-      test::train_toy_model(env, static_cast<int>(num(args, "train", 4000)), static_cast<std::uint64_t>(num(args, "train_seed", 1)));
+      hand ? test::hand_model(env, num(args, "gain", 20.0))
+           : test::train_toy_model(env, static_cast<int>(num(args, "train", 4000)), static_cast<std::uint64_t>(num(args, "train_seed", 1)));
   const double train_s = std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
-  const Problem problem = test::situated_problem(model, env, start, goal, 7);
+  const Problem problem = hand ? test::hand_problem(env, start, goal) : test::situated_problem(model, env, start, goal, 7);
 
   CostConfig cc = num(args, "paper", 0) != 0 ? cost_config_paper() : cost_config_defaults();
   CsdConfig csd = num(args, "paper", 0) != 0 ? csd_config_paper() : csd_config_defaults();
@@ -85,12 +89,12 @@ int main(int argc, char** argv) {
     // 1..seeds: how often the best sampled program reaches the goal by a shortest route
     int ok = 0, reach = 0, runs = 0;
     double mean_distinct = 0.0;
-    for (std::uint64_t ts = 1; ts <= 3; ++ts) {
+    for (std::uint64_t ts = 1; ts <= (hand ? 1u : 3u); ++ts) {
       const rnn::ForwardModel m = ts == 1 ? model : test::train_toy_model(env, static_cast<int>(num(args, "train", 4000)), ts);
       for (int s0 = 0; s0 < 5; ++s0)
         for (int g = 0; g < 5; ++g) {
           if (g == s0) continue;
-          CostFunction c(m, test::situated_problem(m, env, s0, g, 7), cc);
+          CostFunction c(m, hand ? test::hand_problem(env, s0, g) : test::situated_problem(m, env, s0, g, 7), cc);
           const int shortest = test::shortest_steps(env, s0, g);
           for (int seed = 1; seed <= seeds; ++seed) {
             csd.seed = static_cast<std::uint64_t>(seed);

@@ -83,12 +83,26 @@ TEST(planBaselines, ExhaustiveFindsAKnownGoal) {
   }
 }
 
+// Every (start, goal) pair of the toy workspace: the exhaustive optimum is a shortest route, on
+// the hand-built model (every build) and on a trained one (Release).
 TEST(planBaselines, ExhaustiveFindsTheShortestRouteOnTheToyWorkspace) {
   const test::ToyEnv env = test::make_toy_env();
-  const rnn::ForwardModel model = test::train_toy_model(env, 4000, 1);
+  const rnn::ForwardModel hand = test::hand_model(env);
+  ExhaustiveConfig ex = exhaustive_config_defaults();
+  ex.max_length = test::kOptimisedBuild ? 15 : 8;
+  for (int start = 0; start < 5; ++start)
+    for (int goal = 0; goal < 5; ++goal) {
+      if (goal == start) continue;
+      CostFunction cost(hand, test::hand_problem(env, start, goal), cost_config_defaults());
+      const ProgramResult e = exhaustive_search(cost, ex);
+      EXPECT_EQ(test::run_program(env, start, e.program), goal) << start << " -> " << goal << ": " << e.program;
+      EXPECT_EQ(e.tau, test::shortest_steps(env, start, goal)) << start << " -> " << goal << ": " << e.program;
+    }
+  if (!test::kOptimisedBuild) return;
+  const rnn::ForwardModel trained = test::train_toy_model(env, 4000, 1);
   for (const int goal : {1, 2, 3, 4}) {
-    CostFunction cost(model, test::situated_problem(model, env, 0, goal, 7), cost_config_defaults());
-    const ProgramResult e = exhaustive_search(cost, exhaustive_config_defaults());
+    CostFunction cost(trained, test::situated_problem(trained, env, 0, goal, 7), cost_config_defaults());
+    const ProgramResult e = exhaustive_search(cost, ex);
     EXPECT_EQ(test::run_program(env, 0, e.program), goal) << e.program;
     EXPECT_EQ(e.tau, test::shortest_steps(env, 0, goal)) << e.program;
   }

@@ -6,7 +6,6 @@
 #include "situated/plan/cost.hpp"
 #include "situated/plan/detail/cascade.hpp"
 #include "situated/plan/detail/logistic.hpp"
-#include "situated/plan/search.hpp"
 #include "situated/rnn/model.hpp"
 
 #include <gtest/gtest.h>
@@ -15,6 +14,7 @@
 #include <cmath>
 #include <limits>
 #include <ostream>
+#include <sstream>
 #include <stdexcept>
 #include <string>
 
@@ -92,7 +92,9 @@ TEST_P(GradientTest, EveryTermMatchesCentralDifferences) {
     const Eigen::VectorXd sum = cfg.eps * g.goal + cfg.gamma * g.distance + cfg.mu * g.binarisation;
     EXPECT_LT((sum - total).cwiseAbs().maxCoeff(), 1e-12);
   }
-  RecordProperty("worst_relative_error", std::to_string(worst));
+  std::ostringstream w;
+  w << std::scientific << worst;
+  RecordProperty("worst_relative_error", w.str());
 }
 
 INSTANTIATE_TEST_SUITE_P(

@@ -12,6 +12,7 @@
 #include <gtest/gtest.h>
 
 #include <cmath>
+#include <initializer_list>
 #include <memory>
 #include <numeric>
 #include <string>
@@ -21,15 +22,7 @@ namespace {
 
 using test::expect_throw_naming;
 using test::random_problem;
-
-// Fewer iterations in unoptimised (Debug, sanitizer) builds, which run the cascade ~20x slower.
-int scaled(int iterations) {
-#ifdef NDEBUG
-  return iterations;
-#else
-  return iterations / 4;
-#endif
-}
+using test::scaled;
 
 struct RandomTask {
   rnn::ForwardModel model;
@@ -213,60 +206,89 @@ TEST(planSearch, StablePhaseCycle) {
   EXPECT_EQ(detail::stable_phase_cycle(cfg, 39700.0), 99);
 }
 
-// The planner on a model trained on the 5-state toy workspace, situated at state 0: the CSD's best
-// sampled program reaches the goal, and for most seeds it is a shortest one.
+// The planner on the 5-state toy workspace (toy_env.hpp), situated at state 0: the CSD's best
+// sampled program reaches the goal, and for most seeds by a shortest route. On the hand-built
+// model of the workspace in every build, on a model trained by rnn::train in Release.
 class planToyWorkspace : public ::testing::Test {
  protected:
   static void SetUpTestSuite() {
     env_ = std::make_unique<test::ToyEnv>(test::make_toy_env());
-    model_ = std::make_unique<rnn::ForwardModel>(test::train_toy_model(*env_, 4000, 1));
+    model_ = std::make_unique<rnn::ForwardModel>(test::hand_model(*env_));
   }
   static void TearDownTestSuite() {
     model_.reset();
     env_.reset();
   }
+
+  // For each goal, CSD runs from seeds 1..5: every best program reaches the goal, at least 3 are
+  // shortest.
+  static void expect_shortest_programs(const rnn::ForwardModel& model, bool trained,
+                                       std::initializer_list<int> goals, int iterations) {
+    for (const int goal : goals) {
+      const Problem pr = trained ? test::situated_problem(model, *env_, 0, goal, 7)
+                                 : test::hand_problem(*env_, 0, goal);
+      CostFunction cost(model, pr, cost_config_defaults());
+      const int shortest = test::shortest_steps(*env_, 0, goal);
+      int found = 0;
+      for (std::uint64_t seed = 1; seed <= 5; ++seed) {
+        CsdConfig cfg = csd_config_defaults();
+        cfg.iterations = iterations;
+        cfg.seed = seed;
+        const SearchResult r = run_csd(cost, cfg);
+        ASSERT_FALSE(r.diverged);
+        const ProgramResult b = best_program(r);
+        const int reached = test::run_program(*env_, 0, b.program);
+        EXPECT_EQ(reached, goal) << "goal " << goal << " seed " << seed << ": " << b.program;
+        if (reached == goal && b.tau == shortest) ++found;
+      }
+      EXPECT_GE(found, 3) << "goal " << goal << ": " << found << " of 5 seeds found a shortest program";
+    }
+  }
+
   static std::unique_ptr<test::ToyEnv> env_;
   static std::unique_ptr<rnn::ForwardModel> model_;
 };
 std::unique_ptr<test::ToyEnv> planToyWorkspace::env_;
 std::unique_ptr<rnn::ForwardModel> planToyWorkspace::model_;
 
-TEST_F(planToyWorkspace, ModelPredictsTheWorkspace) {
-  const Problem pr = test::situated_problem(*model_, *env_, 0, 3, 7);
-  CostFunction cost(*model_, pr, cost_config_defaults());
+TEST_F(planToyWorkspace, HandBuiltModelIsTheWorkspace) {
+  CostFunction cost(*model_, test::hand_problem(*env_, 0, 3), cost_config_defaults());
+  for (const std::string prog : {"0", "1", "10", "01", "110", "0101", "111111111111111"}) {
+    const ProgramResult r = cost.score(prog);
+    const int s = test::run_program(*env_, 0, prog);
+    EXPECT_LT((r.predicted.rightCols(1) - env_->emission[static_cast<std::size_t>(s)]).cwiseAbs().maxCoeff(), 1e-3)
+        << prog;
+  }
+  EXPECT_EQ(test::shortest_steps(*env_, 0, 3), 2);
+  EXPECT_EQ(test::shortest_steps(*env_, 0, 4), 2);
+}
+
+TEST_F(planToyWorkspace, CsdFindsTheShortestProgram) {
+  if (test::kOptimisedBuild) {
+    expect_shortest_programs(*model_, false, {1, 2, 3, 4}, 10000);
+  } else {
+    expect_shortest_programs(*model_, false, {4}, 10000);
+  }
+}
+
+TEST_F(planToyWorkspace, CsdFindsTheShortestProgramOnATrainedModel) {
+  if (!test::kOptimisedBuild) GTEST_SKIP() << "rnn::train is too slow unoptimised; runs in Release";
+  const rnn::ForwardModel trained = test::train_toy_model(*env_, 4000, 1);
+  CostFunction cost(trained, test::situated_problem(trained, *env_, 0, 3, 7), cost_config_defaults());
   for (const std::string prog : {"0", "1", "10", "01", "110", "0101"}) {
     const ProgramResult r = cost.score(prog);
     const int s = test::run_program(*env_, 0, prog);
     EXPECT_LT((r.predicted.rightCols(1) - env_->emission[static_cast<std::size_t>(s)]).cwiseAbs().maxCoeff(), 0.05)
         << prog;
   }
-}
-
-TEST_F(planToyWorkspace, CsdFindsTheShortestProgram) {
-  for (const int goal : {3, 4}) {
-    const Problem pr = test::situated_problem(*model_, *env_, 0, goal, 7);
-    CostFunction cost(*model_, pr, cost_config_defaults());
-    const int shortest = test::shortest_steps(*env_, 0, goal);
-    ASSERT_EQ(shortest, 2);
-    int found = 0;
-    for (std::uint64_t seed = 1; seed <= 5; ++seed) {
-      CsdConfig cfg = csd_config_defaults();
-      cfg.iterations = scaled(10000);
-      cfg.seed = seed;
-      const SearchResult r = run_csd(cost, cfg);
-      ASSERT_FALSE(r.diverged);
-      const ProgramResult b = best_program(r);
-      EXPECT_EQ(test::run_program(*env_, 0, b.program), goal) << "seed " << seed << ": " << b.program;
-      if (b.tau == shortest && test::run_program(*env_, 0, b.program) == goal) ++found;
-    }
-    EXPECT_GE(found, 3) << "goal " << goal;
-  }
+  // 50 samples: with 25 (10,000 iterations) 2 of 5 seeds found "01" for goal 4 on this model
+  expect_shortest_programs(trained, true, {3, 4}, 20000);
 }
 
 // Section 5.3 on the toy task: every d2 gives one sample per cycle; the diversity of the programs
 // falls as d2 grows (Fig. 12).
 TEST_F(planToyWorkspace, D2Study) {
-  const Problem pr = test::situated_problem(*model_, *env_, 0, 3, 7);
+  const Problem pr = test::hand_problem(*env_, 0, 3);
   CostFunction cost(*model_, pr, cost_config_defaults());
   D2StudyConfig study = d2_study_config_defaults();
   study.iterations = scaled(16000);
@@ -286,7 +308,7 @@ TEST_F(planToyWorkspace, D2Study) {
     EXPECT_FALSE(run.diverged);
   }
   EXPECT_GT(st.runs.front().distinct, st.runs.back().distinct);
-  EXPECT_LE(st.runs.back().distinct, 3);
+  EXPECT_EQ(st.runs.back().distinct, 1);  // section 5.3: at d2 = 5.4 no state transition
 }
 
 TEST(planSearch, BadConfigThrowsNamingTheField) {

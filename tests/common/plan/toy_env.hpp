@@ -1,7 +1,8 @@
-// A 5-state deterministic toy workspace for the planner tests and tools, with a forward model
-// trained on it by rnn::train: branch points with distinct sensory vectors laid out like the
-// project's p (3 lattice units, the travel distance p^l at index 3, the terminal flag), every leg
-// the same length, so the cheapest program to a goal is the one with the fewest steps.
+// A 5-state deterministic toy workspace for the planner tests and tools, and two forward models of
+// it: one built by hand (exact, instant) and one trained by rnn::train. Branch points have
+// distinct sensory vectors laid out like the project's p (3 lattice units, the travel distance
+// p^l at index 3, the terminal flag), every leg the same length, so the cheapest program to a
+// goal is the one with the fewest steps.
 #pragma once
 
 #include "situated/core/random.hpp"
@@ -13,6 +14,7 @@
 #include <Eigen/Core>
 
 #include <array>
+#include <cmath>
 #include <cstdint>
 #include <string>
 #include <vector>
@@ -28,8 +30,9 @@ struct ToyEnv {
 // steps are: 1 "0", 2 "1", 3 "10", 4 "01" (each the only program of its length that gets there).
 inline ToyEnv make_toy_env() {
   ToyEnv env;
+  // corners of the lattice cube: each an extreme point, so one logistic unit can detect it
   const double lattice[5][3] = {{0.1, 0.1, 0.9}, {0.9, 0.1, 0.1}, {0.1, 0.9, 0.1},
-                                {0.9, 0.9, 0.9}, {0.5, 0.1, 0.5}};
+                                {0.9, 0.9, 0.9}, {0.1, 0.1, 0.1}};
   const int jump[5] = {2, 4, 0, 1, 3};
   for (int s = 0; s < 5; ++s) {
     Eigen::VectorXd e(5);
@@ -75,6 +78,47 @@ inline rnn::Dataset toy_walk(const ToyEnv& env, int n, int start, Rng& rng, int&
   }
   end = s;
   return d;
+}
+
+// A 10-12-9 net that implements the workspace by construction. Hidden unit 2 s + b detects
+// "p is state s's emission and x = b": its input is K (a_s(p) + c_b(x) - 1.5) with
+// a_s(p) = (sum_i (e_si - 0.5)(p_i - 0.5) - 0.16) / 0.32 (1 at e_s, <= 0 at the other corners) and
+// c_1 = x, c_0 = 1 - x; its output weights are the logits of the next state's emission. The
+// distance and flag units and the context are constants (0.5, 0.1, 0.5). Predictions are within
+// ~1e-4 of the emissions for binary programs, and smooth in x between them.
+inline rnn::ForwardModel hand_model(const ToyEnv& env, double gain = 20.0) {
+  const rnn::Sizes sizes = rnn::sizes_defaults();
+  Eigen::VectorXd theta = Eigen::VectorXd::Zero(rnn::param_layout(sizes).size);
+  rnn::ParamViews w = rnn::param_views(theta, sizes);
+  const auto logit = [](double y) { return std::log(y / (1.0 - y)); };
+  for (int s = 0; s < 5; ++s)
+    for (int b = 0; b < 2; ++b) {
+      const Eigen::Index j = 2 * s + b;
+      const Eigen::VectorXd& e = env.emission[static_cast<std::size_t>(s)];
+      double offset = 0.0;
+      for (Eigen::Index i = 0; i < 3; ++i) {
+        w.w1(j, i) = gain * (e(i) - 0.5) / 0.32;
+        offset += 0.5 * (e(i) - 0.5);
+      }
+      w.w1(j, 5) = gain * (b == 1 ? 1.0 : -1.0);
+      w.b1(j) = gain * (-(offset + 0.16) / 0.32 + (b == 1 ? 0.0 : 1.0) - 1.5);
+      const Eigen::VectorXd& next = env.emission[static_cast<std::size_t>(env.next[static_cast<std::size_t>(s)][static_cast<std::size_t>(b)])];
+      for (Eigen::Index i = 0; i < 3; ++i) w.w2(i, j) = logit(next(i));
+    }
+  w.b1(10) = -gain;  // unused hidden units: off
+  w.b1(11) = -gain;
+  w.b2(3) = logit(0.5);  // p^l: every leg the same length
+  w.b2(4) = logit(0.1);  // terminal flag: a branch everywhere
+  return rnn::ForwardModel(sizes, theta);
+}
+
+// The situated state of the hand-built model at `state` (its context is unused).
+inline Problem hand_problem(const ToyEnv& env, int state, int goal) {
+  Problem pr;
+  pr.p0 = env.emission[static_cast<std::size_t>(state)];
+  pr.c0 = Eigen::VectorXd::Constant(4, 0.5);
+  pr.goal = env.emission[static_cast<std::size_t>(goal)];
+  return pr;
 }
 
 // The paper's 10-12-9 net trained on a 200-sample walk (entrainment then closed loop, 15-step

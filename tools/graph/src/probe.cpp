@@ -206,7 +206,12 @@ class Prober {
     Rng rng(cfg_.seed);
     while (static_cast<int>(poses.size()) < cfg_.starts) {
       fc.seed = rng.next_u64();
-      poses.push_back(geometry::pick_free_pose(world_, fc));
+      try {
+        poses.push_back(geometry::pick_free_pose(world_, fc));
+      } catch (const std::runtime_error& e) {
+        throw std::runtime_error("graph probe: no start pose with " + fmt(cfg_.start_clearance) +
+                                 " m clearance (start_clearance): " + e.what());
+      }
     }
     return poses;
   }

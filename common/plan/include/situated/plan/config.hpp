@@ -86,6 +86,8 @@ struct SdConfig {
 // tau binarised; gradient clip 20 (= mu: never reached inside [-0.5, 1.5]); initial x uniform in
 // [0.4, 0.6] (near the barrier, so that the goal gradient chooses the well); seed 1; no record.
 SdConfig sd_config_defaults();
+// sd_config_defaults() with the paper's literal choices: PastTau::kNoForce, no gradient clip.
+SdConfig sd_config_paper();
 
 // The chaotic steepest descent, eqs. (7)-(8): per motor unit
 //   m x'' + [d0 sin(omega t) + d1] x' + d2 x'^2 sgn(x') = -kappa dE/dx_n.

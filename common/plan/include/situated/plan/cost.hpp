@@ -73,6 +73,8 @@ class CostFunction {
   // eps E_g + gamma E_c, scored as score() would (one lookahead).
   ProgramResult score_best_prefix(const std::string& program);
 
+  // The kernel behind forward() / gradient() without their argument checks, for the searches of
+  // this library (search.cpp, baselines.cpp). Not an API.
   detail::CostCore& core() { return *core_; }
 
  private:
