@@ -16,6 +16,7 @@ PACKAGES=(
   libgtest-dev libgmock-dev libbenchmark-dev
   python3-matplotlib python3-numpy
   iproute2 procps
+  docker-compose            # lints docker-compose.yml in the tests (no engine is needed)
 )
 if [[ "${1:-}" == "--bench" ]]; then
   PACKAGES+=(libtorch-dev)

@@ -85,3 +85,8 @@ add_executable(integration_plan_test integration/plan_test.cpp)
   target_compile_definitions(integration_plan_test PRIVATE SITUATED_BIN_DIR="${CMAKE_RUNTIME_OUTPUT_DIRECTORY}")
   add_dependencies(integration_plan_test situated chaotic_planner kohonen_encoder situator world_simulator sensor_driver branch_detector)
   gtest_discover_tests(integration_plan_test DISCOVERY_TIMEOUT 30 PROPERTIES LABELS integration TIMEOUT 200)
+
+# The Docker deployment: docker-compose.yml validates and every service's config file loads.
+add_test(NAME DeployCompose.ConfigsAndCompose
+  COMMAND bash ${SITUATED_SOURCE_DIR}/tests/deploy/compose_test.sh ${CMAKE_RUNTIME_OUTPUT_DIRECTORY} ${SITUATED_SOURCE_DIR})
+set_tests_properties(DeployCompose.ConfigsAndCompose PROPERTIES LABELS deploy TIMEOUT 60)

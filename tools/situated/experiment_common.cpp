@@ -2,16 +2,53 @@
 
 #include <unistd.h>
 
+#include <chrono>
+#include <cstring>
 #include <sstream>
+#include <thread>
+
+#include "situated/dds/dds.hpp"
 #include <stdexcept>
 
 namespace situated::tools {
 
 namespace fs = std::filesystem;
 
+bool domain_in_use(int domain) {
+  constexpr auto kListen = std::chrono::milliseconds(400);
+  dds::Participant probe(static_cast<dds_domainid_t>(domain));
+  const dds_entity_t reader = dds_create_reader(probe.handle(), DDS_BUILTIN_TOPIC_DCPSPARTICIPANT, nullptr, nullptr);
+  if (reader < 0) return false;
+  const auto until = std::chrono::steady_clock::now() + kListen;
+  int others = 0;
+  while (std::chrono::steady_clock::now() < until && others == 0) {
+    std::this_thread::sleep_for(std::chrono::milliseconds(50));
+    void* samples[16] = {};
+    dds_sample_info_t infos[16];
+    const int n = dds_read(reader, samples, infos, 16, 16);
+    others = 0;
+    for (int i = 0; i < n; ++i) {
+      const auto* p = static_cast<const dds_builtintopic_participant_t*>(samples[i]);
+      dds_guid_t own;
+      if (infos[i].valid_data && infos[i].instance_state == DDS_IST_ALIVE &&
+          dds_get_guid(probe.handle(), &own) == DDS_RETCODE_OK && std::memcmp(&own, &p->key, sizeof own) != 0)
+        ++others;
+    }
+    if (n > 0) dds_return_loan(reader, samples, n);
+  }
+  return others > 0;
+}
+
 int experiment_domain(int requested) {
   constexpr int kFirst = 150, kCount = 80;  // domains 150-229: clear of the tests (10-49)
-  return requested >= 0 ? requested : kFirst + static_cast<int>(getpid() % kCount);
+  if (requested >= 0) return requested;
+  // Experiments run side by side: start from one derived from the PID, skip the busy ones.
+  const int start = static_cast<int>(getpid() % kCount);
+  for (int i = 0; i < kCount; ++i) {
+    const int d = kFirst + (start + i) % kCount;
+    if (!domain_in_use(d)) return d;
+  }
+  throw std::runtime_error("no free DDS domain in 150-229");
 }
 
 ServiceSet::ServiceSet(const fs::path& out, int domain, bool lockstep) : log_dir_(out / "logs") {

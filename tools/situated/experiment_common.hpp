@@ -11,7 +11,12 @@ namespace situated::tools {
 
 // The domain of an experiment: the one asked for, else one of its own from the PID (150-229),
 // so that experiments and tests running side by side never meet.
+// Skips domains where another participant answers (domain_in_use).
 int experiment_domain(int requested);
+
+// True when a participant other than a probe of ours is on the domain: the probe listens for
+// the others' announcements for 0.4 s (peers on loopback answer within milliseconds).
+bool domain_in_use(int domain);
 
 // Starts services with "--domain D [--lockstep]" and their logs in <out>/logs/<name>.log.
 class ServiceSet {

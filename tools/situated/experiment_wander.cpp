@@ -14,6 +14,7 @@
 #include <map>
 
 #include "command.hpp"
+#include "experiment_common.hpp"
 #include "plots.hpp"
 #include "situated/dds/dds.hpp"
 #include "situated/launch/process.hpp"
@@ -48,7 +49,7 @@ int run_wander(const WanderOptions& o) {
   const std::string ws_path = workspace::resolve_workspace(o.workspace, workspace::default_search_dirs()).string();
   const workspace::Workspace ws = workspace::load_workspace(ws_path);  // fails early on a bad map
   fs::create_directories(fs::path(o.out) / "logs");
-  const int domain = o.domain >= 0 ? o.domain : 150 + static_cast<int>(getpid() % 80);
+  const int domain = experiment_domain(o.domain);
   const std::string dom = std::to_string(domain);
   const std::string seed = std::to_string(o.seed);
   const bool ls = !o.realtime;

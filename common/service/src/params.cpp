@@ -110,7 +110,12 @@ void Params::apply_cli() {
 
 std::string Params::to_yaml() const {
   std::ostringstream os;
-  for (const std::string& name : order_) os << name << ": " << entries_.at(name).get() << "  # " << entries_.at(name).help << "\n";
+  for (const std::string& name : order_) {
+    const Entry& e = entries_.at(name);
+    const std::string v = e.get();
+    // An empty text must read back as empty, not as YAML's null.
+    os << name << ": " << (v.empty() && e.type == "text" ? "\"\"" : v) << "  # " << e.help << "\n";
+  }
   return os.str();
 }
 
