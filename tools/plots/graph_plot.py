@@ -15,6 +15,7 @@ import matplotlib
 matplotlib.use("Agg")
 import matplotlib.pyplot as plt  # noqa: E402
 import numpy as np  # noqa: E402
+from occupancy import draw_map  # noqa: E402
 
 
 def main():
@@ -22,16 +23,9 @@ def main():
         sys.exit(__doc__)
     data = json.load(open(sys.argv[1]))
     g = json.load(open(sys.argv[2]))
-    m = data["map"]
-    w, h, res = m["width"], m["height"], m["resolution"]
-    ox, oy = m["origin"][0], m["origin"][1]
-    grid = np.array(m["data"], dtype=float).reshape(h, w)
-    shade = np.where(grid < 0, 0.75, 1.0 - grid / 100.0)
-
     nodes = {n["id"]: n for n in g["nodes"]}
     fig, ax = plt.subplots(figsize=(10, 9))
-    extent = [ox, ox + w * res, oy, oy + h * res]
-    ax.imshow(shade, cmap="gray", vmin=0, vmax=1, origin="lower", extent=extent, interpolation="nearest")
+    extent = draw_map(ax, data["map"])
     colours = {0: "tab:blue", 1: "tab:orange"}
     for e in g["edges"]:
         src = nodes[e["from"]]
@@ -54,8 +48,8 @@ def main():
         ax.annotate("", xy=(n["x"] + dx, n["y"] + dy), xytext=(n["x"], n["y"]),
                     arrowprops=dict(arrowstyle="-|>", color="k", lw=1.2), zorder=5)
         ax.text(n["x"] - 0.6 * dx + 0.05, n["y"] - 0.6 * dy + 0.05, str(n["id"]), fontsize=8, weight="bold", zorder=6)
-    xs = [n["x"] for n in g["nodes"]] or [ox, ox + w * res]
-    ys = [n["y"] for n in g["nodes"]] or [oy, oy + h * res]
+    xs = [n["x"] for n in g["nodes"]] or [extent[0], extent[1]]
+    ys = [n["y"] for n in g["nodes"]] or [extent[2], extent[3]]
     pad = 1.0
     ax.set_xlim(max(extent[0], min(xs) - pad), min(extent[1], max(xs) + pad))
     ax.set_ylim(max(extent[2], min(ys) - pad), min(extent[3], max(ys) + pad))

@@ -11,6 +11,7 @@ import matplotlib
 matplotlib.use("Agg")
 import matplotlib.pyplot as plt  # noqa: E402
 import numpy as np  # noqa: E402
+from occupancy import draw_map  # noqa: E402
 
 
 def main():
@@ -18,17 +19,9 @@ def main():
         sys.exit(__doc__)
     data = json.load(open(sys.argv[1]))
     run = json.load(open(sys.argv[2]))
-    m = data["map"]
-    w, h, res = m["width"], m["height"], m["resolution"]
-    ox, oy = m["origin"][0], m["origin"][1]
-    grid = np.array(m["data"], dtype=float).reshape(h, w)
-    # -1 unknown -> grey, 0 free -> white, 100 occupied -> black
-    shade = np.where(grid < 0, 0.75, 1.0 - grid / 100.0)
-
     traj = np.array(data["trajectory"]) if data["trajectory"] else np.zeros((0, 3))
     fig, (ax, axf) = plt.subplots(1, 2, figsize=(13, 6.5), gridspec_kw={"width_ratios": [1.3, 1]})
-    extent = [ox, ox + w * res, oy, oy + h * res]
-    ax.imshow(shade, cmap="gray", vmin=0, vmax=1, origin="lower", extent=extent, interpolation="nearest")
+    draw_map(ax, data["map"])
     if len(traj):
         ax.plot(traj[:, 1], traj[:, 2], "-", color="tab:blue", lw=0.8, alpha=0.8, label="trajectory")
         ax.plot(traj[0, 1], traj[0, 2], "go", ms=8, label="start")
