@@ -29,5 +29,5 @@ branch_probability: 0.5  # p(x = 1) of the random wandering policy (paper: 0.5)
 seed: 1  # seed of the random wandering policy
 wait_event_subscribers: 0  # lock-step: wait for this many /branch_event readers before starting
 odom_wait: 2  # s, lock-step: how long a profile waits for odometry of its time
-plan_wait: 2  # s, while a goal is active the robot stops after each event this long at most for /plan (0: never)
+plan_wait: 5  # s, while a goal is active the robot stops after each event this long at most for /plan (0: never)
 plan_steps_terminals: true  # a terminal point takes (and ignores) the plan's next entry

@@ -56,7 +56,8 @@ TEST(ChaoticPlanner, PlansFromTheSituatedStateAndTheDetectorExecutesIt) {
   procs.push_back(start_service("chaotic_planner", out, {"--domain", dom, "--lockstep"}));
   procs.push_back(start_service("situator", out, {"--domain", dom, "--lockstep", "--threshold", "10"}));
   procs.push_back(start_service("kohonen_encoder", out, {"--domain", dom, "--lockstep", "--train_after", "10"}));
-  procs.push_back(start_service("branch_detector", out, {"--domain", dom, "--lockstep", "--wait_event_subscribers", "2"}));
+  procs.push_back(start_service("branch_detector", out, {"--domain", dom, "--lockstep", "--wait_event_subscribers", "2",
+                                                        "--plan_wait", "30"}));  // sanitizer builds are slow
   procs.push_back(start_service("sensor_driver", out, {"--domain", dom, "--lockstep"}));
   procs.push_back(start_service("world_simulator", out, {"--domain", dom, "--lockstep", "--workspace", "paper-room"}));
   ASSERT_TRUE(goals.wait_for_matched(2, 20s)) << "planner and detector read /goal";

@@ -10,7 +10,7 @@ struct NodeConfig {
   DetectorConfig detector;
   uint32_t wait_event_subscribers = 0;  // lock-step: start only once this many readers hear /branch_event
   double odom_wait = 2.0;               // s, lock-step: how long a profile waits for its odometry
-  double plan_wait = 2.0;               // s of wall time the robot stops after an event, while a goal is
+  double plan_wait = 5.0;               // s of wall time the robot stops after an event, while a goal is
                                         // active, for the planner's answer (/plan); 0: never stops
 };
 NodeConfig default_node_config();
