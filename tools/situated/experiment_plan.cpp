@@ -51,8 +51,7 @@ class TruePoses {
   }
   void pump() {
     gt_->take_each([&](const msgs::Odometry& m) {
-      const auto& q = m.pose.pose.orientation;
-      const double yaw = std::atan2(2.0 * (q.w * q.z + q.x * q.y), 1.0 - 2.0 * (q.y * q.y + q.z * q.z));
+      const double yaw = msgs::yaw_of(m.pose.pose.orientation);
       recent_.push_back({msgs::from_stamp(m.header.stamp), {m.pose.pose.position.x, m.pose.pose.position.y, yaw}});
       while (recent_.size() > kKeep) recent_.pop_front();
     });

@@ -61,9 +61,6 @@ const char* check_profile(const msgs::RangeProfile& p) {
       return "maxima index out of range";
   return nullptr;
 }
-double yaw_of(const msgs::Quaternion& q) {
-  return std::atan2(2.0 * (q.w * q.z + q.x * q.y), 1.0 - 2.0 * (q.y * q.y + q.z * q.z));
-}
 struct StampedOdom {
   double stamp;
   Odometry odom;
@@ -184,7 +181,7 @@ int run(service::Context& ctx, const NodeConfig& cfg) {
     std::lock_guard<std::mutex> lock(mu);
     odom_in.take_each([&](const msgs::Odometry& m) {
       const double t = msgs::from_stamp(m.header.stamp);
-      const Odometry o{m.pose.pose.position.x, m.pose.pose.position.y, yaw_of(m.pose.pose.orientation)};
+      const Odometry o{m.pose.pose.position.x, m.pose.pose.position.y, msgs::yaw_of(m.pose.pose.orientation)};
       if (!std::isfinite(t) || !std::isfinite(o.x) || !std::isfinite(o.y) || !std::isfinite(o.yaw)) {
         ++dropped;
         ctx.log->warn("dropped an odometry message: non-finite stamp or pose");

@@ -1,5 +1,5 @@
 #pragma once
-// builtin_interfaces/Time <-> seconds.
+// builtin_interfaces/Time <-> seconds, and the yaw of a geometry_msgs orientation.
 #include <cmath>
 #include <cstdint>
 
@@ -21,5 +21,10 @@ inline Time to_stamp(double seconds) {
 }
 
 inline double from_stamp(const Time& t) { return static_cast<double>(t.sec) + 1e-9 * static_cast<double>(t.nanosec); }
+
+// rad, rotation about z of a unit quaternion.
+inline double yaw_of(const Quaternion& q) {
+  return std::atan2(2.0 * (q.w * q.z + q.x * q.y), 1.0 - 2.0 * (q.y * q.y + q.z * q.z));
+}
 
 }  // namespace situated::msgs
