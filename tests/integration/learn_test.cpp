@@ -27,12 +27,11 @@ using situated::test::start_service;
 
 TEST(LearnExperiment, RunsTheProtocolWithEveryServiceOverDds) {
   const auto out = out_dir("learn");
-  situated::launch::Process p(situated::launch::ProcessSpec{
-      "situated", situated::launch::find_binary("situated"),
+  situated::launch::Process p = situated::test::start_situated(
+      out, "situated.log",
       {"experiment", "learn", "--workspace", "t-maze", "--seed", "2", "--trials", "30,60", "--tests", "3",
        "--iterations", "3000", "--domain", "45", "--out", out.string(), "--no-plot", "--timeout", "240",
-       "--set", "model_trainer.train.mode=warmup_closed_loop"},
-      (out / "situated.log").string(), {}});
+       "--set", "model_trainer.train.mode=warmup_closed_loop"});
   const std::optional<int> rc = p.wait(300s);
   ASSERT_TRUE(rc.has_value()) << "timed out";
   ASSERT_EQ(*rc, 0) << read_file(out / "situated.log");

@@ -82,9 +82,8 @@ TEST(ChaoticPlanner, PlansFromTheSituatedStateAndTheDetectorExecutesIt) {
         new_plans.emplace_back(m.situation_seq, std::vector<uint8_t>(m.program._buffer, m.program._buffer + m.program._length));
     });
     if (!goal_sent && seen.size() >= 12) {  // the encoder has a codebook: the situator follows
-      situated::launch::Process goal(situated::launch::ProcessSpec{
-          "situated", situated::launch::find_binary("situated"),
-          {"goal", "--domain", dom, "--id", "1", "--p", "0.1,0.9,0.5,0.3,0.9"}, (out / "goal.txt").string(), {}});
+      situated::launch::Process goal = situated::test::start_situated(
+          out, "goal.txt", {"goal", "--domain", dom, "--id", "1", "--p", "0.1,0.9,0.5,0.3,0.9"});
       ASSERT_EQ(goal.wait(30s).value_or(-1), 0) << read_file(out / "goal.txt");
       goal_sent = true;
     }

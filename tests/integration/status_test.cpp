@@ -21,9 +21,7 @@ struct Status {
   std::string out;
 };
 situated::launch::Process start_status(const std::filesystem::path& dir, const std::string& name, const char* wait) {
-  return situated::launch::Process(situated::launch::ProcessSpec{
-      "situated", situated::launch::find_binary("situated"), {"status", "--domain", "47", "--wait", wait},
-      (dir / (name + ".txt")).string(), {}});
+  return situated::test::start_situated(dir, name + ".txt", {"status", "--domain", "47", "--wait", wait});
 }
 Status status(const std::filesystem::path& dir, const std::string& name, const char* wait = "1.5") {
   auto p = start_status(dir, name, wait);
@@ -80,16 +78,14 @@ TEST(Health, StatusShowsReadyServicesAndLosesKilledOnes) {
 // Services started by a situated launcher end with it, even when it is killed (domain 49).
 TEST(Launch, ServicesEndWithTheProcessThatStartedThem) {
   const auto out = out_dir("orphans");
-  situated::launch::Process tool(situated::launch::ProcessSpec{
-      "situated", situated::launch::find_binary("situated"),
+  situated::launch::Process tool = situated::test::start_situated(
+      out, "tool.log",
       {"experiment", "wander", "--workspace", "t-maze", "--events", "1000000", "--realtime", "--domain", "49",
-       "--out", (out / "wander").string(), "--no-plot"},
-      (out / "tool.log").string(), {}});
+       "--out", (out / "wander").string(), "--no-plot"});
   std::vector<pid_t> pids;
   for (int i = 0; i < 20 && pids.size() < 3; ++i) {
-    situated::launch::Process st(situated::launch::ProcessSpec{
-        "situated", situated::launch::find_binary("situated"), {"status", "--domain", "49", "--wait", "1.5"},
-        (out / "status.txt").string(), {}});
+    situated::launch::Process st =
+        situated::test::start_situated(out, "status.txt", {"status", "--domain", "49", "--wait", "1.5"});
     st.wait(30s);
     const std::string text = read_file(out / "status.txt");
     pids.clear();

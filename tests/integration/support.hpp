@@ -29,4 +29,12 @@ inline launch::Process start_service(const std::string& name, const std::filesys
   return launch::Process(launch::service_spec(name, std::move(args), out.string()));
 }
 
+// Runs `situated ARGS...` of this build with its output in out/<log_name>; stopped by its PID
+// when the returned Process goes out of scope.
+inline launch::Process start_situated(const std::filesystem::path& out, const std::string& log_name,
+                                      std::vector<std::string> args) {
+  return launch::Process(launch::ProcessSpec{"situated", launch::find_binary("situated"), std::move(args),
+                                             (out / log_name).string(), {}});
+}
+
 }  // namespace situated::test
