@@ -8,6 +8,7 @@
 #include <thread>
 
 #include "situated/dds/dds.hpp"
+#include "situated/msgs/topics.hpp"
 #include <stdexcept>
 
 namespace situated::tools {
@@ -74,6 +75,12 @@ bool ServiceSet::stop() {
   for (auto it = procs_.rbegin(); it != procs_.rend(); ++it) clean = it->stop() == 0 && clean;
   procs_.clear();
   return clean;
+}
+
+dds::QosProfile recorder_qos(std::string_view topic, bool lockstep) {
+  dds::QosProfile q = dds::QosProfile::reader_for(msgs::topics::qos(topic, lockstep));
+  if (q.reliability == dds::Reliability::Reliable) q.depth = 0;
+  return q;
 }
 
 namespace {

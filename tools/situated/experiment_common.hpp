@@ -5,6 +5,9 @@
 #include <string>
 #include <vector>
 
+#include <string_view>
+
+#include "situated/dds/qos.hpp"
 #include "situated/launch/process.hpp"
 
 namespace situated::tools {
@@ -34,6 +37,11 @@ class ServiceSet {
   std::vector<std::string> common_;
   std::vector<launch::Process> procs_;
 };
+
+// The reader QoS of an experiment that records a registered topic: matches its writers, and
+// keeps everything when the topic is reliable (in lock-step a slow recorder then slows the
+// simulation down through flow control instead of losing samples).
+dds::QosProfile recorder_qos(std::string_view topic, bool lockstep);
 
 // Parses "A..B" or "A" into the seeds A..B; throws std::invalid_argument naming the text.
 std::vector<uint64_t> parse_seed_range(const std::string& text);

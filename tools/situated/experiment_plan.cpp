@@ -39,15 +39,9 @@ class TruePoses {
  public:
   explicit TruePoses(const dds::Participant& p) {
     namespace t = msgs::topics;
-    dds::QosProfile q = dds::QosProfile::reader_for(t::qos(t::kGroundTruth, true));
-    q.depth = 0;
-    gt_.emplace(p, dds::ros_topic_name("", t::kGroundTruth), q);
-    dds::QosProfile e = dds::QosProfile::reader_for(t::qos(t::kBranchEvent, true));
-    e.depth = 0;
-    ev_.emplace(p, dds::ros_topic_name("", t::kBranchEvent), e);
-    dds::QosProfile pl = dds::QosProfile::reader_for(t::qos(t::kPlan, true));
-    pl.depth = 0;
-    plans_.emplace(p, dds::ros_topic_name("", t::kPlan), pl);
+    gt_.emplace(p, dds::ros_topic_name("", t::kGroundTruth), recorder_qos(t::kGroundTruth, true));
+    ev_.emplace(p, dds::ros_topic_name("", t::kBranchEvent), recorder_qos(t::kBranchEvent, true));
+    plans_.emplace(p, dds::ros_topic_name("", t::kPlan), recorder_qos(t::kPlan, true));
   }
   void pump() {
     gt_->take_each([&](const msgs::Odometry& m) {

@@ -50,19 +50,12 @@ int run_wander(const WanderOptions& o) {
   const workspace::Workspace ws = workspace::load_workspace(ws_path);  // fails early on a bad map
   fs::create_directories(fs::path(o.out) / "logs");
   const int domain = experiment_domain(o.domain);
-  const std::string dom = std::to_string(domain);
   const std::string seed = std::to_string(o.seed);
   const bool ls = !o.realtime;
 
   dds::Participant participant(static_cast<dds_domainid_t>(domain));
   namespace t = msgs::topics;
-  // The recorder keeps everything (keep-all): in lock-step a slow recorder slows the
-  // simulation down through reliable flow control instead of losing samples.
-  auto keep_all = [&](std::string_view topic) {
-    dds::QosProfile q = dds::QosProfile::reader_for(t::qos(topic, ls));
-    if (q.reliability == dds::Reliability::Reliable) q.depth = 0;
-    return q;
-  };
+  auto keep_all = [&](std::string_view topic) { return recorder_qos(topic, ls); };
   dds::Reader<msgs::BranchEvent> ev_in(participant, dds::ros_topic_name("", t::kBranchEvent), keep_all(t::kBranchEvent));
   dds::Reader<msgs::Odometry> gt_in(participant, dds::ros_topic_name("", t::kGroundTruth), keep_all(t::kGroundTruth));
   dds::Reader<msgs::RangeProfile> prof_in(participant, dds::ros_topic_name("", t::kRangeProfile), keep_all(t::kRangeProfile));
@@ -70,13 +63,6 @@ int run_wander(const WanderOptions& o) {
   waitset.attach(ev_in);
   waitset.attach(gt_in);
 
-  std::vector<std::string> common{"--domain", dom};
-  if (ls) common.push_back("--lockstep");
-  auto spec = [&](const std::string& name, std::vector<std::string> extra) {
-    std::vector<std::string> args = common;
-    args.insert(args.end(), extra.begin(), extra.end());
-    return launch::service_spec(name, std::move(args), (fs::path(o.out) / "logs").string());
-  };
   const std::string summary = (fs::path(o.out) / "sim_summary.json").string();
   fs::remove(summary);
   std::vector<std::string> sim_args{"--workspace", ws_path, "--seed", seed, "--summary_file", summary,
@@ -86,10 +72,10 @@ int run_wander(const WanderOptions& o) {
 
   std::cerr << "wander: " << ws.name << " (" << ws_path << "), " << o.events << " events, seed " << o.seed
             << ", domain " << domain << (ls ? ", lock-step" : ", real time") << "\n";
-  std::vector<launch::Process> procs;
-  procs.emplace_back(spec("branch_detector", {"--seed", seed, "--wait_event_subscribers", "1"}));
-  procs.emplace_back(spec("sensor_driver", {}));
-  procs.emplace_back(spec("world_simulator", sim_args));
+  ServiceSet services(o.out, domain, ls);
+  services.start("branch_detector", {"--seed", seed, "--wait_event_subscribers", "1"});
+  services.start("sensor_driver", {});
+  services.start("world_simulator", sim_args);
 
   struct Ev {
     uint32_t seq;
@@ -136,8 +122,7 @@ int run_wander(const WanderOptions& o) {
       std::cerr << "  " << n << "/" << o.events << " events, t_sim " << (traj.empty() ? 0.0 : traj.back()[0]) << " s\n";
       last_report = n - n % 10;
     }
-    for (auto& p : procs)
-      if (!p.running()) failure = p.name() + " exited with code " + std::to_string(p.exit_code().value_or(-1));
+    failure = services.failure();
     if (!failure.empty()) break;
     if (std::chrono::duration<double>(std::chrono::steady_clock::now() - wall0).count() > o.timeout) {
       failure = "timeout after " + std::to_string(o.timeout) + " s with " + std::to_string(events.size()) + " events";
@@ -146,7 +131,7 @@ int run_wander(const WanderOptions& o) {
   }
   const double wall = std::chrono::duration<double>(last_event_wall - first_scan.value_or(wall0)).count();
   // The simulator writes its summary when it stops.
-  for (auto it = procs.rbegin(); it != procs.rend(); ++it) it->stop();
+  services.stop();
   json sim = json::object();
   if (std::ifstream in(summary); in) sim = json::parse(in, nullptr, false);
   if (!failure.empty()) {

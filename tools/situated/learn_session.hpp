@@ -59,11 +59,7 @@ class Observer {
                                                                       std::chrono::duration_cast<std::chrono::steady_clock::duration>(std::chrono::duration<double>(deadline_s))),
                                                            waitset_(p) {
     namespace t = msgs::topics;
-    auto keep_all = [](std::string_view topic) {
-      dds::QosProfile q = dds::QosProfile::reader_for(t::qos(topic, true));
-      if (q.reliability == dds::Reliability::Reliable) q.depth = 0;
-      return q;
-    };
+    auto keep_all = [](std::string_view topic) { return recorder_qos(topic, true); };
     inputs_in_.emplace(p, dds::ros_topic_name("", t::kSensoryInput), keep_all(t::kSensoryInput));
     sits_in_.emplace(p, dds::ros_topic_name("", t::kSituation), keep_all(t::kSituation));
     models_in_.emplace(p, dds::ros_topic_name("", t::kModel), dds::QosProfile::reader_for(t::qos(t::kModel, true)));
