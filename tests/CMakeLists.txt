@@ -22,6 +22,7 @@ foreach(dir common/plan tools/graph)
   endif()
 endforeach()
 
+situated_add_test(params_test SOURCES common/service/params_test.cpp LIBS situated_service)
 situated_add_test(range_profile_test SOURCES services/sensor_driver/range_profile_test.cpp LIBS sensor_driver_kernel)
 situated_add_test(detector_test SOURCES services/branch_detector/detector_test.cpp LIBS branch_detector_kernel)
 situated_add_test(sim_test SOURCES services/world_simulator/sim_test.cpp LIBS world_simulator_kernel)

@@ -11,3 +11,4 @@ profile.range_min: 0.2  # m, readings are clamped up to this (paper: 0.2)
 profile.range_max: 5  # m, readings are clamped down to this (paper: 5.0)
 profile.sigma_beams: 1  # beams, std. dev. of the Gaussian filter across beams
 profile.min_prominence: 0.3  # m, least prominence of a local maximum
+profile.side_bias: 0  # per rad, maxima are found on R_i * (1 - side_bias * angle_i): > 0 breaks near-ties toward the right (0: off)

@@ -20,5 +20,5 @@ add_executable(situated
   plots.cpp)
 target_compile_definitions(situated PRIVATE SITUATED_SOURCE_DIR="${SITUATED_SOURCE_DIR}")
 target_link_libraries(situated PRIVATE situated_msgs situated_dds situated_launch situated_workspace
-  world_simulator_kernel sensor_driver_kernel branch_detector_kernel situated_graph
+  world_simulator_core sensor_driver_core branch_detector_core situated_graph
   situated_learn_eval model_trainer_ckpt situated_plan nlohmann_json::nlohmann_json CLI11::CLI11 situated_warnings)

@@ -1,5 +1,10 @@
 #include "experiment_common.hpp"
 
+#include "situated/branch_detector/node.hpp"
+#include "situated/sensor_driver/node.hpp"
+#include "situated/service/params.hpp"
+#include "situated/world_simulator/node.hpp"
+
 #include <unistd.h>
 
 #include <chrono>
@@ -119,6 +124,31 @@ std::vector<uint32_t> parse_size_list(const std::string& text, const std::string
   }
   if (out.empty()) throw std::invalid_argument(option + ": no sizes in '" + text + "'");
   return out;
+}
+
+graph::ChainConfig chain_config_from_sets(const std::vector<std::string>& sets) {
+  world_simulator::NodeConfig sim = world_simulator::default_node_config();
+  sensor_driver::NodeConfig profile = sensor_driver::default_node_config();
+  branch_detector::NodeConfig detector = branch_detector::default_node_config();
+  service::Params sim_params, profile_params, detector_params;
+  world_simulator::declare(sim_params, sim);
+  sensor_driver::declare(profile_params, profile);
+  branch_detector::declare(detector_params, detector);
+  for (const std::string& s : sets) {
+    const size_t dot = s.find('.'), eq = s.find('=');
+    if (dot == std::string::npos || eq == std::string::npos || eq < dot)
+      throw service::ConfigError("--set: '" + s + "' is not service.param=value");
+    const std::string service = s.substr(0, dot), name = s.substr(dot + 1, eq - dot - 1), value = s.substr(eq + 1);
+    const std::string where = "--set " + s;
+    if (service == "world_simulator") sim_params.set(name, value, where);
+    else if (service == "sensor_driver") profile_params.set(name, value, where);
+    else if (service == "branch_detector") detector_params.set(name, value, where);
+  }
+  graph::ChainConfig c = graph::default_chain_config();
+  c.sim = sim.sim;
+  c.profile = profile.profile;
+  c.detector = detector.detector;
+  return c;
 }
 
 }  // namespace situated::tools

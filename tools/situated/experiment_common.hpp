@@ -8,6 +8,7 @@
 #include <string_view>
 
 #include "situated/dds/qos.hpp"
+#include "situated/graph/probe.hpp"
 #include "situated/launch/process.hpp"
 
 namespace situated::tools {
@@ -45,6 +46,12 @@ dds::QosProfile recorder_qos(std::string_view topic, bool lockstep);
 
 // Parses "A..B" or "A" into the seeds A..B; throws std::invalid_argument naming the text.
 std::vector<uint64_t> parse_seed_range(const std::string& text);
+
+// The simulator, profile and detector parameters the services of a run start with: their
+// defaults with the run's --set entries for world_simulator, sensor_driver and branch_detector
+// applied, so that the true graph is probed for the robot the run has. Bad entries throw
+// service::ConfigError naming the entry.
+graph::ChainConfig chain_config_from_sets(const std::vector<std::string>& sets);
 
 // Parses "49,102,193" into sizes >= min; throws std::invalid_argument naming the option.
 std::vector<uint32_t> parse_size_list(const std::string& text, const std::string& option, uint32_t min);

@@ -240,7 +240,9 @@ int run_plan(const PlanOptions& o) {
   const std::string ws_path = workspace::resolve_workspace(o.learn.workspace, workspace::default_search_dirs()).string();
   const workspace::Workspace ws = workspace::load_workspace(ws_path);
   std::cerr << "plan: probing the true graph of " << ws.name << "\n";
-  const graph::ProbeResult probe = graph::probe(ws.world, ws.name, ws.start, graph::default_probe_config());
+  graph::ProbeConfig probe_cfg = graph::default_probe_config();
+  probe_cfg.chain = chain_config_from_sets(o.learn.set);  // the robot the run has (--set)
+  const graph::ProbeResult probe = graph::probe(ws.world, ws.name, ws.start, probe_cfg);
   const graph::Reachability reach = graph::reachability(probe.graph, o.tau_max);
   const fs::path out(o.learn.out);
   fs::create_directories(out);

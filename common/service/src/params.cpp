@@ -108,6 +108,12 @@ void Params::apply_cli() {
   for (const auto& [name, text] : cli_values_) entries_.at(name).set(text, "flag --" + name);
 }
 
+void Params::set(const std::string& name, const std::string& text, const std::string& where) {
+  auto it = entries_.find(name);
+  if (it == entries_.end()) throw ConfigError(where + ": unknown parameter '" + name + "'");
+  it->second.set(text, where + ": parameter '" + name + "'");
+}
+
 std::string Params::to_yaml() const {
   std::ostringstream os;
   for (const std::string& name : order_) {

@@ -26,6 +26,8 @@ void validate(const ProfileConfig& cfg) {
     throw std::invalid_argument("profile.range_min/range_max must satisfy 0 <= min < max");
   if (!(cfg.sigma_beams >= 0.0)) throw std::invalid_argument("profile.sigma_beams must be >= 0");
   if (!(cfg.min_prominence >= 0.0)) throw std::invalid_argument("profile.min_prominence must be >= 0");
+  if (!(std::abs(cfg.side_bias) * 0.5 * cfg.arc < 1.0))
+    throw std::invalid_argument("profile.side_bias must keep 1 - side_bias * angle > 0 over the arc (|side_bias| < 2 / arc)");
 }
 
 std::vector<float> resample(const ScanView& scan, const ProfileConfig& cfg) {
@@ -191,7 +193,16 @@ Profile make_profile(const ScanView& scan, const ProfileConfig& cfg) {
   p.angle_increment = cfg.arc / (cfg.beams - 1);
   p.ranges = resample(scan, cfg);
   p.profile = gaussian_filter(p.ranges, cfg.sigma_beams);
-  p.maxima = local_maxima(p.profile, cfg.min_prominence);
+  if (cfg.side_bias == 0.0) {
+    p.maxima = local_maxima(p.profile, cfg.min_prominence);
+  } else {
+    std::vector<float> biased(p.profile.size());
+    for (size_t i = 0; i < biased.size(); ++i) {
+      const double angle = p.angle_min + static_cast<double>(i) * p.angle_increment;
+      biased[i] = static_cast<float>(p.profile[i] * (1.0 - cfg.side_bias * angle));
+    }
+    p.maxima = local_maxima(biased, cfg.min_prominence);
+  }
   return p;
 }
 

@@ -161,3 +161,33 @@ TEST(Validate, NamesTheField) {
     EXPECT_NE(std::string(e.what()).find("profile.beams"), std::string::npos);
   }
 }
+
+TEST(MakeProfile, SideBiasBreaksANearTieTowardTheChosenSide) {
+  // The end of a corridor opening into a symmetric T: two peaks of nearly equal height left and
+  // right of a wall ahead; the left one is 1 cm higher, as a sub-centimetre offset makes it.
+  std::vector<float> r(24, 1.0f);
+  for (int i = 4; i <= 7; ++i) r[static_cast<size_t>(i)] = 3.00f;    // right (negative angles)
+  for (int i = 16; i <= 19; ++i) r[static_cast<size_t>(i)] = 3.01f;  // left
+  for (int i = 8; i <= 15; ++i) r[static_cast<size_t>(i)] = 2.85f;   // a shallow col between them
+  sd::ProfileConfig c;
+  const auto plain = sd::make_profile(paper_scan(r), c);
+  ASSERT_EQ(plain.maxima.size(), 1u);  // the col is too shallow for two prominent maxima
+  EXPECT_GE(plain.maxima[0], 16);      // unbiased: the higher (left) one
+  c.side_bias = 0.2;
+  const auto right = sd::make_profile(paper_scan(r), c);
+  ASSERT_EQ(right.maxima.size(), 1u);
+  EXPECT_LE(right.maxima[0], 7);       // biased to the right: the right one wins the tie
+  EXPECT_EQ(right.profile, plain.profile);  // R_i itself is unchanged
+  c.side_bias = -0.2;
+  const auto left = sd::make_profile(paper_scan(r), c);
+  ASSERT_EQ(left.maxima.size(), 1u);
+  EXPECT_GE(left.maxima[0], 16);
+}
+
+TEST(Validate, SideBiasMustKeepTheProfilePositive) {
+  sd::ProfileConfig c;
+  c.side_bias = 1.0;  // 1 - 1.0 * 1.4 rad < 0 at the left end of the arc
+  EXPECT_THROW(sd::validate(c), std::invalid_argument);
+  c.side_bias = 0.5;
+  EXPECT_NO_THROW(sd::validate(c));
+}

@@ -35,6 +35,9 @@ class Params {
   // and applied by apply_cli() (after the config file, so flags win).
   void add_flags(CLI::App& app);
   void apply_cli();
+  // Sets one parameter from its text; unknown names and bad values throw ConfigError naming
+  // `where` (e.g. "--set sensor_driver.profile.side_bias").
+  void set(const std::string& name, const std::string& text, const std::string& where);
   // The effective configuration as YAML (for --print-config and run records).
   std::string to_yaml() const;
   std::vector<std::string> names() const;

@@ -16,6 +16,11 @@ struct ProfileConfig {
   double range_max = 5.0;       // m, readings above or with no return are clamped down (paper: 5 m)
   double sigma_beams = 1.0;     // beams, standard deviation of the Gaussian filter across beams
   double min_prominence = 0.3;  // m, a local maximum must stand this far above its key col
+  // Per rad: the maxima are found on R_i * (1 - side_bias * angle_i), so that of two peaks of
+  // nearly equal height (a corridor ending in a symmetric T) the right-hand one (> 0: right,
+  // < 0: left) always wins instead of the one that sub-millimetre differences of the approach
+  // favour. R_i itself is published unchanged.
+  double side_bias = 0.0;
 };
 ProfileConfig default_profile_config();
 
