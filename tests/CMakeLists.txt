@@ -22,6 +22,7 @@ foreach(dir common/plan tools/graph)
   endif()
 endforeach()
 
+situated_add_test(restart_test SOURCES common/launch/restart_test.cpp LIBS situated_launch)
 situated_add_test(params_test SOURCES common/service/params_test.cpp LIBS situated_service)
 situated_add_test(range_profile_test SOURCES services/sensor_driver/range_profile_test.cpp LIBS sensor_driver_kernel)
 situated_add_test(detector_test SOURCES services/branch_detector/detector_test.cpp LIBS branch_detector_kernel)
@@ -86,6 +87,13 @@ add_executable(integration_plan_test integration/plan_test.cpp)
   target_compile_definitions(integration_plan_test PRIVATE SITUATED_BIN_DIR="${CMAKE_RUNTIME_OUTPUT_DIRECTORY}")
   add_dependencies(integration_plan_test situated chaotic_planner kohonen_encoder situator world_simulator sensor_driver branch_detector)
   gtest_discover_tests(integration_plan_test DISCOVERY_TIMEOUT 30 PROPERTIES LABELS integration TIMEOUT 200)
+
+add_executable(integration_up_test integration/up_test.cpp)
+  target_link_libraries(integration_up_test PRIVATE situated_launch nlohmann_json::nlohmann_json
+    GTest::gtest GTest::gtest_main situated_warnings)
+  target_compile_definitions(integration_up_test PRIVATE SITUATED_BIN_DIR="${CMAKE_RUNTIME_OUTPUT_DIRECTORY}")
+  add_dependencies(integration_up_test situated chaotic_planner kohonen_encoder model_trainer situator world_simulator sensor_driver branch_detector)
+  gtest_discover_tests(integration_up_test DISCOVERY_TIMEOUT 30 PROPERTIES LABELS integration TIMEOUT 400)
 
 # The Docker deployment: docker-compose.yml validates and every service's config file loads.
 add_test(NAME DeployCompose.ConfigsAndCompose

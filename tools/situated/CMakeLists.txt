@@ -12,6 +12,8 @@ add_executable(situated
   experiment_common.cpp
   experiment_learn.cpp
   status.cpp
+  health_board.cpp
+  up.cpp
   goal.cpp
   experiment_plan.cpp
   experiment_csd.cpp

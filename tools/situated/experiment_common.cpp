@@ -63,23 +63,66 @@ ServiceSet::ServiceSet(const fs::path& out, int domain, bool lockstep) : log_dir
   if (lockstep) common_.push_back("--lockstep");
 }
 
+ServiceSet::~ServiceSet() { stop(); }
+
+double ServiceSet::now_s() {
+  return std::chrono::duration<double>(std::chrono::steady_clock::now().time_since_epoch()).count();
+}
+
 void ServiceSet::start(const std::string& name, const std::vector<std::string>& args) {
   std::vector<std::string> all = common_;
   all.insert(all.end(), args.begin(), args.end());
-  procs_.emplace_back(launch::service_spec(name, std::move(all), log_dir_.string()));
+  launch::ProcessSpec spec = launch::service_spec(name, std::move(all), log_dir_.string());
+  spec.own_process_group = own_groups_;
+  Supervised s{spec, std::nullopt, launch::RestartTracker(policy_.value_or(launch::default_restart_policy())), -1.0};
+  s.proc.emplace(spec);
+  s.tracker.started(now_s());
+  procs_.push_back(std::move(s));
+}
+
+void ServiceSet::supervise(const launch::RestartPolicy& policy, std::function<void(const std::string&)> log) {
+  launch::validate(policy);
+  policy_ = policy;
+  log_ = std::move(log);
+  own_groups_ = true;  // Ctrl-C reaches the supervisor only; it stops the services in order
+  for (Supervised& s : procs_) s.tracker = launch::RestartTracker(policy);
 }
 
 std::string ServiceSet::failure() {
-  for (auto& p : procs_)
-    if (!p.running()) return p.name() + " exited with code " + std::to_string(p.exit_code().value_or(-1));
+  for (Supervised& s : procs_) {
+    if (s.proc && s.proc->running()) continue;
+    const double now = now_s();
+    if (s.proc) {
+      const std::string why = s.spec.name + " exited with code " + std::to_string(s.proc->exit_code().value_or(-1));
+      if (!policy_) return why;
+      s.restart_at = s.tracker.died(now);
+      s.proc.reset();
+      if (s.restart_at < 0.0) return why + " (gave up after " + std::to_string(s.tracker.restarts_in_a_row()) + " restarts)";
+      if (log_) log_(why + "; restarting in " + std::to_string(s.restart_at - now).substr(0, 4) + " s (restart " +
+                     std::to_string(s.tracker.restarts()) + ", log " + s.spec.log_file + ")");
+    }
+    if (now >= s.restart_at) {
+      s.proc.emplace(s.spec);
+      s.tracker.started(now);
+      s.restart_at = -1.0;
+      if (log_) log_(s.spec.name + " restarted, pid " + std::to_string(s.proc->pid()));
+    }
+  }
   return "";
 }
 
 bool ServiceSet::stop() {
   bool clean = true;
-  for (auto it = procs_.rbegin(); it != procs_.rend(); ++it) clean = it->stop() == 0 && clean;
+  for (auto it = procs_.rbegin(); it != procs_.rend(); ++it)
+    if (it->proc) clean = it->proc->stop() == 0 && clean;
   procs_.clear();
   return clean;
+}
+
+std::vector<ServiceSet::Member> ServiceSet::members() {
+  std::vector<Member> out;
+  for (Supervised& s : procs_) out.push_back({s.spec.name, s.proc ? s.proc->pid() : -1, s.tracker.restarts()});
+  return out;
 }
 
 dds::QosProfile recorder_qos(std::string_view topic, bool lockstep) {

@@ -2,6 +2,8 @@
 // What the experiments share: their own DDS domain, the services as child processes with one
 // log each, and a check that none has died.
 #include <filesystem>
+#include <functional>
+#include <optional>
 #include <string>
 #include <vector>
 
@@ -10,6 +12,7 @@
 #include "situated/dds/qos.hpp"
 #include "situated/graph/probe.hpp"
 #include "situated/launch/process.hpp"
+#include "situated/launch/restart.hpp"
 
 namespace situated::tools {
 
@@ -23,20 +26,43 @@ int experiment_domain(int requested);
 bool domain_in_use(int domain);
 
 // Starts services with "--domain D [--lockstep]" and their logs in <out>/logs/<name>.log.
+// Supervised (supervise()): a service that dies is started again after a backoff, and
+// failure() reports it only when its restart budget is spent.
 class ServiceSet {
  public:
   ServiceSet(const std::filesystem::path& out, int domain, bool lockstep);
+  ~ServiceSet();
+  ServiceSet(const ServiceSet&) = delete;
+  ServiceSet& operator=(const ServiceSet&) = delete;
   void start(const std::string& name, const std::vector<std::string>& args);
-  // "" while all run; else which one exited and with what code.
+  // Restart the services that die, each by `policy`; `log` hears of every death and restart.
+  void supervise(const launch::RestartPolicy& policy, std::function<void(const std::string&)> log);
+  // "" while all run (or wait for a restart); else which one exited and with what code.
   std::string failure();
   // Stops them in the reverse order of their start; returns true if all exited cleanly.
   bool stop();
   std::string log_dir() const { return log_dir_.string(); }
+  struct Member {
+    std::string name;
+    pid_t pid;          // -1 while it waits for a restart
+    int restarts;
+  };
+  std::vector<Member> members();
 
  private:
+  struct Supervised {
+    launch::ProcessSpec spec;
+    std::optional<launch::Process> proc;
+    launch::RestartTracker tracker;
+    double restart_at = -1.0;  // s on the steady clock, while it waits for a restart
+  };
+  static double now_s();
   std::filesystem::path log_dir_;
   std::vector<std::string> common_;
-  std::vector<launch::Process> procs_;
+  std::vector<Supervised> procs_;
+  bool own_groups_ = false;
+  std::optional<launch::RestartPolicy> policy_;
+  std::function<void(const std::string&)> log_;
 };
 
 // The reader QoS of an experiment that records a registered topic: matches its writers, and

@@ -233,6 +233,7 @@ json learn::run_seed(const LearnOptions& o, uint64_t seed, const fs::path& dir, 
   obs.on_pump = hooks.on_pump;
 
   ServiceSet services(dir, domain, true);
+  if (hooks.on_services) hooks.on_services(services);
   services.start("model_trainer", service_args(o, "model_trainer", {"--state_dir", (dir / "state" / "trainer").string(), "--train_at", "",
                                    "--train.mode", o.train_mode, "--train.iterations", std::to_string(o.iterations),
                                    "--max_runs", std::to_string(o.max_runs), "--train.seed", s}));

@@ -236,7 +236,7 @@ json run_pairs(const PlanOptions& o, const graph::Graph& g, const graph::Reachab
 
 }  // namespace
 
-int run_plan(const PlanOptions& o) {
+int run_plan(const PlanOptions& o, const PlanExtras& extras) {
   const std::string ws_path = workspace::resolve_workspace(o.learn.workspace, workspace::default_search_dirs()).string();
   const workspace::Workspace ws = workspace::load_workspace(ws_path);
   std::cerr << "plan: probing the true graph of " << ws.name << "\n";
@@ -255,9 +255,20 @@ int run_plan(const PlanOptions& o) {
   std::vector<std::string> planner_args{"--search", o.search, "--replan", o.replan ? "true" : "false",
                                         "--cost.tau_max", std::to_string(o.tau_max)};
   hooks.extra_services.emplace_back("chaotic_planner", planner_args);
-  hooks.on_pump = [&] { truth.pump(); };
+  hooks.on_services = extras.on_services;
+  hooks.on_pump = [&] {
+    truth.pump();
+    if (extras.on_pump) extras.on_pump();
+  };
   hooks.after_trials = [&](learn::Observer& obs, ServiceSet& services) {
-    return run_pairs(o, probe.graph, reach, obs, services, truth, goal_out, o.learn.seed);
+    json r = run_pairs(o, probe.graph, reach, obs, services, truth, goal_out, o.learn.seed);
+    if (extras.after_goals) {
+      std::cout << "goals " << r["goals"] << ", success rate " << r["success_rate"] << ", median optimality ratio "
+                << r["median_optimality_ratio"] << ", median plan " << r["median_plan_ms"] << " ms" << std::endl;
+      std::ofstream(out / "planning.json") << r.dump(1) << "\n";  // completed once the services stop
+      extras.after_goals(obs, services);
+    }
+    return r;
   };
   LearnOptions lo = o.learn;
   json run = learn::run_seed(lo, lo.seed, out, ws_path, participant, domain, hooks);

@@ -3,6 +3,7 @@
 // the workspace (situated map graph), each given to the chaotic planner as the sensory image
 // the robot met at that node; the robot stops at the next situated event, plans, executes the
 // program, and the true graph judges the route. Writes DIR/planning.json.
+#include <functional>
 #include <string>
 
 #include "experiment_learn.hpp"
@@ -19,7 +20,17 @@ struct PlanOptions {
   int tau_max = 15;              // longest program (paper: 15)
 };
 
-int run_plan(const PlanOptions& o);
+class ServiceSet;
+namespace learn { class Observer; }
+
+// What `situated up` adds to the planning run: supervision, status and serving goals after it.
+struct PlanExtras {
+  std::function<void(ServiceSet&)> on_services;                 // before the services start
+  std::function<void()> on_pump;                                // after every pump of the observer
+  std::function<void(learn::Observer&, ServiceSet&)> after_goals;  // after the K goals, services still up
+};
+
+int run_plan(const PlanOptions& o, const PlanExtras& extras = {});
 void add_experiment_plan_command(CLI::App& experiment);
 
 }  // namespace situated::tools

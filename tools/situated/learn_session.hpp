@@ -124,6 +124,7 @@ class Observer {
 
 // What another experiment adds to the learning run.
 struct Hooks {
+  std::function<void(ServiceSet&)> on_services;                      // before any service starts (supervise())
   std::vector<std::pair<std::string, std::vector<std::string>>> extra_services;  // started with the learning services
   std::function<void()> on_pump;                                     // after every Observer::pump
   std::function<nlohmann::json(Observer&, ServiceSet&)> after_trials;  // its result goes to "after"

@@ -15,6 +15,7 @@
 #include "map_commands.hpp"
 #include "status.hpp"
 #include "goal.hpp"
+#include "up.hpp"
 
 #include <exception>
 #include <iostream>
@@ -26,6 +27,7 @@ int main(int argc, char** argv) {
   situated::tools::add_echo_command(app);
   situated::tools::add_status_command(app);
   situated::tools::add_goal_command(app);
+  situated::tools::add_up_command(app);
   CLI::App& map = situated::tools::add_group(app, "map", "Workspaces and maps");
   situated::tools::add_map_show_command(map);
   CLI::App& experiment = situated::tools::add_group(app, "experiment", "Experiments with the services as processes");

@@ -16,6 +16,8 @@ struct ProcessSpec {
   std::vector<std::string> args;     // without argv[0]
   std::string log_file;              // stdout and stderr go here ("" : inherit)
   std::vector<std::string> env;      // extra "KEY=VALUE" entries
+  bool own_process_group = false;    // in a process group of its own: a terminal's Ctrl-C reaches only
+                                     // the launcher, which then stops it in order
 };
 
 class Process {

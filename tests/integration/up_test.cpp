@@ -1,0 +1,122 @@
+// situated up: the whole system comes up supervised, runs its scenario, serves a goal, restarts
+// a service that dies, and on SIGTERM stops with no process left behind.
+#include <gtest/gtest.h>
+#include <nlohmann/json.hpp>
+
+#include <signal.h>
+#include <sys/types.h>
+
+#include <chrono>
+#include <filesystem>
+#include <fstream>
+#include <functional>
+#include <string>
+#include <thread>
+#include <vector>
+
+#include "support.hpp"
+
+namespace fs = std::filesystem;
+using json = nlohmann::json;
+using namespace std::chrono_literals;
+using situated::test::out_dir;
+using situated::test::read_file;
+using situated::test::start_situated;
+
+namespace {
+constexpr int kDomain = 50;  // this test's own DDS domain
+
+bool wait_for(const std::function<bool()>& done, std::chrono::seconds timeout) {
+  const auto until = std::chrono::steady_clock::now() + timeout;
+  while (!done()) {
+    if (std::chrono::steady_clock::now() > until) return false;
+    std::this_thread::sleep_for(100ms);
+  }
+  return true;
+}
+
+json services_of(const fs::path& dir) {
+  const std::string text = read_file(dir / "services.json");
+  json j = json::parse(text, nullptr, false);
+  return j.is_discarded() ? json() : j;
+}
+
+int pid_of(const json& j, const std::string& name) {
+  if (!j.is_object()) return -1;
+  for (const json& m : j["services"])
+    if (m["name"] == name) return m["pid"].get<int>();
+  return -1;
+}
+
+// Processes (other than `up` itself) whose environment says `up` started them.
+std::vector<int> children_of(int launcher) {
+  std::vector<int> out;
+  const std::string tag = "SITUATED_PARENT_PID=" + std::to_string(launcher);
+  for (const auto& d : fs::directory_iterator("/proc")) {
+    const std::string name = d.path().filename().string();
+    if (name.find_first_not_of("0123456789") != std::string::npos) continue;
+    std::ifstream in(d.path() / "environ", std::ios::binary);
+    const std::string env{std::istreambuf_iterator<char>(in), std::istreambuf_iterator<char>()};
+    for (size_t at = 0; at < env.size();) {
+      const size_t end = env.find('\0', at);
+      if (env.compare(at, (end == std::string::npos ? env.size() : end) - at, tag) == 0) out.push_back(std::stoi(name));
+      if (end == std::string::npos) break;
+      at = end + 1;
+    }
+  }
+  return out;
+}
+}  // namespace
+
+TEST(Up, ScenarioServeRestartAndCleanStop) {
+  const fs::path out = out_dir("up");
+  const fs::path run = out / "run";
+  auto up = start_situated(out, "up.log",
+                           {"up", "--workspace", "t-maze", "--trials", "49", "--tests", "1", "--goals", "1", "--serve",
+                            "-1", "--domain", std::to_string(kDomain), "--run-dir", run.string(), "--restart-backoff",
+                            "0.2", "--status-every", "0"});
+  const auto log = [&] { return read_file(out / "up.log"); };
+  ASSERT_TRUE(wait_for([&] { return log().find("up: serving goals") != std::string::npos || !up.running(); }, 300s))
+      << log();
+  ASSERT_TRUE(up.running()) << log();
+  const std::string text = log();
+  EXPECT_NE(text.find("up: all 7 services ready"), std::string::npos) << text;
+  EXPECT_NE(text.find("trial 1: 49 samples"), std::string::npos) << text;
+  EXPECT_NE(text.find("goals 1, success rate"), std::string::npos) << text;
+  EXPECT_TRUE(fs::exists(run / "planning.json"));
+  EXPECT_TRUE(fs::exists(run / "logs" / "model_trainer.log"));
+  ASSERT_TRUE(fs::exists(run / "sequence.json"));
+
+  // A service that dies is started again.
+  const json before = services_of(run);
+  const int situator = pid_of(before, "situator");
+  ASSERT_GT(situator, 0) << before.dump();
+  ASSERT_EQ(kill(situator, SIGKILL), 0);
+  ASSERT_TRUE(wait_for([&] { return log().find("situator restarted") != std::string::npos; }, 30s)) << log();
+  ASSERT_TRUE(wait_for([&] { const int p = pid_of(services_of(run), "situator"); return p > 0 && p != situator; }, 10s));
+
+  // It keeps serving goals: one of the robot's own events as a goal gets a plan.
+  const json seq = json::parse(read_file(run / "sequence.json"));
+  ASSERT_FALSE(seq["sequence"].empty());
+  const std::string event = std::to_string(seq["sequence"][seq["sequence"].size() / 2]["seq"].get<int>());
+  auto goal = start_situated(out, "goal.log", {"goal", "--domain", std::to_string(kDomain), "--event", event,
+                                               "--sequence", (run / "sequence.json").string()});
+  EXPECT_EQ(goal.wait(60s).value_or(-1), 0) << read_file(out / "goal.log");
+  EXPECT_TRUE(wait_for([&] { return log().find("up: plan ") != std::string::npos; }, 120s)) << log();
+
+  // SIGTERM: everything stops, in order, and nothing it started is left.
+  const int launcher = up.pid();
+  EXPECT_FALSE(children_of(launcher).empty());  // the check below can see them while they run
+  ASSERT_EQ(kill(launcher, SIGTERM), 0);
+  const auto code = up.wait(60s);
+  ASSERT_TRUE(code.has_value()) << log();
+  EXPECT_EQ(*code, 0) << log();
+  EXPECT_NE(log().find("up: every service stopped"), std::string::npos) << log();
+  EXPECT_TRUE(children_of(launcher).empty());
+  for (const json& m : services_of(run)["services"]) {
+    const int pid = m["pid"].get<int>();
+    if (pid > 0) {
+      EXPECT_NE(kill(pid, 0), 0) << m["name"] << " still runs";
+    }
+  }
+}
