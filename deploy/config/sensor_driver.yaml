@@ -11,4 +11,5 @@ profile.range_min: 0.2  # m, readings are clamped up to this (paper: 0.2)
 profile.range_max: 5  # m, readings are clamped down to this (paper: 5.0)
 profile.sigma_beams: 1  # beams, std. dev. of the Gaussian filter across beams
 profile.min_prominence: 0.3  # m, least prominence of a local maximum
-profile.side_bias: 0  # per rad, maxima are found on R_i * (1 - side_bias * angle_i): > 0 breaks near-ties toward the right (0: off)
+profile.tie_margin: 0.2  # m, peaks within this of each other's height are a tie won by the preferred side (0: plain prominence)
+profile.tie_prefers_right: true  # ties go to the right-hand peak (false: left-hand)

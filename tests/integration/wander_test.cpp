@@ -101,9 +101,10 @@ INSTANTIATE_TEST_SUITE_P(Shipped, WanderWorkspaces,
                                            // depot is a 30 x 15 m open warehouse: its only dead
                                            // ends for this robot are the thin posts among the
                                            // shelves (x 16-26, y 8-13). Seed 1 starts the robot in
-                                           // the open east and it meets none in 100 events; seed 5
-                                           // starts it among the posts (measured: 2 terminals).
-                                           WanderCase{kShared + "/depot.yaml", 34, 5}),
+                                           // the open east and it meets none in 100 events; with the
+                                           // profile's default tie margin (0.2 m) seeds 4, 6, 8 and 9
+                                           // meet 2 (measured), seed 5 none.
+                                           WanderCase{kShared + "/depot.yaml", 34, 4}),
                          [](const auto& param_info) {
                            std::string n = fs::path(param_info.param.workspace).stem().string();
                            for (char& ch : n)

@@ -192,8 +192,8 @@ void add_map_graph_command(CLI::App& map) {
       ->capture_default_str();
   c->add_option("--check-pairs", o->check_pairs, "random pairs whose shortest route is executed in the simulator (0: none)")
       ->capture_default_str();
-  c->add_option("--side-bias", p.chain.profile.side_bias,
-                 "per rad, the sensor driver's profile.side_bias the graph is made for (must match the run it judges)")
+  c->add_option("--tie-margin", p.chain.profile.tie_margin,
+                 "m, the sensor driver's profile.tie_margin the graph is made for (must match the run it judges)")
       ->capture_default_str();
   c->add_flag("--quiet", o->quiet, "no progress on stderr");
   set_action(*c, [o] { return run_map_graph(*o); });

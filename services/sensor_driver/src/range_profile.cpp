@@ -26,8 +26,7 @@ void validate(const ProfileConfig& cfg) {
     throw std::invalid_argument("profile.range_min/range_max must satisfy 0 <= min < max");
   if (!(cfg.sigma_beams >= 0.0)) throw std::invalid_argument("profile.sigma_beams must be >= 0");
   if (!(cfg.min_prominence >= 0.0)) throw std::invalid_argument("profile.min_prominence must be >= 0");
-  if (!(std::abs(cfg.side_bias) * 0.5 * cfg.arc < 1.0))
-    throw std::invalid_argument("profile.side_bias must keep 1 - side_bias * angle > 0 over the arc (|side_bias| < 2 / arc)");
+  if (!(cfg.tie_margin >= 0.0)) throw std::invalid_argument("profile.tie_margin must be >= 0");
 }
 
 std::vector<float> resample(const ScanView& scan, const ProfileConfig& cfg) {
@@ -124,7 +123,8 @@ std::vector<float> gaussian_filter(std::span<const float> r, double sigma_beams)
   return out;
 }
 
-std::vector<int32_t> local_maxima(std::span<const float> r, double min_prominence) {
+std::vector<int32_t> local_maxima(std::span<const float> r, double min_prominence, double tie_margin,
+                                  bool tie_prefers_right) {
   const int n = static_cast<int>(r.size());
   std::vector<int32_t> peaks;
   std::vector<std::pair<int, int>> runs;  // plateau [begin, end] of each peak
@@ -138,22 +138,34 @@ std::vector<int32_t> local_maxima(std::span<const float> r, double min_prominenc
     if (left_lower && right_lower) runs.emplace_back(i, j);
     i = j + 1;
   }
-  for (const auto& [b, e] : runs) {
+  const float margin = static_cast<float>(std::max(0.0, tie_margin));
+  // Peak q (index qi in runs) stands above peak p: higher by more than the plateau tolerance, or
+  // within the tie margin and on the preferred side (beam 0 is the right-most).
+  auto above = [&](size_t qi, size_t pi) {
+    const float hq = r[static_cast<size_t>(runs[qi].first)], hp = r[static_cast<size_t>(runs[pi].first)];
+    if (margin > 0.0f && std::abs(hq - hp) <= margin) return tie_prefers_right ? qi < pi : qi > pi;
+    return hq > hp + kPlateauEps;
+  };
+  for (size_t pi = 0; pi < runs.size(); ++pi) {
+    const auto [b, e] = runs[pi];
     const float h = r[static_cast<size_t>(b)];
-    // Topographic prominence: the lowest point between this peak and the nearest higher
-    // point on each side (or the end of the arc); the key col is the higher of the two.
+    // Topographic prominence: the lowest point between this peak and the nearest peak that
+    // stands above it on each side (or the end of the arc); the key col is the higher of the two.
     float left_min = h, right_min = h;
     bool left_any = false, right_any = false;
-    for (int k = b - 1; k >= 0; --k) {
-      const float v = r[static_cast<size_t>(k)];
-      if (v > h + kPlateauEps) break;
-      left_min = std::min(left_min, v);
+    size_t stop = 0;
+    bool bounded = false;
+    for (size_t qi = pi; qi-- > 0;)
+      if (above(qi, pi)) { stop = static_cast<size_t>(runs[qi].second); bounded = true; break; }
+    for (int k = b - 1; k >= (bounded ? static_cast<int>(stop) + 1 : 0); --k) {
+      left_min = std::min(left_min, r[static_cast<size_t>(k)]);
       left_any = true;
     }
-    for (int k = e + 1; k < n; ++k) {
-      const float v = r[static_cast<size_t>(k)];
-      if (v > h + kPlateauEps) break;
-      right_min = std::min(right_min, v);
+    bounded = false;
+    for (size_t qi = pi + 1; qi < runs.size(); ++qi)
+      if (above(qi, pi)) { stop = static_cast<size_t>(runs[qi].first); bounded = true; break; }
+    for (int k = e + 1; k < (bounded ? static_cast<int>(stop) : n); ++k) {
+      right_min = std::min(right_min, r[static_cast<size_t>(k)]);
       right_any = true;
     }
     float col;
@@ -193,16 +205,7 @@ Profile make_profile(const ScanView& scan, const ProfileConfig& cfg) {
   p.angle_increment = cfg.arc / (cfg.beams - 1);
   p.ranges = resample(scan, cfg);
   p.profile = gaussian_filter(p.ranges, cfg.sigma_beams);
-  if (cfg.side_bias == 0.0) {
-    p.maxima = local_maxima(p.profile, cfg.min_prominence);
-  } else {
-    std::vector<float> biased(p.profile.size());
-    for (size_t i = 0; i < biased.size(); ++i) {
-      const double angle = p.angle_min + static_cast<double>(i) * p.angle_increment;
-      biased[i] = static_cast<float>(p.profile[i] * (1.0 - cfg.side_bias * angle));
-    }
-    p.maxima = local_maxima(biased, cfg.min_prominence);
-  }
+  p.maxima = local_maxima(p.profile, cfg.min_prominence, cfg.tie_margin, cfg.tie_prefers_right);
   return p;
 }
 

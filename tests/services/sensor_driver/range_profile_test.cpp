@@ -162,7 +162,7 @@ TEST(Validate, NamesTheField) {
   }
 }
 
-TEST(MakeProfile, SideBiasBreaksANearTieTowardTheChosenSide) {
+TEST(MakeProfile, TieMarginBreaksANearTieTowardTheChosenSide) {
   // The end of a corridor opening into a symmetric T: two peaks of nearly equal height left and
   // right of a wall ahead; the left one is 1 cm higher, as a sub-centimetre offset makes it.
   std::vector<float> r(24, 1.0f);
@@ -170,24 +170,76 @@ TEST(MakeProfile, SideBiasBreaksANearTieTowardTheChosenSide) {
   for (int i = 16; i <= 19; ++i) r[static_cast<size_t>(i)] = 3.01f;  // left
   for (int i = 8; i <= 15; ++i) r[static_cast<size_t>(i)] = 2.85f;   // a shallow col between them
   sd::ProfileConfig c;
+  c.tie_margin = 0.0;
   const auto plain = sd::make_profile(paper_scan(r), c);
   ASSERT_EQ(plain.maxima.size(), 1u);  // the col is too shallow for two prominent maxima
-  EXPECT_GE(plain.maxima[0], 16);      // unbiased: the higher (left) one
-  c.side_bias = 0.2;
+  EXPECT_GE(plain.maxima[0], 16);      // no tie rule: the higher (left) one
+  c.tie_margin = 0.1;
   const auto right = sd::make_profile(paper_scan(r), c);
   ASSERT_EQ(right.maxima.size(), 1u);
-  EXPECT_LE(right.maxima[0], 7);       // biased to the right: the right one wins the tie
+  EXPECT_LE(right.maxima[0], 7);       // ties to the right: the right one wins
   EXPECT_EQ(right.profile, plain.profile);  // R_i itself is unchanged
-  c.side_bias = -0.2;
+  c.tie_prefers_right = false;
   const auto left = sd::make_profile(paper_scan(r), c);
   ASSERT_EQ(left.maxima.size(), 1u);
   EXPECT_GE(left.maxima[0], 16);
+  // A difference beyond the margin is no tie: the higher one wins whatever the side.
+  for (int i = 16; i <= 19; ++i) r[static_cast<size_t>(i)] = 3.2f;
+  c.tie_prefers_right = true;
+  const auto clear = sd::make_profile(paper_scan(r), c);
+  ASSERT_EQ(clear.maxima.size(), 1u);
+  EXPECT_GE(clear.maxima[0], 16);
 }
 
-TEST(Validate, SideBiasMustKeepTheProfilePositive) {
+namespace {
+// The prominence rule as first written (scan to the first higher point): the reference the
+// peak-by-peak version must agree with when there is no tie margin.
+std::vector<int32_t> reference_maxima(const std::vector<float>& r, double min_prominence) {
+  constexpr float eps = 1e-4f;
+  const int n = static_cast<int>(r.size());
+  std::vector<std::pair<int, int>> runs;
+  for (int i = 0; i < n;) {
+    int j = i;
+    while (j + 1 < n && std::abs(r[j + 1] - r[i]) <= eps) ++j;
+    if ((i == 0 || r[i - 1] < r[i]) && (j == n - 1 || r[j + 1] < r[j])) runs.emplace_back(i, j);
+    i = j + 1;
+  }
+  std::vector<int32_t> peaks;
+  for (const auto& [b, e] : runs) {
+    const float h = r[b];
+    float lm = h, rm = h;
+    bool la = false, ra = false;
+    for (int k = b - 1; k >= 0 && r[k] <= h + eps; --k) { lm = std::min(lm, r[k]); la = true; }
+    for (int k = e + 1; k < n && r[k] <= h + eps; ++k) { rm = std::min(rm, r[k]); ra = true; }
+    const float col = la && ra ? std::max(lm, rm) : la ? lm : ra ? rm : 0.0f;
+    if (h - col + eps >= static_cast<float>(min_prominence)) peaks.push_back((b + e) / 2);
+  }
+  if (peaks.empty() && !runs.empty()) {
+    auto best = std::max_element(runs.begin(), runs.end(), [&](const auto& a, const auto& c) { return r[a.first] < r[c.first]; });
+    peaks.push_back((best->first + best->second) / 2);
+  }
+  return peaks;
+}
+}  // namespace
+
+TEST(LocalMaxima, WithoutATieMarginItIsPlainProminence) {
+  uint64_t state = 12345;
+  auto next = [&] {  // a small LCG: the same profiles on every run
+    state = state * 6364136223846793005ULL + 1442695040888963407ULL;
+    return static_cast<float>((state >> 33) % 5000) / 1000.0f;
+  };
+  for (int trial = 0; trial < 2000; ++trial) {
+    std::vector<float> r(24);
+    for (float& v : r) v = next();
+    if (trial % 2 == 0) r = sd::gaussian_filter(r, 1.0);
+    for (double prom : {0.0, 0.1, 0.3, 1.0}) ASSERT_EQ(sd::local_maxima(r, prom), reference_maxima(r, prom)) << trial;
+  }
+}
+
+TEST(Validate, TieMarginMustNotBeNegative) {
   sd::ProfileConfig c;
-  c.side_bias = 1.0;  // 1 - 1.0 * 1.4 rad < 0 at the left end of the arc
+  c.tie_margin = -0.1;
   EXPECT_THROW(sd::validate(c), std::invalid_argument);
-  c.side_bias = 0.5;
+  c.tie_margin = 0.2;
   EXPECT_NO_THROW(sd::validate(c));
 }

@@ -690,7 +690,7 @@ nlohmann::json to_json(const ProbeConfig& c) {
                         {"terminal_range_m", c.chain.detector.terminal_range},
                         {"prefer_rightmost", c.chain.detector.prefer_rightmost},
                         {"plan_steps_terminals", c.chain.detector.plan_steps_terminals}}},
-          {"profile", {{"sigma_beams", c.chain.profile.sigma_beams}, {"min_prominence_m", c.chain.profile.min_prominence}, {"side_bias_per_rad", c.chain.profile.side_bias}}}};
+          {"profile", {{"sigma_beams", c.chain.profile.sigma_beams}, {"min_prominence_m", c.chain.profile.min_prominence}, {"tie_margin_m", c.chain.profile.tie_margin}}}};
 }
 
 nlohmann::json to_json(const ProbeStats& s) {

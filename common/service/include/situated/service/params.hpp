@@ -36,7 +36,7 @@ class Params {
   void add_flags(CLI::App& app);
   void apply_cli();
   // Sets one parameter from its text; unknown names and bad values throw ConfigError naming
-  // `where` (e.g. "--set sensor_driver.profile.side_bias").
+  // `where` (e.g. "--set sensor_driver.profile.tie_margin").
   void set(const std::string& name, const std::string& text, const std::string& where);
   // The effective configuration as YAML (for --print-config and run records).
   std::string to_yaml() const;
