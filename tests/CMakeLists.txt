@@ -65,6 +65,7 @@ add_executable(integration_encoder_test integration/encoder_test.cpp)
   gtest_discover_tests(integration_encoder_test DISCOVERY_TIMEOUT 30 PROPERTIES LABELS integration TIMEOUT 120)
 situated_add_test(planner_policy_test SOURCES services/chaotic_planner/planner_test.cpp LIBS chaotic_planner_kernel)
 situated_add_test(learn_eval_test SOURCES tools/situated/learn_eval_test.cpp LIBS situated_learn_eval)
+situated_add_test(attractor_eval_test SOURCES tools/situated/attractor_eval_test.cpp LIBS situated_attractor_eval situated_core)
 situated_add_test(training_test SOURCES services/model_trainer/training_test.cpp LIBS model_trainer_kernel model_trainer_ckpt)
 
 add_executable(integration_learn_test integration/learn_test.cpp)
@@ -91,3 +92,11 @@ add_executable(integration_plan_test integration/plan_test.cpp)
 add_test(NAME DeployCompose.ConfigsAndCompose
   COMMAND bash ${SITUATED_SOURCE_DIR}/tests/deploy/compose_test.sh ${CMAKE_RUNTIME_OUTPUT_DIRECTORY} ${SITUATED_SOURCE_DIR})
 set_tests_properties(DeployCompose.ConfigsAndCompose PROPERTIES LABELS deploy TIMEOUT 60)
+
+# `situated experiment attractor` on checkpoints made by the test (no DDS).
+add_executable(integration_attractor_test integration/attractor_test.cpp)
+  target_link_libraries(integration_attractor_test PRIVATE model_trainer_ckpt kohonen_encoder_io situated_rnn situated_launch
+    nlohmann_json::nlohmann_json GTest::gtest GTest::gtest_main situated_warnings)
+  target_compile_definitions(integration_attractor_test PRIVATE SITUATED_BIN_DIR="${CMAKE_RUNTIME_OUTPUT_DIRECTORY}")
+  add_dependencies(integration_attractor_test situated)
+  gtest_discover_tests(integration_attractor_test DISCOVERY_TIMEOUT 30 PROPERTIES LABELS integration TIMEOUT 120)

@@ -3,6 +3,11 @@ add_library(situated_learn_eval STATIC learn_eval.cpp)
 target_include_directories(situated_learn_eval PUBLIC ${CMAKE_CURRENT_SOURCE_DIR})
 target_link_libraries(situated_learn_eval PRIVATE situated_warnings)
 
+# The measurements of the attractor experiment (no DDS), tested on their own.
+add_library(situated_attractor_eval STATIC attractor_eval.cpp)
+target_include_directories(situated_attractor_eval PUBLIC ${CMAKE_CURRENT_SOURCE_DIR})
+target_link_libraries(situated_attractor_eval PUBLIC Eigen3::Eigen PRIVATE situated_warnings)
+
 # The `situated` command-line tool: one executable, one subcommand per file.
 add_executable(situated
   main.cpp
@@ -15,10 +20,11 @@ add_executable(situated
   goal.cpp
   experiment_plan.cpp
   experiment_csd.cpp
+  experiment_attractor.cpp
   bench_pipeline.cpp
   bench_train.cpp
   plots.cpp)
 target_compile_definitions(situated PRIVATE SITUATED_SOURCE_DIR="${SITUATED_SOURCE_DIR}")
 target_link_libraries(situated PRIVATE situated_msgs situated_dds situated_launch situated_workspace
   world_simulator_core sensor_driver_core branch_detector_core situated_graph
-  situated_learn_eval model_trainer_ckpt situated_plan nlohmann_json::nlohmann_json CLI11::CLI11 situated_warnings)
+  situated_learn_eval situated_attractor_eval model_trainer_ckpt kohonen_encoder_kernel kohonen_encoder_io situated_plan nlohmann_json::nlohmann_json CLI11::CLI11 situated_warnings)

@@ -29,8 +29,9 @@ SetDistance set_distance(const Points& a, const Points& b);
 double pointwise_distance(const Points& a, const Points& b);
 
 struct CorrelationConfig {
-  double q_lo = 0.01;      // the fit starts at the radius below which this share of pairs lies
-  double q_hi = 0.20;      // and ends at the radius of this share (small r, clear of saturation)
+  double q_lo = 0.002;     // the fit starts at the radius below which this share of pairs lies
+  double q_hi = 0.05;      // and ends at the radius of this share (small r: inside the clusters of a
+                           // clustered set, clear of saturation)
   int radii = 12;          // radii of the fit, log-spaced from r_lo to r_hi
   int max_points = 2000;   // a larger set is thinned evenly to this many points
   double zero = 1e-12;     // distances at or below this count as coincident points

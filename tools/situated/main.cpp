@@ -8,6 +8,7 @@
 #include "bench_pipeline.hpp"
 #include "bench_train.hpp"
 #include "echo.hpp"
+#include "experiment_attractor.hpp"
 #include "experiment_csd.hpp"
 #include "experiment_learn.hpp"
 #include "experiment_plan.hpp"
@@ -33,6 +34,7 @@ int main(int argc, char** argv) {
   situated::tools::add_experiment_learn_command(experiment);
   situated::tools::add_experiment_plan_command(experiment);
   situated::tools::add_experiment_csd_command(experiment);
+  situated::tools::add_experiment_attractor_command(experiment);
   CLI::App& bench = situated::tools::add_group(app, "bench", "Benchmarks (ratios against baselines measured in the same run)");
   situated::tools::add_bench_pipeline_command(bench);
   situated::tools::add_bench_train_command(bench);

@@ -25,6 +25,18 @@ Eigen::MatrixXd circle(int n, double phase = 0.0) {
   return p;
 }
 
+// n points at uniformly random angles on the unit circle (as an orbit samples a curve).
+Eigen::MatrixXd random_circle(int n, uint64_t seed) {
+  situated::Rng rng(seed);
+  Eigen::MatrixXd p(2, n);
+  for (int i = 0; i < n; ++i) {
+    const double a = 2.0 * std::numbers::pi * rng.uniform();
+    p(0, i) = std::cos(a);
+    p(1, i) = std::sin(a);
+  }
+  return p;
+}
+
 // n points uniform in the unit square (2 x n), or cube (3 x n).
 Eigen::MatrixXd uniform(int dims, int n, uint64_t seed) {
   situated::Rng rng(seed);
@@ -82,7 +94,7 @@ TEST(AttractorEval, PointwiseDistanceComparesOrbitsStepByStep) {
 }
 
 TEST(AttractorEval, CorrelationDimensionOfACircleIsOneOfASquareTwoOfACubeThree) {
-  const ae::CorrelationDimension line = ae::correlation_dimension(circle(1500, 0.0));
+  const ae::CorrelationDimension line = ae::correlation_dimension(random_circle(1500, 6));
   EXPECT_NEAR(line.dimension, 1.0, 0.1);
   EXPECT_GT(line.fit_r2, 0.99);
   EXPECT_GT(line.r_hi, line.r_lo);
@@ -95,7 +107,7 @@ TEST(AttractorEval, CorrelationDimensionOfACircleIsOneOfASquareTwoOfACubeThree) 
   EXPECT_GT(square.dimension, line.dimension + 0.5);
   // The circle embedded in 4 dimensions is still one-dimensional.
   Eigen::MatrixXd c4 = Eigen::MatrixXd::Zero(4, 1500);
-  c4.topRows(2) = circle(1500);
+  c4.topRows(2) = random_circle(1500, 7);
   EXPECT_NEAR(ae::correlation_dimension(c4).dimension, 1.0, 0.1);
 }
 
@@ -117,7 +129,7 @@ TEST(AttractorEval, AFiniteSetHasDimensionZero) {
 TEST(AttractorEval, LargeSetsAreThinned) {
   ae::CorrelationConfig cfg = ae::correlation_config_defaults();
   cfg.max_points = 500;
-  const ae::CorrelationDimension d = ae::correlation_dimension(circle(5000), cfg);
+  const ae::CorrelationDimension d = ae::correlation_dimension(random_circle(5000, 8), cfg);
   EXPECT_EQ(d.points, 500);
   EXPECT_NEAR(d.dimension, 1.0, 0.1);
 }
