@@ -93,10 +93,10 @@ add_test(NAME DeployCompose.ConfigsAndCompose
   COMMAND bash ${SITUATED_SOURCE_DIR}/tests/deploy/compose_test.sh ${CMAKE_RUNTIME_OUTPUT_DIRECTORY} ${SITUATED_SOURCE_DIR})
 set_tests_properties(DeployCompose.ConfigsAndCompose PROPERTIES LABELS deploy TIMEOUT 60)
 
-# `situated experiment attractor` on checkpoints made by the test (no DDS).
+# `situated experiment attractor` on checkpoints made by the test (no DDS), and once learning (DDS domain 65).
 add_executable(integration_attractor_test integration/attractor_test.cpp)
   target_link_libraries(integration_attractor_test PRIVATE model_trainer_ckpt kohonen_encoder_io situated_rnn situated_launch
     nlohmann_json::nlohmann_json GTest::gtest GTest::gtest_main situated_warnings)
   target_compile_definitions(integration_attractor_test PRIVATE SITUATED_BIN_DIR="${CMAKE_RUNTIME_OUTPUT_DIRECTORY}")
-  add_dependencies(integration_attractor_test situated)
+  add_dependencies(integration_attractor_test situated kohonen_encoder model_trainer situator world_simulator sensor_driver branch_detector)
   gtest_discover_tests(integration_attractor_test DISCOVERY_TIMEOUT 30 PROPERTIES LABELS integration TIMEOUT 120)

@@ -1,7 +1,7 @@
 // `situated experiment attractor` end to end on checkpoints made here (no learning, no DDS): a
 // model whose weights are all zero has one fixed point (every context goes to 0.5: the answer
 // is known), and a random model gives finite, in-range measurements. The t-maze's true graph is
-// probed in-process. The learning path is covered by integration_attractor_learn_test.
+// probed in-process. The last test learns first, over loopback DDS (domain 65).
 #include <gtest/gtest.h>
 #include <nlohmann/json.hpp>
 
@@ -151,4 +151,31 @@ TEST(AttractorExperiment, RefusesBadOptionsNamingThem) {
   ASSERT_TRUE(rc.has_value());
   EXPECT_NE(*rc, 0);
   EXPECT_NE(read_file(base / "situated.log").find("--program: 'sometimes' is not independent or same"), std::string::npos) << read_file(base / "situated.log");
+}
+
+// The learning path: every service as a process over loopback DDS (domain 65), a small trial,
+// then the measurements on the model it leaves.
+TEST(AttractorExperiment, LearnsOverDdsThenMeasuresTheModelItLeaves) {
+  const fs::path out = out_dir("attractor-learn");
+  situated::launch::Process p = situated::test::start_situated(
+      out, "situated.log",
+      {"experiment", "attractor", "--workspace", "t-maze", "--seed", "2", "--trials", "30", "--tests", "1",
+       "--iterations", "500", "--steps", "400", "--contexts", "3", "--domain", "65", "--timeout", "90", "--no-plot",
+       "--out", out.string()});
+  const std::optional<int> rc = p.wait(120s);
+  ASSERT_TRUE(rc.has_value()) << "timed out";
+  ASSERT_EQ(*rc, 0) << read_file(out / "situated.log");
+  EXPECT_TRUE(fs::exists(out / "learning.json"));
+  EXPECT_TRUE(fs::exists(out / "state" / "trainer" / "model.ckpt"));
+  std::ifstream in(out / "attractor.json");
+  const json j = json::parse(in);
+  ASSERT_EQ(j["learning"].size(), 1u);
+  EXPECT_EQ(j["learning"][0]["samples"], 30);
+  EXPECT_EQ(j["workspace"], "t-maze");
+  ASSERT_EQ(j["orbits"].size(), 3u);
+  EXPECT_EQ(j["orbits"][0]["orbit"][0].size(), 300u);
+  EXPECT_TRUE(finite_in(j["between"]["ratio_to_floor"], 0.0, 1e8));
+  EXPECT_TRUE(finite_in(j["pooled"]["correlation"]["dimension"], 0.0, 4.5));
+  EXPECT_TRUE(finite_in(j["comparison"]["share_orbit_steps_near_true_p"], 0.0, 1.0));
+  EXPECT_GE(j["environment"]["graph_nodes"].get<int>(), 8);
 }
