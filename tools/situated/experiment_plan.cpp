@@ -123,6 +123,8 @@ json run_pairs(const PlanOptions& o, const graph::Graph& g, const graph::Reachab
   json rows = json::array();
   std::vector<double> ratios, plan_ms;
   int successes = 0, reached_any = 0;
+  int redraws = 0, empty_draws = 0, distinguishable = -1;
+  constexpr int kMaxRedraws = 3;  // per goal asked for, at most
   for (int k = 0; k < o.pairs; ++k) {
     const uint32_t goal_id = static_cast<uint32_t>(k + 1);
     // Where the robot is: the node of the last event with a known pose.
@@ -132,22 +134,46 @@ json run_pairs(const PlanOptions& o, const graph::Graph& g, const graph::Reachab
       here = node_of(truth.events.rbegin()->first);
       return here.has_value();
     });
+    // A goal the robot can tell apart: no other node's image within the situator's threshold
+    // in every unit (two nodes that look alike are one goal to the robot; --ambiguous-goals
+    // allows them, judged by the node).
+    std::vector<std::optional<learn_eval::Vec>> images(static_cast<size_t>(g.size()));
+    for (int b = 0; b < g.size(); ++b) images[static_cast<size_t>(b)] = goal_image(b);
+    auto distinct = [&](int b) {
+      for (int c = 0; c < g.size(); ++c) {
+        if (c == b || !images[static_cast<size_t>(c)]) continue;
+        double worst = 0.0;
+        for (size_t i = 0; i < images[static_cast<size_t>(b)]->size(); ++i)
+          worst = std::max(worst, std::abs((*images[static_cast<size_t>(b)])[i] - (*images[static_cast<size_t>(c)])[i]));
+        if (worst <= o.goal_distinct) return false;
+      }
+      return true;
+    };
     std::vector<int> candidates;
     for (int b = 0; b < g.size(); ++b)
-      if (b != *here && reach.min_steps[static_cast<size_t>(*here)][static_cast<size_t>(b)] >= 1 &&
+      if (b != *here && images[static_cast<size_t>(b)] && (o.ambiguous_goals || distinct(b)) &&
+          reach.min_steps[static_cast<size_t>(*here)][static_cast<size_t>(b)] >= 1 &&
           reach.min_steps[static_cast<size_t>(*here)][static_cast<size_t>(b)] <= o.tau_max - 1)
         candidates.push_back(b);
-    std::optional<learn_eval::Vec> image;
-    int goal = -1;
-    for (int tries = 0; tries < 50 && !image && !candidates.empty(); ++tries) {
-      goal = candidates[rng.below(candidates.size())];
-      image = goal_image(goal);
+    if (k == 0) {
+      int told = 0;
+      for (int b = 0; b < g.size(); ++b) told += images[static_cast<size_t>(b)] && distinct(b) ? 1 : 0;
+      distinguishable = told;
+      std::cerr << "  " << told << " of " << g.size() << " nodes have an image no other node's is within "
+                << o.goal_distinct << " of\n";
     }
-    if (!image) continue;
+    if (candidates.empty()) {
+      obs.pump_until(services, [&, e = truth.events.rbegin()->first] { return truth.events.rbegin()->first > e; });
+      if (++empty_draws > kMaxRedraws * o.pairs) break;
+      --k;
+      continue;
+    }
+    const int goal = candidates[rng.below(candidates.size())];
+    const learn_eval::Vec image = images[static_cast<size_t>(goal)].value();  // candidates have one
     msgs::Goal m{};
     m.id = goal_id;
     m.active = true;
-    std::vector<float> pf(image->begin(), image->end());
+    std::vector<float> pf(image.begin(), image.end());
     msgs::borrow(m.p, pf);
     std::string src = "node " + std::to_string(goal);
     m.source = src.data();
@@ -185,6 +211,14 @@ json run_pairs(const PlanOptions& o, const graph::Graph& g, const graph::Reachab
     if (d < n || d - n > budget) throw std::runtime_error("plan answers out of order for goal " + std::to_string(goal_id));
     obs.pump_until(services, [&] { return truth.events.count(d) > 0; });
     const std::optional<int> start = node_of(n + 1), arrived = node_of(d);
+    if (start && *start == goal && redraws < kMaxRedraws * o.pairs) {
+      // The robot moved on to the goal itself before it planned: no route to judge; draw again.
+      ++redraws;
+      --k;
+      const uint32_t next = truth.events.rbegin()->first + 3;
+      obs.pump_until(services, [&] { return truth.events.rbegin()->first >= next; });
+      continue;
+    }
     std::vector<int> visited;
     double length = 0.0;
     for (uint32_t s = n + 1; s <= d; ++s) {
@@ -228,6 +262,10 @@ json run_pairs(const PlanOptions& o, const graph::Graph& g, const graph::Reachab
   const int given = static_cast<int>(rows.size());
   return json{{"pairs", rows},
               {"goals", given},
+              {"redrawn_start_is_goal", redraws},
+              {"distinguishable_nodes", distinguishable},
+              {"goal_distinct_threshold", o.goal_distinct},
+              {"ambiguous_goals", o.ambiguous_goals},
               {"success_rate", given > 0 ? static_cast<double>(successes) / given : 0.0},
               {"reached_on_the_way_rate", given > 0 ? static_cast<double>(reached_any) / given : 0.0},
               {"median_optimality_ratio", median(ratios)},
@@ -307,6 +345,10 @@ void add_experiment_plan_command(CLI::App& experiment) {
   c->add_option("--search", o->search, "planner: csd, sd, random, annealing, exhaustive")->capture_default_str();
   c->add_flag("--replan", o->replan, "receding horizon: plan again at every situated event");
   c->add_option("--tau-max", o->tau_max, "longest program (paper: 15)")->capture_default_str();
+  c->add_option("--goal-distinct", o->goal_distinct,
+                "a goal node's image must differ from every other node's by more than this in some unit")
+      ->capture_default_str();
+  c->add_flag("--ambiguous-goals", o->ambiguous_goals, "also goals whose image another node shares (judged by the node)");
   c->add_option("--set", o->learn.set, "service.param=value for one service (repeatable)");
   c->add_option("--domain", o->learn.domain, "DDS domain (default: one of its own)");
   c->add_option("--timeout", o->learn.timeout, "s of wall time")->capture_default_str();

@@ -18,6 +18,9 @@ struct PlanOptions {
   std::string search = "csd";    // the planner's search
   bool replan = false;           // receding horizon instead of the paper's plan-once
   int tau_max = 15;              // longest program (paper: 15)
+  double goal_distinct = 0.15;   // a goal's image differs from every other node's by more than this in
+                                 // some unit (the situator's threshold: what the robot tells apart)
+  bool ambiguous_goals = false;  // also goals that look like another node (judged by the node)
 };
 
 class ServiceSet;

@@ -132,7 +132,9 @@ ProgramResult exhaustive_search(CostFunction& cost, const ExhaustiveConfig& cfg)
       // eq. (4) with E_m = 0: eps E_g(n) + gamma E_c(n)
       const double d = pout(l, j);
       dist_out(j) = dist_in(j) + (cc.distance == DistanceCost::kSquared ? 0.5 * d * d : d);
-      const double eg = 0.5 * (pout.col(j) - problem.goal).squaredNorm();
+      // E_g with the distance unit weighted by goal_distance_weight (CostConfig)
+      const double dl = pout(l, j) - problem.goal(l);
+      const double eg = 0.5 * ((pout.col(j) - problem.goal).squaredNorm() - (1.0 - cc.goal_distance_weight) * dl * dl);
       const double e = cc.eps * eg + cc.gamma * dist_out(j);
       if (e < best_cost) {
         best_cost = e;

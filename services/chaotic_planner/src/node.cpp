@@ -21,6 +21,8 @@ void declare(service::Params& p, NodeConfig& c) {
   p.add("max_alternatives", &k.max_alternatives, "distinct programs reported beside the chosen one");
   p.add("cost.tau_max", &k.cost.tau_max, "steps of the cascade, the longest program (paper: 15)");
   p.add("cost.distance_unit", &k.cost.distance_unit, "index of the travel distance p^l in p");
+  p.add("cost.goal_distance_weight", &k.cost.goal_distance_weight,
+        "weight of p^l in E_g (1: eq. (4) as written; 0: the goal recognised by what is seen there)");
   p.add("cost.eps", &k.cost.eps, "epsilon of eq. (4), weight of E_g (paper: 1.0)");
   p.add("cost.gamma", &k.cost.gamma, "gamma of eq. (4), weight of E_c (paper: 0.05)");
   p.add("cost.mu", &k.cost.mu, "mu of eq. (4), weight of E_m (paper: 20.0)");

@@ -31,6 +31,7 @@ struct GradCase {
   DistanceCost distance;
   double x_lo;  // motor units drawn uniform in [x_lo, x_hi]
   double x_hi;
+  double goal_distance_weight = 1.0;
 };
 
 void PrintTo(const GradCase& c, std::ostream* os) { *os << c.name; }
@@ -49,6 +50,7 @@ TEST_P(GradientTest, EveryTermMatchesCentralDifferences) {
   cfg.distance_unit = tc.sizes.p - 1;
   cfg.motor_input = tc.input;
   cfg.distance = tc.distance;
+  cfg.goal_distance_weight = tc.goal_distance_weight;
   CostFunction cost(model, problem, cfg);
   Eigen::VectorXd x(cfg.tau_max);
   for (Eigen::Index n = 0; n < x.size(); ++n) x(n) = rng.uniform(tc.x_lo, tc.x_hi);
@@ -103,10 +105,34 @@ INSTANTIATE_TEST_SUITE_P(
                       GradCase{"paper_net_raw_linear", {5, 4, 12}, MotorInput::kRaw, DistanceCost::kLinear, -0.4, 1.4},
                       GradCase{"paper_net_squash_squared", {5, 4, 12}, MotorInput::kSquash, DistanceCost::kSquared, -0.4, 1.4},
                       GradCase{"generic_raw_squared", {3, 2, 5}, MotorInput::kRaw, DistanceCost::kSquared, -0.4, 1.4},
-                      GradCase{"generic_clip_linear", {3, 2, 5}, MotorInput::kClip, DistanceCost::kLinear, 0.05, 0.95}),
+                      GradCase{"generic_clip_linear", {3, 2, 5}, MotorInput::kClip, DistanceCost::kLinear, 0.05, 0.95},
+                      GradCase{"paper_net_goal_ignores_distance", {5, 4, 12}, MotorInput::kClip, DistanceCost::kSquared, 0.05, 0.95, 0.0},
+                      GradCase{"paper_net_goal_half_distance", {5, 4, 12}, MotorInput::kClip, DistanceCost::kLinear, 0.05, 0.95, 0.5}),
     [](const ::testing::TestParamInfo<GradCase>& p) { return std::string(p.param.name); });
 
 // The cascade is rnn::lookahead: the same predictions for a binary and for a continuous program.
+// E_g weighs the distance unit by goal_distance_weight: 0 leaves it out, 1 is eq. (4).
+TEST(planCost, GoalDistanceWeightScalesOnlyThatUnit) {
+  Rng rng(5);
+  const rnn::Sizes sizes{5, 4, 12};
+  const rnn::ForwardModel model = rnn::ForwardModel::random(sizes, 1.5, rng);
+  const Problem problem = random_problem(sizes, rng);
+  CostConfig cfg = cost_config_defaults();
+  cfg.tau_max = 4;
+  Eigen::VectorXd x(cfg.tau_max);
+  x << 0.0, 1.0, 1.0, 0.0;
+  CostFunction full(model, problem, cfg);
+  const CostTerms t1 = full.cost(x, 3);
+  cfg.goal_distance_weight = 0.0;
+  CostFunction blind(model, problem, cfg);
+  const CostTerms t0 = blind.cost(x, 3);
+  full.forward(x);
+  const double dl = full.predicted()(cfg.distance_unit, 2) - problem.goal(cfg.distance_unit);
+  EXPECT_NEAR(t1.goal - t0.goal, 0.5 * dl * dl, 1e-12);
+  EXPECT_GT(std::abs(dl), 1e-6);  // the check above is not vacuous
+  EXPECT_DOUBLE_EQ(t1.distance, t0.distance);
+}
+
 TEST(planCost, CascadeMatchesLookahead) {
   for (const rnn::Sizes sizes : {rnn::Sizes{5, 4, 12}, rnn::Sizes{3, 2, 6}}) {
     Rng rng(5);

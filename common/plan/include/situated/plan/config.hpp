@@ -58,6 +58,11 @@ struct CostConfig {
   TauRule tau_rule = TauRule::kGoalAndDistance;
   MotorInput motor_input = MotorInput::kClip;
   double squash_gain = 0.0; // a of MotorInput::kSquash, 1 / motor units (> 0)
+  // Weight of the travel-distance unit p^l in E_g (the other units weigh 1). The distance
+  // into a place depends on the edge the robot arrives by, so a goal image (one p_d) matches
+  // the arrivals by other edges badly in that unit: 1 is eq. (4) as written, 0 recognises the
+  // goal by what the robot sees there alone.
+  double goal_distance_weight = 1.0;
 };
 
 // The paper's values (section 4.2 and 5.2): tau_max 15, eps 1.0, gamma 0.05, mu 20.0, T 0.05,

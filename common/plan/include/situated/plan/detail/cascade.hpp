@@ -247,6 +247,8 @@ class CostCore {
     if (goal_.size() != p) throw std::invalid_argument("plan::CostCore: goal of the wrong size");
     if (cfg_.distance_unit < 0 || cfg_.distance_unit >= p)
       throw std::invalid_argument("plan::CostCore: distance_unit outside p");
+    goal_w_.setOnes(p);
+    goal_w_(cfg_.distance_unit) = cfg_.goal_distance_weight;
     xin_.setZero(k);
     dxin_.setZero(k);
     goal_terms_.setZero(k);
@@ -282,8 +284,8 @@ class CostCore {
     double dist = 0.0;
     double bin = 0.0;
     for (Eigen::Index n = 0; n < k; ++n) {
-      // eq. (4): E_g(tau) = 1/2 |p_d - p-hat_tau|^2 for tau = n + 1
-      goal_terms_(n) = 0.5 * (pred.col(n) - goal_).squaredNorm();
+      // eq. (4): E_g(tau) = 1/2 |p_d - p-hat_tau|^2 for tau = n + 1 (unit weights goal_w_)
+      goal_terms_(n) = 0.5 * (goal_w_.array() * (pred.col(n) - goal_).array().square()).sum();
       // eq. (4): E_c(tau) = 1/2 sum_{m=1}^{tau} (p-hat^l_m)^2  (or sum_m p-hat^l_m, linear)
       const double d = pred(l, n);
       dist += cfg_.distance == DistanceCost::kSquared ? 0.5 * d * d : d;
@@ -342,8 +344,8 @@ class CostCore {
     const ConstPMap pred = kernel_->predicted();
     const Eigen::Index l = cfg_.distance_unit;
     seed_.leftCols(tau).setZero();
-    // eq. (4): dE_g/dp-hat_tau = p-hat_tau - p_d
-    if (w_goal != 0.0) seed_.col(tau - 1) = w_goal * (pred.col(tau - 1) - goal_);
+    // eq. (4): dE_g/dp-hat_tau = p-hat_tau - p_d (times the unit weights)
+    if (w_goal != 0.0) seed_.col(tau - 1) = w_goal * goal_w_.cwiseProduct(pred.col(tau - 1) - goal_);
     // eq. (4): dE_c/dp-hat^l_n = p-hat^l_n (squared) or 1 (linear), n = 1..tau
     if (w_distance != 0.0) {
       for (Eigen::Index n = 0; n < tau; ++n)
@@ -366,6 +368,7 @@ class CostCore {
   std::unique_ptr<CascadeKernel> kernel_;
   CostConfig cfg_;
   Eigen::VectorXd goal_;
+  Eigen::VectorXd goal_w_;            // P: weight of each unit in E_g
   int count_ = 0;
   Eigen::VectorXd x_;                 // motor units of the last forward()
   Eigen::VectorXd xin_;               // their network inputs
