@@ -8,6 +8,7 @@
 search: csd  # csd (eqs. 7-8, the paper), sd (eq. 6), random, annealing, exhaustive
 replan: false  # receding horizon: plan again at every situated event (the paper: plan once)
 goal_tolerance: 0.15  # replan: per-unit |p - p_d| below which the goal is reached
+replan_done_at_plan_end: false  # replan: DONE where the latest plan's program ends (false: when p matches the goal)
 max_alternatives: 8  # distinct programs reported beside the chosen one
 cost.tau_max: 15  # steps of the cascade, the longest program (paper: 15)
 cost.distance_unit: 3  # index of the travel distance p^l in p

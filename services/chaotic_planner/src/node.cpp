@@ -18,6 +18,8 @@ void declare(service::Params& p, NodeConfig& c) {
   p.add("search", &c.search, "csd (eqs. 7-8, the paper), sd (eq. 6), random, annealing, exhaustive");
   p.add("replan", &k.replan, "receding horizon: plan again at every situated event (the paper: plan once)");
   p.add("goal_tolerance", &k.goal_tolerance, "replan: per-unit |p - p_d| below which the goal is reached");
+  p.add("replan_done_at_plan_end", &k.replan_done_at_plan_end,
+        "replan: DONE where the latest plan's program ends (false: when p matches the goal)");
   p.add("max_alternatives", &k.max_alternatives, "distinct programs reported beside the chosen one");
   p.add("cost.tau_max", &k.cost.tau_max, "steps of the cascade, the longest program (paper: 15)");
   p.add("cost.distance_unit", &k.cost.distance_unit, "index of the travel distance p^l in p");

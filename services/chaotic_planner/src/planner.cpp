@@ -90,12 +90,19 @@ Decision Planner::on_event(const Observation& o) {
     }
     return d;
   }
+  // Receding horizon, stopping where the latest plan ends.
+  if (cfg_.replan && cfg_.replan_done_at_plan_end && planned_ && --remaining_ <= 0) {
+    done_ = true;
+    d.status = Status::kDone;
+    d.why = "the latest program has been executed";
+    return d;
+  }
   if (!o.situated) {
     d.status = planned_ ? Status::kContinue : Status::kNone;
     d.why = "not situated";
     return d;
   }
-  if (cfg_.replan && (o.p - goal_).cwiseAbs().maxCoeff() < cfg_.goal_tolerance) {
+  if (cfg_.replan && !cfg_.replan_done_at_plan_end && (o.p - goal_).cwiseAbs().maxCoeff() < cfg_.goal_tolerance) {
     done_ = true;
     d.status = Status::kDone;
     d.why = "the sensory input matches the goal";

@@ -53,6 +53,30 @@ TEST(ChaoticPlannerPolicy, RecedingHorizonReplansAndStopsAtTheGoalImage) {
   EXPECT_EQ(pl.on_event(obs(3, true, 0.25)).status, cp::Status::kDone) << "within 0.15 of p_d";
 }
 
+TEST(ChaoticPlannerPolicy, RecedingHorizonCanStopWhereTheLatestPlanEnds) {
+  cp::PlannerConfig c = fast(cp::Search::kExhaustive);
+  c.replan = true;
+  c.replan_done_at_plan_end = true;
+  cp::Planner pl(c);
+  pl.set_model(rnn::ForwardModel::random(rnn::sizes_defaults(), 1.0, 5));
+  pl.set_goal(Eigen::VectorXd::Constant(5, 0.2));
+  const cp::Decision first = pl.on_event(obs(0, true, 0.8));
+  ASSERT_EQ(first.status, cp::Status::kNew);
+  // Not situated: the plan goes on and its count runs down; a matching p does not stop it.
+  int tau = first.best.tau;
+  uint32_t seq = 1;
+  if (tau > 1) {
+    EXPECT_EQ(pl.on_event(obs(seq++, false, 0.2)).status, cp::Status::kContinue);
+    --tau;
+  }
+  // Situated again: a new plan from here, whose own end is the goal.
+  const cp::Decision again = pl.on_event(obs(seq++, true, 0.8));
+  ASSERT_EQ(again.status, cp::Status::kNew);
+  for (int k = 0; k < again.best.tau; ++k) EXPECT_EQ(pl.on_event(obs(seq++, false, 0.8)).status, cp::Status::kContinue);
+  EXPECT_EQ(pl.on_event(obs(seq++, true, 0.8)).status, cp::Status::kDone);
+  EXPECT_FALSE(pl.goal_active());
+}
+
 TEST(ChaoticPlannerPolicy, SameInputsSamePlanAndEverySearchWorks) {
   const rnn::ForwardModel m = rnn::ForwardModel::random(rnn::sizes_defaults(), 1.0, 9);
   for (cp::Search s : {cp::Search::kCsd, cp::Search::kSd, cp::Search::kRandom, cp::Search::kAnnealing, cp::Search::kExhaustive}) {

@@ -27,6 +27,10 @@ struct PlannerConfig {
   Search search = Search::kCsd;
   bool replan = false;            // receding horizon: plan again at every situated event (paper: once)
   double goal_tolerance = 0.15;   // per-unit |p - p_d| below which the goal counts as reached (replan)
+  // replan: DONE when the sensory input matches the goal (false), or when the latest plan's
+  // program has been executed, i.e. where that plan predicts the goal (true): re-planning then
+  // only corrects the route on the way, the stopping rule stays the paper's.
+  bool replan_done_at_plan_end = false;
   plan::CostConfig cost = plan::cost_config_defaults();
   plan::CsdConfig csd = plan::csd_config_defaults();
   plan::SdConfig sd = plan::sd_config_defaults();
