@@ -17,6 +17,7 @@
 #include <memory>
 
 #include "command.hpp"
+#include "plots.hpp"
 #include "experiment_common.hpp"
 #include "learn_session.hpp"
 #include "situated/core/random.hpp"
@@ -61,8 +62,19 @@ class TruePoses {
     });
     plans_->take_each([&](const msgs::Plan& m) {
       PlanMsg p{m.id, m.status, m.goal_id, m.situation_seq, std::string(m.program._buffer, m.program._buffer + m.program._length),
-                m.plan_ms, m.cost};
+                m.plan_ms, m.cost, {}, {}};
       for (char& c : p.program) c = c ? '1' : '0';
+      // The other distinct programs the search found, concatenated in the message.
+      uint32_t at = 0;
+      for (uint32_t k = 0; k < m.alternative_lengths._length; ++k) {
+        const uint32_t len = m.alternative_lengths._buffer[k];
+        if (at + len > m.alternatives._length) break;  // a malformed message: keep what fits
+        std::string a;
+        for (uint32_t i = at; i < at + len; ++i) a += m.alternatives._buffer[i] ? '1' : '0';
+        p.alternatives.push_back(a);
+        p.alternative_costs.push_back(k < m.alternative_costs._length ? m.alternative_costs._buffer[k] : NAN);
+        at += len;
+      }
       plans.push_back(p);
     });
   }
@@ -78,6 +90,8 @@ class TruePoses {
     uint32_t goal_id, situation_seq;
     std::string program;
     double plan_ms, cost;
+    std::vector<std::string> alternatives;  // other distinct programs found, least cost first
+    std::vector<double> alternative_costs;
   };
   std::map<uint32_t, Event> events;
   std::deque<PlanMsg> plans;  // a deque: what points into it stays valid while more arrive
@@ -89,6 +103,39 @@ class TruePoses {
   std::optional<dds::Reader<msgs::Plan>> plans_;
   std::deque<std::pair<double, graph::Pose>> recent_;
 };
+
+// A program walked through the true graph from `start` (terminal nodes take their entry and
+// go on by decision 0): the nodes passed, the distance and the robot's path along the edges.
+struct GraphWalk {
+  std::vector<int> nodes;
+  double distance = 0.0;
+  std::vector<graph::Point> path;
+  bool complete = true;  // every (node, decision) had an edge
+};
+GraphWalk walk(const graph::Graph& g, int start, const std::string& program) {
+  GraphWalk w;
+  w.nodes.push_back(start);
+  int at = start;
+  for (char c : program) {
+    const int x = g.nodes[static_cast<size_t>(at)].kind == graph::NodeKind::Terminal ? 0 : (c == '1' ? 1 : 0);
+    const graph::Edge* e = g.edge(at, x);
+    if (e == nullptr) {
+      w.complete = false;
+      break;
+    }
+    w.distance += e->distance;
+    w.path.insert(w.path.end(), e->path.begin(), e->path.end());
+    at = e->to;
+    w.nodes.push_back(at);
+  }
+  return w;
+}
+
+// Fig. 11's verdict on one program: where it ends in the true graph against the goal.
+std::string verdict(const GraphWalk& w, int goal, double shortest) {
+  if (!w.complete || w.nodes.back() != goal) return "wrong goal";
+  return w.distance <= shortest * 1.05 + 1e-9 ? "optimal" : "redundant";
+}
 
 double median(std::vector<double> v) {
   if (v.empty()) return NAN;
@@ -240,6 +287,20 @@ json run_pairs(const PlanOptions& o, const graph::Graph& g, const graph::Reachab
     plan_ms.push_back(made_v->plan_ms);
     if (start) {
       if (const auto best = graph::shortest_route(g, *start, goal, graph::RouteMetric::Distance)) {
+        // Fig. 11: every distinct program the search found, walked through the true graph.
+        json programs = json::array();
+        std::vector<std::pair<std::string, double>> found{{made_v->program, made_v->cost}};
+        for (size_t a = 0; a < made_v->alternatives.size(); ++a)
+          found.emplace_back(made_v->alternatives[a], made_v->alternative_costs[a]);
+        for (const auto& [prog, cost] : found) {
+          const GraphWalk w = walk(g, *start, prog);
+          json path = json::array();
+          for (const graph::Point& q : w.path) path.push_back({q.x, q.y});
+          programs.push_back({{"program", prog}, {"cost", cost}, {"end_node", w.nodes.back()}, {"distance_m", w.distance},
+                              {"verdict", verdict(w, goal, best->distance)}, {"chosen", prog == made_v->program},
+                              {"path", path}});
+        }
+        row["programs_found"] = programs;
         row["shortest_length_m"] = best->distance;
         row["shortest_program"] = graph::program_string(best->program);
         row["program_is_shortest"] = made_v->program == graph::program_string(best->program);
@@ -270,6 +331,33 @@ json run_pairs(const PlanOptions& o, const graph::Graph& g, const graph::Reachab
               {"reached_on_the_way_rate", given > 0 ? static_cast<double>(reached_any) / given : 0.0},
               {"median_optimality_ratio", median(ratios)},
               {"median_plan_ms", median(plan_ms)}};
+}
+
+// Fig. 11 for the pair whose search found the most distinct programs (a success first).
+void plot_fig11(const json& result, const graph::Graph& g, const workspace::Workspace& ws, const fs::path& out) {
+  const json* pick = nullptr;
+  for (const json& r : result["pairs"]) {
+    if (!r.contains("programs_found")) continue;
+    auto better = [&](const json& a, const json* b) {
+      if (b == nullptr) return true;
+      const bool sa = a["success"].get<bool>(), sb = (*b)["success"].get<bool>();
+      if (sa != sb) return sa;
+      return a["programs_found"].size() > (*b)["programs_found"].size();
+    };
+    if (better(r, pick)) pick = &r;
+  }
+  if (pick == nullptr) return;
+  const graph::Node& start = g.nodes[static_cast<size_t>((*pick)["start_node"].get<int>())];
+  const graph::Node& goal = g.nodes[static_cast<size_t>((*pick)["goal_node"].get<int>())];
+  const json data{{"map", workspace::occupancy_json(ws, 0.02)},
+                  {"workspace", ws.name},
+                  {"goal_id", (*pick)["goal_id"]},
+                  {"start", {start.x, start.y}},
+                  {"goal", {goal.x, goal.y}},
+                  {"programs", (*pick)["programs_found"]}};
+  const fs::path file = out / "fig11.json";
+  std::ofstream(file) << data.dump() << "\n";
+  run_plot("fig11_plot.py", {file.string(), (out / "fig11.png").string()});
 }
 
 }  // namespace
@@ -322,6 +410,7 @@ int run_plan(const PlanOptions& o, const PlanExtras& extras) {
     learned.push_back({{"samples", t["samples"]}, {"mspe", t["mspe"]}, {"avg_steps_to_situate", t["avg_steps_to_situate"]}});
   result["learning"] = learned;
   std::ofstream(out / "planning.json") << result.dump(1) << "\n";
+  if (o.figures) plot_fig11(result, probe.graph, ws, out);
   std::cout << "goals " << result["goals"] << ", success rate " << result["success_rate"] << ", median optimality ratio "
             << result["median_optimality_ratio"] << ", median plan " << result["median_plan_ms"] << " ms\n"
             << "wrote " << (out / "planning.json").string() << "\n";
@@ -352,6 +441,7 @@ void add_experiment_plan_command(CLI::App& experiment) {
   c->add_option("--set", o->learn.set, "service.param=value for one service (repeatable)");
   c->add_option("--domain", o->learn.domain, "DDS domain (default: one of its own)");
   c->add_option("--timeout", o->learn.timeout, "s of wall time")->capture_default_str();
+  c->add_flag("!--no-figures", o->figures, "skip fig11.png (the programs found for one goal, Fig. 11)");
   set_action(*c, [o] {
     apply_recipe(o->learn);
     o->learn.plot = false;

@@ -21,6 +21,7 @@ struct PlanOptions {
   double goal_distinct = 0.15;   // a goal's image differs from every other node's by more than this in
                                  // some unit (the situator's threshold: what the robot tells apart)
   bool ambiguous_goals = false;  // also goals that look like another node (judged by the node)
+  bool figures = true;           // fig11.png: the programs found for one goal through the true graph
 };
 
 class ServiceSet;
