@@ -1,0 +1,91 @@
+#pragma once
+// What the experiments read of the truth while the robot runs: the true pose at each event
+// (from /ground_truth, matched by stamp), the events themselves and the planner's answers.
+// Evaluation only: nothing of it reaches a service.
+#include <cmath>
+#include <cstdint>
+#include <deque>
+#include <map>
+#include <optional>
+#include <string>
+#include <utility>
+#include <vector>
+
+#include "experiment_common.hpp"
+#include "situated/dds/dds.hpp"
+#include "situated/graph/graph.hpp"
+#include "situated/msgs/stamp.hpp"
+#include "situated/msgs/topics.hpp"
+#include "situated/msgs/types.hpp"
+
+namespace situated::tools {
+
+class TruePoses {
+ public:
+  explicit TruePoses(const dds::Participant& p) {
+    namespace t = msgs::topics;
+    gt_.emplace(p, dds::ros_topic_name("", t::kGroundTruth), recorder_qos(t::kGroundTruth, true));
+    ev_.emplace(p, dds::ros_topic_name("", t::kBranchEvent), recorder_qos(t::kBranchEvent, true));
+    plans_.emplace(p, dds::ros_topic_name("", t::kPlan), recorder_qos(t::kPlan, true));
+  }
+  void pump() {
+    gt_->take_each([&](const msgs::Odometry& m) {
+      const double yaw = msgs::yaw_of(m.pose.pose.orientation);
+      recent_.push_back({msgs::from_stamp(m.header.stamp), {m.pose.pose.position.x, m.pose.pose.position.y, yaw}});
+      while (recent_.size() > kKeep) recent_.pop_front();
+    });
+    ev_->take_each([&](const msgs::BranchEvent& m) {
+      const double st = msgs::from_stamp(m.header.stamp);
+      Event e{m.seq, m.kind, m.decision, m.decision_source, m.travel_distance, std::nullopt};
+      for (auto it = recent_.rbegin(); it != recent_.rend(); ++it)
+        if (std::abs(it->first - st) < 1e-6) {
+          e.pose = it->second;
+          break;
+        }
+      events[m.seq] = e;
+    });
+    plans_->take_each([&](const msgs::Plan& m) {
+      PlanMsg p{m.id, m.status, m.goal_id, m.situation_seq, std::string(m.program._buffer, m.program._buffer + m.program._length),
+                m.plan_ms, m.cost, {}, {}};
+      for (char& c : p.program) c = c ? '1' : '0';
+      // The other distinct programs the search found, concatenated in the message.
+      uint32_t at = 0;
+      for (uint32_t k = 0; k < m.alternative_lengths._length; ++k) {
+        const uint32_t len = m.alternative_lengths._buffer[k];
+        if (at + len > m.alternatives._length) break;  // a malformed message: keep what fits
+        std::string a;
+        for (uint32_t i = at; i < at + len; ++i) a += m.alternatives._buffer[i] ? '1' : '0';
+        p.alternatives.push_back(a);
+        p.alternative_costs.push_back(k < m.alternative_costs._length ? m.alternative_costs._buffer[k] : NAN);
+        at += len;
+      }
+      plans.push_back(p);
+    });
+  }
+  struct Event {
+    uint32_t seq;
+    uint8_t kind, decision, source;
+    float distance;
+    std::optional<graph::Pose> pose;
+  };
+  struct PlanMsg {
+    uint32_t id;
+    uint8_t status;
+    uint32_t goal_id, situation_seq;
+    std::string program;
+    double plan_ms, cost;
+    std::vector<std::string> alternatives;  // other distinct programs found, least cost first
+    std::vector<double> alternative_costs;
+  };
+  std::map<uint32_t, Event> events;
+  std::deque<PlanMsg> plans;  // a deque: what points into it stays valid while more arrive
+
+ private:
+  static constexpr size_t kKeep = 20000;  // scans of ground truth kept to match events with
+  std::optional<dds::Reader<msgs::Odometry>> gt_;
+  std::optional<dds::Reader<msgs::BranchEvent>> ev_;
+  std::optional<dds::Reader<msgs::Plan>> plans_;
+  std::deque<std::pair<double, graph::Pose>> recent_;
+};
+
+}  // namespace situated::tools
