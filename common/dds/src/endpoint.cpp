@@ -67,6 +67,13 @@ bool WriterBase::wait_for_matched(uint32_t n, std::chrono::milliseconds timeout)
   return poll_matched(n, timeout, [this] { return matched(); });
 }
 
+bool WriterBase::wait_for_acks(std::chrono::nanoseconds timeout) const {
+  const dds_return_t rc = dds_wait_for_acks(writer_, static_cast<dds_duration_t>(timeout.count()));
+  if (rc == DDS_RETCODE_TIMEOUT) return false;
+  if (rc < 0) check(rc, "dds_wait_for_acks(" + topic_.name() + ")");
+  return true;
+}
+
 // ---- ReaderBase
 
 ReaderBase::ReaderBase(const Participant& participant, const dds_topic_descriptor_t* descriptor,

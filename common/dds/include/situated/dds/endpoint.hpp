@@ -29,6 +29,9 @@ class WriterBase {
   // returned have always arrived in the tests, but a volatile sample written while the remote
   // side has not matched yet would be missed. Latched topics don't have that problem.)
   bool wait_for_matched(uint32_t n, std::chrono::milliseconds timeout) const;
+  // Blocks until every matched reliable reader has acknowledged every sample written so far
+  // (dds_wait_for_acks); true if they did, false at the timeout. Best-effort readers don't count.
+  bool wait_for_acks(std::chrono::nanoseconds timeout) const;
   dds_entity_t handle() const { return writer_; }
   const std::string& topic_name() const { return topic_.name(); }
 
