@@ -13,6 +13,8 @@ add_executable(situated
   experiment_learn.cpp
   status.cpp
   goal.cpp
+  record.cpp
+  replay.cpp
   experiment_plan.cpp
   experiment_csd.cpp
   bench_pipeline.cpp
@@ -21,4 +23,4 @@ add_executable(situated
 target_compile_definitions(situated PRIVATE SITUATED_SOURCE_DIR="${SITUATED_SOURCE_DIR}")
 target_link_libraries(situated PRIVATE situated_msgs situated_dds situated_launch situated_workspace
   world_simulator_core sensor_driver_core branch_detector_core situated_graph
-  situated_learn_eval model_trainer_ckpt situated_plan nlohmann_json::nlohmann_json CLI11::CLI11 situated_warnings)
+  situated_learn_eval model_trainer_ckpt situated_plan situated_mcap nlohmann_json::nlohmann_json CLI11::CLI11 situated_warnings)

@@ -13,6 +13,7 @@
 #include "experiment_plan.hpp"
 #include "experiment_wander.hpp"
 #include "map_commands.hpp"
+#include "record.hpp"
 #include "status.hpp"
 #include "goal.hpp"
 
@@ -26,6 +27,8 @@ int main(int argc, char** argv) {
   situated::tools::add_echo_command(app);
   situated::tools::add_status_command(app);
   situated::tools::add_goal_command(app);
+  situated::tools::add_record_command(app);
+  situated::tools::add_replay_command(app);
   CLI::App& map = situated::tools::add_group(app, "map", "Workspaces and maps");
   situated::tools::add_map_show_command(map);
   CLI::App& experiment = situated::tools::add_group(app, "experiment", "Experiments with the services as processes");
