@@ -17,6 +17,7 @@ PACKAGES=(
   python3-matplotlib python3-numpy
   iproute2 procps
   docker-compose            # lints docker-compose.yml in the tests (no engine is needed)
+  nodejs npm                # tools/mcap-check: the reference MCAP reader (@mcap/core) in the tests
 )
 if [[ "${1:-}" == "--bench" ]]; then
   PACKAGES+=(libtorch-dev)
@@ -27,6 +28,9 @@ if [[ $(id -u) -ne 0 ]]; then SUDO="sudo"; fi
 
 missing=()
 for p in "${PACKAGES[@]}"; do
+  # A nodejs that bundles npm (NodeSource's) conflicts with Debian's npm package: an npm
+  # command is enough.
+  if [[ "$p" == npm ]] && command -v npm >/dev/null; then continue; fi
   if ! dpkg-query -W -f='${Status}' "$p" 2>/dev/null | grep -q "install ok installed"; then
     missing+=("$p")
   fi
@@ -34,11 +38,21 @@ done
 
 if [[ ${#missing[@]} -eq 0 ]]; then
   echo "install-deps: all ${#PACKAGES[@]} packages already installed"
-  exit 0
+else
+  echo "install-deps: installing ${#missing[@]} packages: ${missing[*]}"
+  export DEBIAN_FRONTEND=noninteractive
+  $SUDO apt-get update -qq
+  $SUDO apt-get install -y -qq --no-install-recommends "${missing[@]}"
+  echo "install-deps: done"
 fi
 
-echo "install-deps: installing ${#missing[@]} packages: ${missing[*]}"
-export DEBIAN_FRONTEND=noninteractive
-$SUDO apt-get update -qq
-$SUDO apt-get install -y -qq --no-install-recommends "${missing[@]}"
-echo "install-deps: done"
+# The node packages of tools/mcap-check, exactly as package-lock.json pins them (as the
+# invoking user, not root). npm ci again only when the lock file changed since the last one.
+MCAP_CHECK="$(cd "$(dirname "$0")/.." && pwd)/tools/mcap-check"
+if [[ ! -f "$MCAP_CHECK/node_modules/.package-lock.json" ||
+      "$MCAP_CHECK/package-lock.json" -nt "$MCAP_CHECK/node_modules/.package-lock.json" ]]; then
+  echo "install-deps: npm ci in tools/mcap-check"
+  (cd "$MCAP_CHECK" && npm ci --no-audit --no-fund --loglevel=error)
+else
+  echo "install-deps: tools/mcap-check node packages up to date"
+fi
