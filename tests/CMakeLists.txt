@@ -92,3 +92,13 @@ add_executable(integration_plan_test integration/plan_test.cpp)
 add_test(NAME DeployCompose.ConfigsAndCompose
   COMMAND bash ${SITUATED_SOURCE_DIR}/tests/deploy/compose_test.sh ${CMAKE_RUNTIME_OUTPUT_DIRECTORY} ${SITUATED_SOURCE_DIR})
 set_tests_properties(DeployCompose.ConfigsAndCompose PROPERTIES LABELS deploy TIMEOUT 60)
+
+# `situated record` / `situated replay` over loopback DDS (domains 60-64) and the reference MCAP
+# reader (tools/mcap-check, node + @mcap/core installed by deploy/install-deps.sh).
+add_executable(integration_record_replay_test integration/record_replay_test.cpp)
+  target_link_libraries(integration_record_replay_test PRIVATE situated_msgs situated_dds situated_launch
+    situated_mcap nlohmann_json::nlohmann_json GTest::gtest GTest::gtest_main situated_warnings)
+  target_compile_definitions(integration_record_replay_test PRIVATE SITUATED_SOURCE_DIR="${SITUATED_SOURCE_DIR}"
+    SITUATED_BIN_DIR="${CMAKE_RUNTIME_OUTPUT_DIRECTORY}")
+  add_dependencies(integration_record_replay_test situated)
+  gtest_discover_tests(integration_record_replay_test DISCOVERY_TIMEOUT 30 PROPERTIES LABELS integration TIMEOUT 200)

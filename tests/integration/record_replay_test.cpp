@@ -1,0 +1,388 @@
+// `situated record` and `situated replay` over loopback DDS (domains 60-64): messages of three
+// types are recorded to an MCAP file, replayed into readers and compared with the originals;
+// the file is read by the reference MCAP library (@mcap/core, tools/mcap-check); truncated and
+// corrupt files are refused with an error naming the file.
+//   60 RecordReplay.*   61 RecordReplayBadInput.*   62 McapCheck.*   63 RecordReplayTiming.*
+#include <gtest/gtest.h>
+#include <nlohmann/json.hpp>
+
+#include <unistd.h>
+
+#include <chrono>
+#include <cmath>
+#include <filesystem>
+#include <fstream>
+#include <limits>
+#include <thread>
+
+#include "situated/dds/dds.hpp"
+#include "situated/mcap/mcap.hpp"
+#include "situated/msgs/borrow.hpp"
+#include "situated/msgs/json.hpp"
+#include "situated/msgs/topics.hpp"
+#include "support.hpp"
+
+namespace dds = situated::dds;
+namespace mcap = situated::mcap;
+namespace msgs = situated::msgs;
+namespace topics = situated::msgs::topics;
+namespace fs = std::filesystem;
+using json = nlohmann::json;
+using namespace std::chrono_literals;
+using situated::test::out_dir;
+using situated::test::read_file;
+using situated::test::start_situated;
+
+namespace {
+
+constexpr auto kMatchTimeout = 20s;
+constexpr auto kExitTimeout = 60s;
+
+std::string unique_ns(const std::string& what) { return "/" + what + std::to_string(::getpid()); }
+
+// The JSON of each message published, per ROS topic, in order.
+using Published = std::map<std::string, std::vector<json>>;
+
+// Publishes, in this order, n LaserScans (lock-step QoS: reliable), n BranchEvents and 3
+// Goals on namespace ns, interleaved, waiting for every reliable reader's acknowledgement;
+// returns what was written. The recorder must have matched every writer before.
+struct Publisher {
+  dds::Writer<msgs::LaserScan> scan;
+  dds::Writer<msgs::BranchEvent> event;
+  dds::Writer<msgs::Goal> goal;
+
+  Publisher(const dds::Participant& p, const std::string& ns)
+      : scan(topics::make_writer<msgs::LaserScan>(p, topics::kScan, /*lockstep=*/true, ns)),
+        event(topics::make_writer<msgs::BranchEvent>(p, topics::kBranchEvent, false, ns)),
+        goal(topics::make_writer<msgs::Goal>(p, topics::kGoal, false, ns)) {}
+
+  bool wait_for_readers() const {
+    const auto ms = std::chrono::duration_cast<std::chrono::milliseconds>(kMatchTimeout);
+    return scan.wait_for_matched(1, ms) && event.wait_for_matched(1, ms) && goal.wait_for_matched(1, ms);
+  }
+
+  // spacing: pause between rounds (the recording's timing).
+  Published publish(uint32_t n, std::chrono::milliseconds spacing = 0ms) {
+    Published out;
+    const std::string frame = "laser";
+    for (uint32_t i = 0; i < n; ++i) {
+      std::vector<float> ranges{1.0f + static_cast<float>(i), std::numeric_limits<float>::infinity(),
+                                std::numeric_limits<float>::quiet_NaN(), 0.25f * static_cast<float>(i)};
+      std::vector<float> intensities(i % 3, 7.5f);
+      msgs::LaserScan s{};
+      s.header.stamp.sec = 100 + static_cast<int32_t>(i);
+      s.header.stamp.nanosec = 1000u * i;
+      msgs::borrow(s.header.frame_id, frame);
+      s.angle_min = -1.5f;
+      s.angle_max = 1.5f;
+      s.angle_increment = 0.01f * static_cast<float>(i + 1);
+      s.range_max = 8.0f;
+      msgs::borrow(s.ranges, ranges);
+      msgs::borrow(s.intensities, intensities);
+      scan.write(s);
+      out["/scan"].push_back(json(s));
+
+      const std::vector<float> profile{0.5f, 2.0f, static_cast<float>(i)};
+      msgs::BranchEvent e{};
+      e.header.stamp.sec = 200;
+      e.header.stamp.nanosec = i;
+      msgs::borrow(e.header.frame_id, "odom");
+      e.seq = i;
+      e.kind = msgs::branch_event::kBranch;
+      e.decision = static_cast<uint8_t>(i % 2);
+      e.travel_distance = 1.25f * static_cast<float>(i);
+      msgs::borrow(e.profile, profile);
+      event.write(e);
+      out["/branch_event"].push_back(json(e));
+
+      if (i % (n / 3 > 0 ? n / 3 : 1) == 0 && out["/goal"].size() < 3) {
+        const std::vector<float> p{0.1f, 0.2f * static_cast<float>(i)};
+        const std::string source = "event " + std::to_string(i);
+        msgs::Goal g{};
+        g.id = i + 1;
+        g.active = true;
+        msgs::borrow(g.p, p);
+        msgs::borrow(g.source, source);
+        goal.write(g);
+        out["/goal"].push_back(json(g));
+        goal.wait_for_acks(10s);  // keep-last 1: one at a time
+      }
+      if (spacing > 0ms) std::this_thread::sleep_for(spacing);
+    }
+    EXPECT_TRUE(scan.wait_for_acks(10s));
+    EXPECT_TRUE(event.wait_for_acks(10s));
+    EXPECT_TRUE(goal.wait_for_acks(10s));
+    return out;
+  }
+};
+
+// Reads the three topics on namespace ns as JSON, with the reader side of the topics' QoS.
+struct Subscriber {
+  dds::Reader<msgs::LaserScan> scan;
+  dds::Reader<msgs::BranchEvent> event;
+  dds::Reader<msgs::Goal> goal;
+  Published got;
+  std::map<std::string, std::vector<std::chrono::steady_clock::time_point>> arrival;
+
+  template <class T>
+  static dds::Reader<T> make(const dds::Participant& p, std::string_view name, bool lockstep,
+                             const std::string& ns) {
+    return dds::Reader<T>(p, dds::ros_topic_name(ns, name),
+                          dds::QosProfile::reader_for(topics::qos(name, lockstep)));
+  }
+  Subscriber(const dds::Participant& p, const std::string& ns)
+      : scan(make<msgs::LaserScan>(p, topics::kScan, true, ns)),
+        event(make<msgs::BranchEvent>(p, topics::kBranchEvent, false, ns)),
+        goal(make<msgs::Goal>(p, topics::kGoal, false, ns)) {}
+
+  void take() {
+    const auto now = std::chrono::steady_clock::now();
+    scan.take_each([&](const msgs::LaserScan& s) { got["/scan"].push_back(json(s)); arrival["/scan"].push_back(now); });
+    event.take_each([&](const msgs::BranchEvent& e) { got["/branch_event"].push_back(json(e)); arrival["/branch_event"].push_back(now); });
+    goal.take_each([&](const msgs::Goal& g) { got["/goal"].push_back(json(g)); arrival["/goal"].push_back(now); });
+  }
+  size_t total() const {
+    size_t n = 0;
+    for (const auto& [t, v] : got) n += v.size();
+    return n;
+  }
+  // Takes until `n` messages arrived or the timeout passed.
+  void take_until(size_t n, std::chrono::seconds timeout) {
+    const auto deadline = std::chrono::steady_clock::now() + timeout;
+    while (total() < n && std::chrono::steady_clock::now() < deadline) {
+      take();
+      std::this_thread::sleep_for(2ms);
+    }
+    take();
+  }
+};
+
+size_t count(const Published& p) {
+  size_t n = 0;
+  for (const auto& [t, v] : p) n += v.size();
+  return n;
+}
+
+// Records the three topics of ns into file while `publish` runs; returns what was published.
+// The recorder runs until SIGTERM, which must close the file cleanly (exit 0).
+template <class F>
+Published record(const fs::path& out, const fs::path& file, dds_domainid_t domain, const std::string& ns,
+                 F&& publish) {
+  const dds::Participant participant(domain);
+  Publisher pub(participant, ns);
+  auto recorder = start_situated(out, "record.log",
+                                 {"record", "-o", file.string(), "--domain", std::to_string(domain),
+                                  "--namespace", ns, "--lockstep", "/scan", "/branch_event", "/goal"});
+  EXPECT_TRUE(pub.wait_for_readers()) << read_file(out / "record.log");
+  const Published published = publish(pub);
+  // Every sample is acknowledged, so it is in the recorder's reader; give it a moment to take.
+  std::this_thread::sleep_for(300ms);
+  EXPECT_EQ(recorder.stop(), 0) << read_file(out / "record.log");
+  return published;
+}
+
+std::vector<uint8_t> read_bytes(const fs::path& p) {
+  std::ifstream in(p, std::ios::binary);
+  return {std::istreambuf_iterator<char>(in), std::istreambuf_iterator<char>()};
+}
+
+void write_bytes(const fs::path& p, const std::vector<uint8_t>& b) {
+  std::ofstream out(p, std::ios::binary | std::ios::trunc);
+  out.write(reinterpret_cast<const char*>(b.data()), static_cast<std::streamsize>(b.size()));
+}
+
+}  // namespace
+
+TEST(RecordReplay, ReplayedMessagesEqualTheOriginals) {
+  constexpr dds_domainid_t kDomain = 60;
+  constexpr uint32_t kRounds = 40;
+  const fs::path out = out_dir("record_replay");
+  const fs::path file = out / "run.mcap";
+  const std::string ns = unique_ns("rr");
+  const Published published =
+      record(out, file, kDomain, ns, [](Publisher& p) { return p.publish(kRounds); });
+  ASSERT_EQ(published.at("/scan").size(), kRounds);
+  ASSERT_EQ(published.at("/goal").size(), 3u);
+
+  // The file: one channel per topic with its full ROS name, every message.
+  {
+    mcap::Reader reader(file.string());
+    ASSERT_TRUE(reader.statistics().has_value());
+    EXPECT_EQ(reader.statistics()->message_count, count(published));
+    std::map<std::string, uint64_t> per_topic;
+    for (const auto& [id, ch] : reader.channels()) {
+      EXPECT_EQ(ch.message_encoding, "cdr");
+      EXPECT_EQ(reader.schemas().at(ch.schema_id).encoding, "omgidl");
+      per_topic[ch.topic] = reader.statistics()->channel_message_counts.count(id)
+                                ? reader.statistics()->channel_message_counts.at(id)
+                                : 0;
+    }
+    EXPECT_EQ(per_topic, (std::map<std::string, uint64_t>{{ns + "/scan", kRounds},
+                                                          {ns + "/branch_event", kRounds},
+                                                          {ns + "/goal", 3}}));
+  }
+
+  // Replay into another namespace, as fast as the readers take it.
+  const std::string replay_ns = ns + "/replay";
+  const dds::Participant participant(kDomain);
+  Subscriber sub(participant, replay_ns);
+  auto replay = start_situated(out, "replay.log",
+                               {"replay", file.string(), "--domain", std::to_string(kDomain), "--namespace",
+                                replay_ns, "--fast", "--lockstep", "--wait-readers", "1", "--wait-timeout", "20"});
+  const std::optional<int> rc = replay.wait(kExitTimeout);
+  ASSERT_TRUE(rc.has_value()) << read_file(out / "replay.log");
+  EXPECT_EQ(*rc, 0) << read_file(out / "replay.log");
+  sub.take_until(count(published), 10s);
+
+  for (const auto& [topic, originals] : published) {
+    SCOPED_TRACE(topic);
+    const std::vector<json>& got = sub.got[topic];
+    ASSERT_EQ(got.size(), originals.size()) << read_file(out / "replay.log");
+    for (size_t i = 0; i < got.size(); ++i) {
+      EXPECT_EQ(got[i], originals[i]) << "message " << i << " (in order, same content)";
+    }
+  }
+}
+
+TEST(RecordReplayBadInput, TruncatedOrCorruptFileIsRefusedNamingTheFileAndPublishesNothing) {
+  constexpr dds_domainid_t kDomain = 61;
+  const fs::path out = out_dir("record_replay_bad");
+  const fs::path good = out / "good.mcap";
+  const std::string ns = unique_ns("bad");
+  const Published published = record(out, good, kDomain, ns, [](Publisher& p) { return p.publish(10); });
+  ASSERT_EQ(count(published), 23u);
+  const std::vector<uint8_t> bytes = read_bytes(good);
+
+  // Truncated in the middle; corrupt (one byte of the first chunk's records flipped); no MCAP.
+  const fs::path truncated = out / "truncated.mcap";
+  write_bytes(truncated, {bytes.begin(), bytes.begin() + static_cast<long>(bytes.size() / 2)});
+  const fs::path corrupt = out / "corrupt.mcap";
+  std::vector<uint8_t> flipped = bytes;
+  flipped[8 + 9 + 40 + 200] ^= 0x5a;  // past the header (~30 bytes), inside the first chunk
+  write_bytes(corrupt, flipped);
+  const fs::path foreign = out / "foreign.mcap";
+  write_bytes(foreign, std::vector<uint8_t>(100, 'x'));
+  const fs::path missing = out / "missing.mcap";
+
+  const dds::Participant participant(kDomain);
+  Subscriber sub(participant, ns);
+  struct Case {
+    fs::path file;
+    std::string expected;  // in the error message
+  };
+  for (const Case& c : {Case{truncated, "truncated"}, Case{corrupt, "CRC mismatch"},
+                        Case{foreign, "wrong magic"}, Case{missing, "cannot open"}}) {
+    SCOPED_TRACE(c.file.string());
+    const std::string log = c.file.filename().string() + ".log";
+    auto replay = start_situated(out, log, {"replay", c.file.string(), "--domain", std::to_string(kDomain),
+                                            "--fast", "--lockstep", "--wait-timeout", "0.5"});
+    const std::optional<int> rc = replay.wait(kExitTimeout);
+    ASSERT_TRUE(rc.has_value());
+    EXPECT_EQ(*rc, 1);
+    const std::string err = read_file(out / log);
+    EXPECT_NE(err.find(c.file.string()), std::string::npos) << err;
+    EXPECT_NE(err.find(c.expected), std::string::npos) << err;
+    if (c.file != missing) {
+      EXPECT_NE(err.find("offset"), std::string::npos) << err;
+    }
+  }
+  std::this_thread::sleep_for(500ms);
+  sub.take();
+  EXPECT_EQ(sub.total(), 0u) << "a bad file publishes nothing";
+
+  // The good file, for contrast, does reach the same readers.
+  auto replay = start_situated(out, "good.log", {"replay", good.string(), "--domain", std::to_string(kDomain),
+                                                 "--fast", "--lockstep", "--wait-timeout", "20"});
+  ASSERT_EQ(replay.wait(kExitTimeout).value_or(-1), 0) << read_file(out / "good.log");
+  sub.take_until(count(published), 10s);
+  EXPECT_EQ(sub.total(), count(published));
+}
+
+TEST(McapCheck, ReferenceReaderAgreesOnChannelsCountsAndBytes) {
+  constexpr dds_domainid_t kDomain = 62;
+  const fs::path out = out_dir("mcap_check");
+  const fs::path file = out / "run.mcap";
+  const std::string ns = unique_ns("check");
+  const Published published = record(out, file, kDomain, ns, [](Publisher& p) { return p.publish(30); });
+
+  // What situated_mcap reads: per topic, the message count, bytes and CRC-32 of the data.
+  struct Expect {
+    uint64_t messages = 0;
+    uint64_t bytes = 0;
+    uint32_t crc = 0;
+    std::string schema;
+  };
+  std::map<std::string, Expect> expected;
+  {
+    mcap::Reader reader(file.string());
+    mcap::Message m;
+    while (reader.next(m)) {
+      const mcap::Channel& ch = reader.channels().at(m.channel_id);
+      Expect& e = expected[ch.topic];
+      ++e.messages;
+      e.bytes += m.data.size();
+      e.crc = mcap::crc32(m.data, e.crc);
+      e.schema = reader.schemas().at(ch.schema_id).name;
+    }
+  }
+  ASSERT_EQ(expected.size(), 3u);
+  EXPECT_EQ(expected.at(ns + "/scan").messages, published.at("/scan").size());
+  EXPECT_EQ(expected.at(ns + "/branch_event").messages, published.at("/branch_event").size());
+  EXPECT_EQ(expected.at(ns + "/goal").messages, published.at("/goal").size());
+  EXPECT_EQ(expected.at(ns + "/scan").schema, "sensor_msgs::msg::dds_::LaserScan_");
+
+  const fs::path script = fs::path(SITUATED_SOURCE_DIR) / "tools" / "mcap-check" / "check.js";
+  ASSERT_TRUE(fs::exists(script.parent_path() / "node_modules" / "@mcap" / "core"))
+      << "tools/mcap-check has no node_modules: run deploy/install-deps.sh (npm ci there)";
+  situated::launch::Process check(situated::launch::ProcessSpec{
+      "mcap-check", "/usr/bin/env", {"node", script.string(), file.string()}, (out / "check.json").string(), {}});
+  ASSERT_EQ(check.wait(kExitTimeout).value_or(-1), 0) << read_file(out / "check.json");
+  const json j = json::parse(read_file(out / "check.json"));
+  EXPECT_EQ(j.at("library"), "situated record");
+  for (const char* reader : {"indexed", "stream"}) {
+    SCOPED_TRACE(reader);
+    const json& r = j.at(reader);
+    EXPECT_EQ(r.at("message_count"), count(published));
+    ASSERT_EQ(r.at("channels").size(), expected.size()) << r.dump();
+    for (const auto& [topic, e] : expected) {
+      SCOPED_TRACE(topic);
+      const json& c = r.at("channels").at(topic);
+      EXPECT_EQ(c.at("messages"), e.messages);
+      EXPECT_EQ(c.at("bytes"), e.bytes);
+      EXPECT_EQ(c.at("crc32"), e.crc);
+      EXPECT_EQ(c.at("schema_name"), e.schema);
+      EXPECT_EQ(c.at("schema_encoding"), "omgidl");
+      EXPECT_EQ(c.at("message_encoding"), "cdr");
+    }
+  }
+  EXPECT_EQ(j.at("indexed").at("statistics").at("message_count"), count(published));
+}
+
+TEST(RecordReplayTiming, RateScalesTheRecordedSpacing) {
+  constexpr dds_domainid_t kDomain = 63;
+  constexpr uint32_t kRounds = 11;
+  constexpr auto kSpacing = 100ms;  // 10 gaps: a 1 s recording
+  const fs::path out = out_dir("record_replay_timing");
+  const fs::path file = out / "run.mcap";
+  const std::string ns = unique_ns("timing");
+  const Published published =
+      record(out, file, kDomain, ns, [&](Publisher& p) { return p.publish(kRounds, kSpacing); });
+
+  const dds::Participant participant(kDomain);
+  Subscriber sub(participant, ns);
+  auto replay = start_situated(out, "replay.log", {"replay", file.string(), "--domain", std::to_string(kDomain),
+                                                   "--rate", "2", "--lockstep", "--wait-timeout", "20"});
+  const auto deadline = std::chrono::steady_clock::now() + 30s;
+  while (sub.got["/branch_event"].size() < kRounds && std::chrono::steady_clock::now() < deadline) {
+    sub.take();
+    std::this_thread::sleep_for(1ms);
+  }
+  ASSERT_EQ(replay.wait(kExitTimeout).value_or(-1), 0) << read_file(out / "replay.log");
+  ASSERT_EQ(sub.got["/branch_event"].size(), kRounds);
+  const auto& t = sub.arrival["/branch_event"];
+  const double span_s = std::chrono::duration<double>(t.back() - t.front()).count();
+  // Recorded: 10 x 100 ms; at rate 2: 0.5 s. Generous bounds for a loaded machine.
+  std::cout << "replayed span at rate 2: " << span_s << " s (recorded ~1.0 s)\n";
+  EXPECT_GT(span_s, 0.35);
+  EXPECT_LT(span_s, 0.8);
+}
