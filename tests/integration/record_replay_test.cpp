@@ -8,6 +8,7 @@
 
 #include <unistd.h>
 
+#include <algorithm>
 #include <chrono>
 #include <cmath>
 #include <filesystem>
@@ -379,10 +380,34 @@ TEST(RecordReplayTiming, RateScalesTheRecordedSpacing) {
   }
   ASSERT_EQ(replay.wait(kExitTimeout).value_or(-1), 0) << read_file(out / "replay.log");
   ASSERT_EQ(sub.got["/branch_event"].size(), kRounds);
+  // The median gap between branch events as recorded (log times: 100 ms apart) and as
+  // replayed (arrival in this process), which should be half as long. Medians, because single
+  // gaps stretch when the machine is busy.
+  std::vector<double> recorded;
+  {
+    mcap::Reader reader(file.string());
+    mcap::Message m;
+    std::optional<uint64_t> last;
+    while (reader.next(m)) {
+      if (reader.channels().at(m.channel_id).topic != ns + "/branch_event") continue;
+      if (last) recorded.push_back(static_cast<double>(m.log_time_ns - *last) * 1e-9);
+      last = m.log_time_ns;
+    }
+  }
+  std::vector<double> replayed;
   const auto& t = sub.arrival["/branch_event"];
-  const double span_s = std::chrono::duration<double>(t.back() - t.front()).count();
-  // Recorded: 10 x 100 ms; at rate 2: 0.5 s. Generous bounds for a loaded machine.
-  std::cout << "replayed span at rate 2: " << span_s << " s (recorded ~1.0 s)\n";
-  EXPECT_GT(span_s, 0.35);
-  EXPECT_LT(span_s, 0.8);
+  for (size_t i = 1; i < t.size(); ++i) replayed.push_back(std::chrono::duration<double>(t[i] - t[i - 1]).count());
+  ASSERT_EQ(recorded.size(), kRounds - 1);
+  ASSERT_EQ(replayed.size(), kRounds - 1);
+  const auto median = [](std::vector<double> v) {
+    std::nth_element(v.begin(), v.begin() + static_cast<long>(v.size() / 2), v.end());
+    return v[v.size() / 2];
+  };
+  const double recorded_gap = median(recorded);
+  const double replayed_gap = median(replayed);
+  std::cout << "median gap between branch events: recorded " << recorded_gap * 1e3
+            << " ms, replayed at rate 2 " << replayed_gap * 1e3 << " ms\n";
+  EXPECT_GT(recorded_gap, 0.09) << "published 100 ms apart";
+  EXPECT_GT(replayed_gap, 0.7 * recorded_gap / 2);
+  EXPECT_LT(replayed_gap, 1.3 * recorded_gap / 2);
 }
