@@ -123,7 +123,7 @@ struct Subscriber {
   dds::Reader<msgs::BranchEvent> event;
   dds::Reader<msgs::Goal> goal;
   Published got;
-  std::map<std::string, std::vector<std::chrono::steady_clock::time_point>> arrival;
+  std::map<std::string, std::vector<int64_t>> source_time_ns;  // when the writer wrote each
 
   template <class T>
   static dds::Reader<T> make(const dds::Participant& p, std::string_view name, bool lockstep,
@@ -137,10 +137,15 @@ struct Subscriber {
         goal(make<msgs::Goal>(p, topics::kGoal, false, ns)) {}
 
   void take() {
-    const auto now = std::chrono::steady_clock::now();
-    scan.take_each([&](const msgs::LaserScan& s) { got["/scan"].push_back(json(s)); arrival["/scan"].push_back(now); });
-    event.take_each([&](const msgs::BranchEvent& e) { got["/branch_event"].push_back(json(e)); arrival["/branch_event"].push_back(now); });
-    goal.take_each([&](const msgs::Goal& g) { got["/goal"].push_back(json(g)); arrival["/goal"].push_back(now); });
+    const auto keep = [this](const char* topic) {
+      return [this, topic](const auto& sample, const dds_sample_info_t& info) {
+        got[topic].push_back(json(sample));
+        source_time_ns[topic].push_back(info.source_timestamp);
+      };
+    };
+    scan.take_each(keep("/scan"));
+    event.take_each(keep("/branch_event"));
+    goal.take_each(keep("/goal"));
   }
   size_t total() const {
     size_t n = 0;
@@ -361,8 +366,11 @@ TEST(McapCheck, ReferenceReaderAgreesOnChannelsCountsAndBytes) {
 
 TEST(RecordReplayTiming, RateScalesTheRecordedSpacing) {
   constexpr dds_domainid_t kDomain = 63;
-  constexpr uint32_t kRounds = 11;
-  constexpr auto kSpacing = 100ms;  // 10 gaps: a 1 s recording
+  // 20 gaps: a 2 s recording, replayed in 1 s; a stall of the replaying process (a busy
+  // machine) makes the messages due meanwhile go out in a burst, which must stay a minority
+  // of the gaps for the median to show the rate.
+  constexpr uint32_t kRounds = 21;
+  constexpr auto kSpacing = 100ms;
   const fs::path out = out_dir("record_replay_timing");
   const fs::path file = out / "run.mcap";
   const std::string ns = unique_ns("timing");
@@ -381,8 +389,8 @@ TEST(RecordReplayTiming, RateScalesTheRecordedSpacing) {
   ASSERT_EQ(replay.wait(kExitTimeout).value_or(-1), 0) << read_file(out / "replay.log");
   ASSERT_EQ(sub.got["/branch_event"].size(), kRounds);
   // The median gap between branch events as recorded (log times: 100 ms apart) and as
-  // replayed (arrival in this process), which should be half as long. Medians, because single
-  // gaps stretch when the machine is busy.
+  // replayed (the source timestamps the replaying writer gave them), which should be half as
+  // long. Medians, because single gaps stretch when the machine is busy.
   std::vector<double> recorded;
   {
     mcap::Reader reader(file.string());
@@ -395,8 +403,8 @@ TEST(RecordReplayTiming, RateScalesTheRecordedSpacing) {
     }
   }
   std::vector<double> replayed;
-  const auto& t = sub.arrival["/branch_event"];
-  for (size_t i = 1; i < t.size(); ++i) replayed.push_back(std::chrono::duration<double>(t[i] - t[i - 1]).count());
+  const std::vector<int64_t>& t = sub.source_time_ns["/branch_event"];
+  for (size_t i = 1; i < t.size(); ++i) replayed.push_back(static_cast<double>(t[i] - t[i - 1]) * 1e-9);
   ASSERT_EQ(recorded.size(), kRounds - 1);
   ASSERT_EQ(replayed.size(), kRounds - 1);
   const auto median = [](std::vector<double> v) {
@@ -408,6 +416,10 @@ TEST(RecordReplayTiming, RateScalesTheRecordedSpacing) {
   std::cout << "median gap between branch events: recorded " << recorded_gap * 1e3
             << " ms, replayed at rate 2 " << replayed_gap * 1e3 << " ms\n";
   EXPECT_GT(recorded_gap, 0.09) << "published 100 ms apart";
-  EXPECT_GT(replayed_gap, 0.7 * recorded_gap / 2);
-  EXPECT_LT(replayed_gap, 1.3 * recorded_gap / 2);
+  std::string gaps = "recorded gaps (ms):";
+  for (double g : recorded) gaps += " " + std::to_string(g * 1e3);
+  gaps += "\nreplayed gaps (ms):";
+  for (double g : replayed) gaps += " " + std::to_string(g * 1e3);
+  EXPECT_GT(replayed_gap, 0.7 * recorded_gap / 2) << gaps << '\n' << read_file(out / "replay.log");
+  EXPECT_LT(replayed_gap, 1.3 * recorded_gap / 2) << gaps << '\n' << read_file(out / "replay.log");
 }
