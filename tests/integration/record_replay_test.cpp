@@ -2,7 +2,8 @@
 // types are recorded to an MCAP file, replayed into readers and compared with the originals;
 // the file is read by the reference MCAP library (@mcap/core, tools/mcap-check); truncated and
 // corrupt files are refused with an error naming the file.
-//   60 RecordReplay.*   61 RecordReplayBadInput.*   62 McapCheck.*   63 RecordReplayTiming.*
+//   60 RecordReplay.*   61 RecordReplayBadInput.*, RecordCommand.*   62 McapCheck.*
+//   63 RecordReplayTiming.*
 #include <gtest/gtest.h>
 #include <nlohmann/json.hpp>
 
@@ -422,4 +423,27 @@ TEST(RecordReplayTiming, RateScalesTheRecordedSpacing) {
   for (double g : replayed) gaps += " " + std::to_string(g * 1e3);
   EXPECT_GT(replayed_gap, 0.7 * recorded_gap / 2) << gaps << '\n' << read_file(out / "replay.log");
   EXPECT_LT(replayed_gap, 1.3 * recorded_gap / 2) << gaps << '\n' << read_file(out / "replay.log");
+}
+
+TEST(RecordCommand, DurationEndsItWithAClosedFileAndAnUnknownTopicIsAUsageError) {
+  constexpr dds_domainid_t kDomain = 61;
+  const fs::path out = out_dir("record_command");
+  const fs::path file = out / "quiet.mcap";
+  const std::string ns = unique_ns("quiet");
+  const auto started = std::chrono::steady_clock::now();
+  auto recorder = start_situated(out, "record.log", {"record", "-o", file.string(), "--domain", std::to_string(kDomain),
+                                                     "--namespace", ns, "--duration", "1", "/branch_event", "/goal"});
+  ASSERT_EQ(recorder.wait(kExitTimeout).value_or(-1), 0) << read_file(out / "record.log");
+  EXPECT_GE(std::chrono::steady_clock::now() - started, 1s);
+  mcap::Reader reader(file.string());  // closed: footer, summary
+  ASSERT_TRUE(reader.statistics().has_value());
+  EXPECT_EQ(reader.statistics()->message_count, 0u);
+  EXPECT_EQ(reader.channels().size(), 2u);
+  EXPECT_NE(read_file(out / "record.log").find("file closed"), std::string::npos);
+
+  auto bad = start_situated(out, "unknown.log", {"record", "-o", (out / "x.mcap").string(), "--domain",
+                                                 std::to_string(kDomain), "/no_such_topic"});
+  EXPECT_EQ(bad.wait(kExitTimeout).value_or(-1), 2);
+  EXPECT_NE(read_file(out / "unknown.log").find("unknown topic '/no_such_topic'"), std::string::npos)
+      << read_file(out / "unknown.log");
 }
