@@ -193,6 +193,27 @@ std::vector<uint8_t> read_bytes(const fs::path& p) {
   return {std::istreambuf_iterator<char>(in), std::istreambuf_iterator<char>()};
 }
 
+// a == b, numbers compared as floats (the JSON of a float32 field is its shortest decimal form
+// here and the exact double in JavaScript).
+bool same_as_floats(const json& a, const json& b) {
+  if (a.is_number() && b.is_number()) return a.get<float>() == b.get<float>();
+  if (a.is_array() && b.is_array()) {
+    if (a.size() != b.size()) return false;
+    for (size_t i = 0; i < a.size(); ++i) {
+      if (!same_as_floats(a[i], b[i])) return false;
+    }
+    return true;
+  }
+  if (a.is_object() && b.is_object()) {
+    if (a.size() != b.size()) return false;
+    for (const auto& [k, v] : a.items()) {
+      if (!b.contains(k) || !same_as_floats(v, b.at(k))) return false;
+    }
+    return true;
+  }
+  return a == b;
+}
+
 void write_bytes(const fs::path& p, const std::vector<uint8_t>& b) {
   std::ofstream out(p, std::ios::binary | std::ios::trunc);
   out.write(reinterpret_cast<const char*>(b.data()), static_cast<std::streamsize>(b.size()));
@@ -361,6 +382,15 @@ TEST(McapCheck, ReferenceReaderAgreesOnChannelsCountsAndBytes) {
       EXPECT_EQ(c.at("schema_encoding"), "omgidl");
       EXPECT_EQ(c.at("message_encoding"), "cdr");
     }
+  }
+  // Foxglove's omgidl decoder reads every message with the recorded IDL schema, and the last
+  // one of each topic is the one published.
+  for (const auto& [topic, originals] : published) {
+    SCOPED_TRACE(topic);
+    const json& c = j.at("indexed").at("channels").at(ns + topic);
+    EXPECT_EQ(c.at("decoded"), originals.size());
+    EXPECT_TRUE(same_as_floats(c.at("last"), originals.back()))
+        << "decoded: " << c.at("last").dump() << "\npublished: " << originals.back().dump();
   }
   EXPECT_EQ(j.at("indexed").at("statistics").at("message_count"), count(published));
 }

@@ -9,7 +9,12 @@
 //   CHANNEL = {"id", "schema_name", "schema_encoding", "message_encoding", "metadata",
 //              "messages", "bytes", "crc32" (of the messages' data, concatenated in order)}
 //
-// Exit status 0 if both readers read the file, 1 (with the error on stderr) otherwise, 2 on
+// The indexed pass also decodes every message of an omgidl/cdr channel the way Foxglove does
+// (@foxglove/omgidl-parser + @foxglove/omgidl-serialization): its CHANNEL has "decoded" (the
+// number of messages decoded) and "last" (the last one, as JSON: typed arrays as arrays,
+// 64-bit integers as numbers, NaN and infinities as null).
+//
+// Exit status 0 if both readers read the file (and every message decoded), 1 (with the error on stderr) otherwise, 2 on
 // bad arguments.
 //   node check.js FILE.mcap
 
@@ -17,6 +22,20 @@
 const fs = require("fs");
 const { McapIndexedReader, McapStreamReader } = require("@mcap/core");
 const { crc32Init, crc32Update, crc32Final } = require("@foxglove/crc");
+const { parseIDL } = require("@foxglove/omgidl-parser");
+const { MessageReader } = require("@foxglove/omgidl-serialization");
+
+// A decoded message as plain JSON.
+function plain(value) {
+  if (typeof value === "bigint") return Number(value);
+  if (typeof value === "number") return Number.isFinite(value) ? value : null;
+  if (ArrayBuffer.isView(value)) return Array.from(value, plain);
+  if (Array.isArray(value)) return value.map(plain);
+  if (value && typeof value === "object") {
+    return Object.fromEntries(Object.entries(value).map(([k, v]) => [k, plain(v)]));
+  }
+  return value;
+}
 
 function channelEntry(channel, schema) {
   return {
@@ -59,10 +78,29 @@ async function readIndexed(buffer) {
   for (const channel of reader.channelsById.values()) {
     channels[channel.topic] = channelEntry(channel, reader.schemasById.get(channel.schemaId));
   }
+  const decoders = new Map();  // by channel id
+  for (const channel of reader.channelsById.values()) {
+    const schema = reader.schemasById.get(channel.schemaId);
+    if (schema && schema.encoding === "omgidl" && channel.messageEncoding === "cdr") {
+      const definitions = parseIDL(new TextDecoder().decode(schema.data));
+      decoders.set(channel.id, new MessageReader(schema.name, definitions));
+      channels[channel.topic].decoded = 0;
+    }
+  }
   let count = 0;
   for await (const message of reader.readMessages({ validateCrcs: true })) {
     const channel = reader.channelsById.get(message.channelId);
-    addMessage(channels[channel.topic], message);
+    const entry = channels[channel.topic];
+    addMessage(entry, message);
+    const decoder = decoders.get(channel.id);
+    if (decoder) {
+      try {
+        entry.last = plain(decoder.readMessage(message.data));
+      } catch (e) {
+        throw new Error(`${channel.topic}: message ${message.sequence}: omgidl decoding failed: ${e.message}`);
+      }
+      entry.decoded += 1;
+    }
     count += 1;
   }
   const s = reader.statistics;
