@@ -64,7 +64,6 @@ uint64_t now_ns() {
 }
 
 struct Recorded {
-  topics::Info info;
   std::string ros_name;  // with the namespace: "/robot1/scan"
   dds::SerializedReader reader;
   uint16_t channel;
@@ -126,7 +125,7 @@ int run_record(const RecordOptions& o) {
                             {kMetaDdsType, std::string(info.type_name)},
                             {kMetaQos, qos_text(info.qos(o.lockstep))}});
       recorded.push_back(std::make_unique<Recorded>(
-          Recorded{info, ros_name, dds::SerializedReader(participant, info.descriptor, dds_name, qos),
+          Recorded{ros_name, dds::SerializedReader(participant, info.descriptor, dds_name, qos),
                    channel}));
       waitset.attach_reader(recorded.back()->reader.handle());
     }

@@ -121,9 +121,10 @@ int run_replay(const ReplayOptions& o) {
       }
       const std::string ns = o.ns ? *o.ns : meta(channel, kMetaNamespace);
       const dds::QosProfile qos = info->qos(o.lockstep);
+      const std::string dds_topic = dds::ros_topic_name(ns, info->name);
       auto w = std::make_unique<Replayed>(Replayed{
-          std::string(info->name), dds::ros_topic_name(ns, info->name),
-          dds::SerializedWriter(participant, info->descriptor, dds::ros_topic_name(ns, info->name), qos),
+          std::string(info->name), dds_topic,
+          dds::SerializedWriter(participant, info->descriptor, dds_topic, qos),
           qos.reliability == dds::Reliability::Reliable,
           std::clamp<uint64_t>(static_cast<uint64_t>(std::max(qos.depth, 1)), 1, kFastAckEvery)});
       writers.emplace(id, std::move(w));

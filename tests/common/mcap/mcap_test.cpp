@@ -260,3 +260,26 @@ TEST(McapWriterErrors, UncreatableFileNamesIt) {
   const fs::path file = test_dir() / "no-such-dir" / "a.mcap";
   expect_format_error([&] { mcap::Writer w(file.string()); }, {file.string(), "cannot create"});
 }
+
+TEST(McapErrors, CorruptMessageIndexFailsTheDataSectionCrc) {
+  const fs::path file = test_dir() / "a.mcap";
+  write_sample(file, 10, 1 << 20);  // one chunk, then its Message Index records
+  std::vector<uint8_t> b = read_bytes(file);
+  const size_t header_len = b[9] | size_t{b[10]} << 8;
+  const size_t chunk_at = 8 + 9 + header_len;
+  uint64_t chunk_len = 0;
+  for (int i = 0; i < 8; ++i) chunk_len |= uint64_t{b[chunk_at + 1 + i]} << (8 * i);
+  const size_t index_at = chunk_at + 9 + chunk_len;
+  ASSERT_EQ(b[index_at], 0x07) << "a Message Index after the chunk";
+  b[index_at + 9 + 2 + 4] ^= 0x01;  // the first entry's log time
+  write_bytes(file, b);
+  mcap::Reader r(file.string());
+  mcap::Message m;
+  size_t messages = 0;
+  expect_format_error(
+      [&] {
+        while (r.next(m)) ++messages;
+      },
+      {file.string(), "offset", "data section CRC mismatch"});
+  EXPECT_EQ(messages, 10u) << "the messages are intact; the CRC is checked at Data End";
+}
