@@ -14,6 +14,7 @@ endfunction()
 add_subdirectory(common/geometry)
 add_subdirectory(common/workspace)
 add_subdirectory(common/dds)
+add_subdirectory(common/mcap)
 add_subdirectory(common/som)
 add_subdirectory(common/rnn)
 foreach(dir common/plan tools/graph)
@@ -108,3 +109,12 @@ add_executable(integration_attractor_test integration/attractor_test.cpp)
   target_compile_definitions(integration_attractor_test PRIVATE SITUATED_BIN_DIR="${CMAKE_RUNTIME_OUTPUT_DIRECTORY}")
   add_dependencies(integration_attractor_test situated kohonen_encoder model_trainer situator world_simulator sensor_driver branch_detector)
   gtest_discover_tests(integration_attractor_test DISCOVERY_TIMEOUT 30 PROPERTIES LABELS integration TIMEOUT 120)
+# `situated record` / `situated replay` over loopback DDS (domains 60-64) and the reference MCAP
+# reader (tools/mcap-check, node + @mcap/core installed by deploy/install-deps.sh).
+add_executable(integration_record_replay_test integration/record_replay_test.cpp)
+  target_link_libraries(integration_record_replay_test PRIVATE situated_msgs situated_dds situated_launch
+    situated_mcap nlohmann_json::nlohmann_json GTest::gtest GTest::gtest_main situated_warnings)
+  target_compile_definitions(integration_record_replay_test PRIVATE SITUATED_SOURCE_DIR="${SITUATED_SOURCE_DIR}"
+    SITUATED_BIN_DIR="${CMAKE_RUNTIME_OUTPUT_DIRECTORY}")
+  add_dependencies(integration_record_replay_test situated)
+  gtest_discover_tests(integration_record_replay_test DISCOVERY_TIMEOUT 30 PROPERTIES LABELS integration TIMEOUT 200)

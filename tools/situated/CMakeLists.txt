@@ -20,6 +20,8 @@ add_executable(situated
   health_board.cpp
   up.cpp
   goal.cpp
+  record.cpp
+  replay.cpp
   experiment_plan.cpp
   experiment_csd.cpp
   experiment_attractor.cpp
@@ -30,3 +32,4 @@ target_compile_definitions(situated PRIVATE SITUATED_SOURCE_DIR="${SITUATED_SOUR
 target_link_libraries(situated PRIVATE situated_msgs situated_dds situated_launch situated_workspace
   world_simulator_core sensor_driver_core branch_detector_core situated_graph
   situated_learn_eval situated_attractor_eval model_trainer_ckpt kohonen_encoder_kernel kohonen_encoder_io situated_plan nlohmann_json::nlohmann_json CLI11::CLI11 situated_warnings)
+  situated_learn_eval model_trainer_ckpt situated_plan situated_mcap nlohmann_json::nlohmann_json CLI11::CLI11 situated_warnings)
