@@ -97,6 +97,13 @@ add_executable(integration_up_test integration/up_test.cpp)
   add_dependencies(integration_up_test situated chaotic_planner kohonen_encoder model_trainer situator world_simulator sensor_driver branch_detector)
   gtest_discover_tests(integration_up_test DISCOVERY_TIMEOUT 30 PROPERTIES LABELS integration TIMEOUT 400)
 
+add_executable(integration_replay_learn_test integration/replay_learn_test.cpp)
+  target_link_libraries(integration_replay_learn_test PRIVATE situated_msgs situated_dds situated_launch model_trainer_ckpt
+    GTest::gtest GTest::gtest_main situated_warnings)
+  target_compile_definitions(integration_replay_learn_test PRIVATE SITUATED_BIN_DIR="${CMAKE_RUNTIME_OUTPUT_DIRECTORY}")
+  add_dependencies(integration_replay_learn_test situated kohonen_encoder model_trainer situator world_simulator sensor_driver branch_detector)
+  gtest_discover_tests(integration_replay_learn_test DISCOVERY_TIMEOUT 30 PROPERTIES LABELS integration TIMEOUT 400)
+
 # The Docker deployment: docker-compose.yml validates and every service's config file loads.
 add_test(NAME DeployCompose.ConfigsAndCompose
   COMMAND bash ${SITUATED_SOURCE_DIR}/tests/deploy/compose_test.sh ${CMAKE_RUNTIME_OUTPUT_DIRECTORY} ${SITUATED_SOURCE_DIR})

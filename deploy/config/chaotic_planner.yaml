@@ -12,6 +12,7 @@ replan_done_at_plan_end: false  # replan: DONE where the latest plan's program e
 max_alternatives: 8  # distinct programs reported beside the chosen one
 cost.tau_max: 15  # steps of the cascade, the longest program (paper: 15)
 cost.distance_unit: 3  # index of the travel distance p^l in p
+cost.goal_distance_weight: 1  # weight of p^l in E_g (1: eq. (4) as written; 0: the goal recognised by what is seen there)
 cost.eps: 1  # epsilon of eq. (4), weight of E_g (paper: 1.0)
 cost.gamma: 0.05  # gamma of eq. (4), weight of E_c (paper: 0.05)
 cost.mu: 20  # mu of eq. (4), weight of E_m (paper: 20.0)

@@ -8,7 +8,7 @@ cd "$(dirname "$0")/../.."
 bin=${1:-build/release/bin}
 for svc in world_simulator sensor_driver branch_detector kohonen_encoder model_trainer situator chaotic_planner; do
   out=docs/services/$svc.md
-  summary=$("$bin/$svc" --help | head -1)
+  summary=$("$bin/$svc" --help | sed -n 1p)  # sed reads it all: no SIGPIPE under pipefail
   {
     echo "# $svc"
     echo

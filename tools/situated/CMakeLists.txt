@@ -23,6 +23,7 @@ add_executable(situated
   record.cpp
   replay.cpp
   experiment_plan.cpp
+  experiment_recovery.cpp
   experiment_csd.cpp
   experiment_attractor.cpp
   bench_pipeline.cpp
@@ -31,5 +32,5 @@ add_executable(situated
 target_compile_definitions(situated PRIVATE SITUATED_SOURCE_DIR="${SITUATED_SOURCE_DIR}")
 target_link_libraries(situated PRIVATE situated_msgs situated_dds situated_launch situated_workspace
   world_simulator_core sensor_driver_core branch_detector_core situated_graph
-  situated_learn_eval situated_attractor_eval model_trainer_ckpt kohonen_encoder_kernel kohonen_encoder_io situated_plan nlohmann_json::nlohmann_json CLI11::CLI11 situated_warnings)
-  situated_learn_eval model_trainer_ckpt situated_plan situated_mcap nlohmann_json::nlohmann_json CLI11::CLI11 situated_warnings)
+  situated_learn_eval situated_attractor_eval model_trainer_ckpt kohonen_encoder_kernel kohonen_encoder_io situated_plan
+  situated_mcap nlohmann_json::nlohmann_json CLI11::CLI11 situated_warnings)

@@ -12,6 +12,7 @@
 #include "experiment_csd.hpp"
 #include "experiment_learn.hpp"
 #include "experiment_plan.hpp"
+#include "experiment_recovery.hpp"
 #include "experiment_wander.hpp"
 #include "map_commands.hpp"
 #include "record.hpp"
@@ -38,6 +39,7 @@ int main(int argc, char** argv) {
   situated::tools::add_experiment_wander_command(experiment);
   situated::tools::add_experiment_learn_command(experiment);
   situated::tools::add_experiment_plan_command(experiment);
+  situated::tools::add_experiment_recovery_command(experiment);
   situated::tools::add_experiment_csd_command(experiment);
   situated::tools::add_experiment_attractor_command(experiment);
   CLI::App& bench = situated::tools::add_group(app, "bench", "Benchmarks (ratios against baselines measured in the same run)");

@@ -1,0 +1,235 @@
+#include "experiment_recovery.hpp"
+
+#include <CLI/CLI.hpp>
+#include <nlohmann/json.hpp>
+
+#include <algorithm>
+#include <cmath>
+#include <filesystem>
+#include <fstream>
+#include <iostream>
+#include <memory>
+#include <optional>
+#include <sstream>
+#include <stdexcept>
+
+#include "command.hpp"
+#include "experiment_common.hpp"
+#include "learn_session.hpp"
+#include "plots.hpp"
+#include "situated/workspace/workspace.hpp"
+#include "true_poses.hpp"
+
+namespace situated::tools {
+
+namespace {
+
+namespace fs = std::filesystem;
+using json = nlohmann::json;
+using namespace std::chrono_literals;
+
+constexpr int kEventsBetween = 3;  // events of quiet travel between two disturbances
+
+json vec(const learn::Vec& v) { return json(v); }
+
+double median_of(std::vector<double> v) {
+  if (v.empty()) return NAN;
+  std::sort(v.begin(), v.end());
+  const size_t n = v.size();
+  return n % 2 ? v[n / 2] : 0.5 * (v[n / 2 - 1] + v[n / 2]);
+}
+
+// The situation of event `seq` under the latest model, if it has arrived.
+const learn::Sit* situation(const learn::Observer& obs, uint32_t seq, uint32_t model_version) {
+  for (auto it = obs.sits.rbegin(); it != obs.sits.rend(); ++it)
+    if (it->seq == seq && it->model_version == model_version) return &*it;
+  return nullptr;
+}
+
+json disturb(const RecoveryOptions& o, int k, learn::Observer& obs, ServiceSet& services, TruePoses& truth,
+             dds::Writer<msgs::Obstacle>& obstacle_out) {
+  const uint32_t version = obs.sits.back().model_version;
+  // Situated first, on the final model.
+  obs.pump_until(services, [&] { return !obs.sits.empty() && obs.sits.back().model_version == version && obs.sits.back().situated; });
+  const uint32_t e0 = obs.sits.back().seq;
+  const uint32_t place = e0 + static_cast<uint32_t>(o.place_after), remove = e0 + static_cast<uint32_t>(o.remove_at);
+  obs.pump_until(services, [&] { return truth.events.count(place) > 0 && truth.events.at(place).pose.has_value(); });
+  const graph::Pose at = *truth.events.at(place).pose;
+  const double d = o.distances[static_cast<size_t>(k) % o.distances.size()];
+  msgs::Obstacle ob{};
+  ob.id = static_cast<uint32_t>(k + 1);
+  ob.action = msgs::obstacle::kAdd;
+  ob.shape = msgs::obstacle::kCircle;
+  ob.x = at.x + d * std::cos(at.yaw);
+  ob.y = at.y + d * std::sin(at.yaw);
+  ob.radius = o.radius;
+  obstacle_out.write(ob);
+  std::cerr << "  disturbance " << k + 1 << ": situated at event " << e0 << ", obstacle at (" << ob.x << ", " << ob.y
+            << ") after event " << place;
+  obs.pump_until(services, [&] { return truth.events.count(remove) > 0; });
+  msgs::Obstacle off{};
+  off.id = ob.id;
+  off.action = msgs::obstacle::kRemove;
+  obstacle_out.write(off);
+  // Until situated again after the removal (having lost it), or max_events.
+  std::optional<uint32_t> lost, recovered;
+  const uint32_t last = remove + static_cast<uint32_t>(o.max_events);
+  obs.pump_until(services, [&] {
+    for (uint32_t s = place + 1; s <= last; ++s) {
+      const learn::Sit* st = situation(obs, s, version);
+      if (st == nullptr) return false;
+      if (!lost && !st->situated) lost = s;
+      if (lost && s >= remove && st->situated) {
+        recovered = s;
+        return true;
+      }
+    }
+    return true;
+  });
+  const uint32_t end = recovered ? *recovered + 2 : last;
+  obs.pump_until(services, [&] { return situation(obs, end, version) != nullptr; });
+  json steps = json::array();
+  for (uint32_t s = e0; s <= end; ++s) {
+    const learn::Sit* st = situation(obs, s, version);
+    if (st == nullptr) continue;
+    double err = 0.0;
+    for (double e : st->error) err = std::max(err, e);
+    steps.push_back({{"seq", s}, {"p", vec(st->p)}, {"predicted", vec(st->predicted)}, {"max_error", err},
+                     {"situated", st->situated}});
+  }
+  json row{{"disturbance", k + 1},
+           {"situated_at", e0},
+           {"placed_after", place},
+           {"removed_at", remove},
+           {"obstacle", {{"x", ob.x}, {"y", ob.y}, {"radius", o.radius}, {"ahead_m", d}}},
+           {"lost", lost.has_value()},
+           {"lost_at", lost ? json(*lost) : json(nullptr)},
+           {"recovered", recovered.has_value()},
+           {"recovered_at", recovered ? json(*recovered) : json(nullptr)},
+           {"steps", steps}};
+  if (recovered) {
+    row["steps_to_recover_after_removal"] = *recovered - remove;
+    row["steps_lost"] = *recovered - *lost;
+  }
+  std::cerr << (lost ? (recovered ? ", lost at " + std::to_string(*lost) + ", situated again at " + std::to_string(*recovered)
+                                  : ", lost at " + std::to_string(*lost) + ", not recovered")
+                     : ", situatedness never lost")
+            << "\n";
+  // Quiet travel before the next one.
+  const uint32_t next = end + kEventsBetween;
+  obs.pump_until(services, [&] { return truth.events.count(next) > 0; });
+  return row;
+}
+
+json summarise(const json& rows) {
+  std::vector<double> after, lost_steps;
+  int lost = 0, recovered = 0;
+  for (const json& r : rows) {
+    lost += r["lost"].get<bool>() ? 1 : 0;
+    if (r.contains("steps_to_recover_after_removal")) {
+      ++recovered;
+      after.push_back(r["steps_to_recover_after_removal"].get<double>());
+      lost_steps.push_back(r["steps_lost"].get<double>());
+    }
+  }
+  auto range = [](const std::vector<double>& v) {
+    if (v.empty()) return json(nullptr);
+    return json{*std::min_element(v.begin(), v.end()), *std::max_element(v.begin(), v.end())};
+  };
+  return json{{"disturbances", rows.size()},
+              {"lost", lost},
+              {"recovered", recovered},
+              {"median_steps_to_recover_after_removal", after.empty() ? json(nullptr) : json(median_of(after))},
+              {"range_steps_to_recover_after_removal", range(after)},
+              {"median_steps_lost", lost_steps.empty() ? json(nullptr) : json(median_of(lost_steps))},
+              {"range_steps_lost", range(lost_steps)}};
+}
+
+}  // namespace
+
+int run_recovery(const RecoveryOptions& options) {
+  RecoveryOptions o = options;
+  if (o.place_after < 1 || o.remove_at <= o.place_after) throw std::invalid_argument("--place-after/--remove-at: need 1 <= place < remove");
+  if (o.distances.empty()) throw std::invalid_argument("--distances: at least one");
+  const std::string ws_path = workspace::resolve_workspace(o.learn.workspace, workspace::default_search_dirs()).string();
+  const workspace::Workspace ws = workspace::load_workspace(ws_path);
+  const fs::path out(o.learn.out);
+  fs::create_directories(out);
+  const std::vector<uint64_t> seeds = o.learn.seeds.empty() ? std::vector<uint64_t>{o.learn.seed} : parse_seed_range(o.learn.seeds);
+  json all_rows = json::array(), per_seed = json::array();
+  for (uint64_t seed : seeds) {
+    const fs::path dir = o.learn.seeds.empty() ? out : out / ("seed-" + std::to_string(seed));
+    fs::create_directories(dir);
+    const int domain = experiment_domain(o.learn.domain);
+    dds::Participant participant(static_cast<dds_domainid_t>(domain));
+    TruePoses truth(participant);
+    namespace t = msgs::topics;
+    dds::Writer<msgs::Obstacle> obstacle_out(participant, dds::ros_topic_name("", t::kObstacles), t::qos(t::kObstacles, true));
+    learn::Hooks hooks;
+    hooks.on_pump = [&] { truth.pump(); };
+    hooks.after_trials = [&](learn::Observer& obs, ServiceSet& services) {
+      if (!obstacle_out.wait_for_matched(1, 20s)) throw std::runtime_error("the simulator does not hear /obstacles");
+      json rows = json::array();
+      for (int k = 0; k < o.disturbances; ++k) rows.push_back(disturb(o, k, obs, services, truth, obstacle_out));
+      return rows;
+    };
+    json run = learn::run_seed(o.learn, seed, dir, ws_path, participant, domain, hooks);
+    json rows = run["after"];
+    for (json& r : rows) r["seed"] = seed;
+    json result{{"workspace", ws.name},
+                {"seed", seed},
+                {"settings", {{"disturbances", o.disturbances}, {"place_after", o.place_after}, {"remove_at", o.remove_at},
+                              {"distances_m", o.distances}, {"radius_m", o.radius}, {"max_events", o.max_events},
+                              {"trials", o.learn.trials}, {"recipe", o.learn.recipe}, {"set", o.learn.set}}},
+                {"model", run["trials"].back()["mspe"]},
+                {"summary", summarise(rows)},
+                {"disturbances", rows}};
+    std::ofstream(dir / "recovery.json") << result.dump(1) << "\n";
+    if (o.figures) run_plot("recovery_plot.py", {(dir / "recovery.json").string(), (dir / "recovery_fig8.png").string()});
+    for (const json& r : rows) all_rows.push_back(r);
+    per_seed.push_back({{"seed", seed}, {"summary", result["summary"]}});
+    std::cout << "seed " << seed << ": " << result["summary"].dump() << "\n";
+  }
+  if (!o.learn.seeds.empty()) {
+    const json s{{"workspace", ws.name}, {"seeds", o.learn.seeds}, {"summary", summarise(all_rows)}, {"per_seed", per_seed}};
+    std::ofstream(out / "summary.json") << s.dump(1) << "\n";
+    std::cout << "all seeds: " << s["summary"].dump() << "\nwrote " << (out / "summary.json").string() << "\n";
+  }
+  return 0;
+}
+
+void add_experiment_recovery_command(CLI::App& experiment) {
+  auto o = std::make_shared<RecoveryOptions>();
+  o->learn.trials = "193";
+  o->learn.recipe = "improved";
+  o->learn.tests = 3;
+  o->learn.out = "runs/recovery";
+  CLI::App* c = experiment.add_subcommand(
+      "recovery",
+      "learn, then disturb the situated robot: an obstacle in its way after the 2nd branch, removed at the 4th (Fig. 8); "
+      "steps to regain situatedness per disturbance; write recovery.json and recovery_fig8.png");
+  c->add_option("--workspace", o->learn.workspace, "workspace name or path")->required();
+  c->add_option("--seed", o->learn.seed, "seed of everything random")->capture_default_str();
+  c->add_option("--seeds", o->learn.seeds, "A..B: seeds A to B, one sub-folder each, and summary.json");
+  c->add_option("--out", o->learn.out, "output directory")->capture_default_str();
+  c->add_option("--trials", o->learn.trials, "learning trials first (dataset sizes)")->capture_default_str();
+  c->add_option("--tests", o->learn.tests, "test travels per learning trial")->capture_default_str();
+  c->add_option("--recipe", o->learn.recipe, "training recipe: paper or improved")->capture_default_str();
+  c->add_option("--disturbances", o->disturbances, "obstacles per seed")->capture_default_str();
+  c->add_option("--place-after", o->place_after, "events after situated at which the obstacle is put down")->capture_default_str();
+  c->add_option("--remove-at", o->remove_at, "events after situated at which it is taken away")->capture_default_str();
+  c->add_option("--distances", o->distances, "m ahead of the robot at placement, used in turn")->delimiter(',')->capture_default_str();
+  c->add_option("--radius", o->radius, "m, radius of the disc obstacle")->capture_default_str();
+  c->add_option("--max-events", o->max_events, "events after removal before giving up on recovery")->capture_default_str();
+  c->add_option("--set", o->learn.set, "service.param=value for one service (repeatable)");
+  c->add_option("--domain", o->learn.domain, "DDS domain (default: one of its own)");
+  c->add_option("--timeout", o->learn.timeout, "s of wall time per seed")->capture_default_str();
+  c->add_flag("!--no-figures", o->figures, "skip recovery_fig8.png");
+  set_action(*c, [o] {
+    apply_recipe(o->learn);
+    o->learn.plot = false;
+    return run_recovery(*o);
+  });
+}
+
+}  // namespace situated::tools
