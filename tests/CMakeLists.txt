@@ -104,6 +104,13 @@ add_executable(integration_replay_learn_test integration/replay_learn_test.cpp)
   add_dependencies(integration_replay_learn_test situated kohonen_encoder model_trainer situator world_simulator sensor_driver branch_detector)
   gtest_discover_tests(integration_replay_learn_test DISCOVERY_TIMEOUT 30 PROPERTIES LABELS integration TIMEOUT 400)
 
+add_executable(integration_recovery_test integration/recovery_test.cpp)
+  target_link_libraries(integration_recovery_test PRIVATE situated_launch nlohmann_json::nlohmann_json
+    GTest::gtest GTest::gtest_main situated_warnings)
+  target_compile_definitions(integration_recovery_test PRIVATE SITUATED_BIN_DIR="${CMAKE_RUNTIME_OUTPUT_DIRECTORY}")
+  add_dependencies(integration_recovery_test situated kohonen_encoder model_trainer situator world_simulator sensor_driver branch_detector)
+  gtest_discover_tests(integration_recovery_test DISCOVERY_TIMEOUT 30 PROPERTIES LABELS integration TIMEOUT 400)
+
 # The Docker deployment: docker-compose.yml validates and every service's config file loads.
 add_test(NAME DeployCompose.ConfigsAndCompose
   COMMAND bash ${SITUATED_SOURCE_DIR}/tests/deploy/compose_test.sh ${CMAKE_RUNTIME_OUTPUT_DIRECTORY} ${SITUATED_SOURCE_DIR})

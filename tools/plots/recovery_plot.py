@@ -24,6 +24,9 @@ def main():
     ds = r["disturbances"]
     if not ds:
         sys.exit("recovery_plot: no disturbances in " + sys.argv[1])
+    ds = [d for d in ds if d.get("placed", True)]
+    if not ds:
+        sys.exit("recovery_plot: no obstacle was placed in " + sys.argv[1])
     pick = next((d for d in ds if d["lost"]), ds[0])
     steps = pick["steps"]
     seqs = [s["seq"] for s in steps]

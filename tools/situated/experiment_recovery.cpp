@@ -19,6 +19,8 @@
 #include "plots.hpp"
 #include "situated/workspace/workspace.hpp"
 #include "true_poses.hpp"
+#include "situated/graph/probe.hpp"
+#include "situated/msgs/borrow.hpp"
 
 namespace situated::tools {
 
@@ -46,47 +48,110 @@ const learn::Sit* situation(const learn::Observer& obs, uint32_t seq, uint32_t m
   return nullptr;
 }
 
-json disturb(const RecoveryOptions& o, int k, learn::Observer& obs, ServiceSet& services, TruePoses& truth,
-             dds::Writer<msgs::Obstacle>& obstacle_out) {
+constexpr double kMargin = 0.05;   // m, the disc keeps this from the walls and the ray to it is this much longer
+
+// Where on an edge of the true graph to put the disc: the point of the robot's path along it,
+// between 30% and 70% of the way, that clears the walls most.
+std::optional<graph::Point> on_edge(const graph::Edge& e, const geometry::World& world, double radius) {
+  std::optional<graph::Point> best;
+  double best_clear = -1.0;
+  const size_t n = e.path.size();
+  for (size_t i = n * 3 / 10; i < n * 7 / 10 + 1 && i < n; ++i) {
+    const double c = world.clearance(geometry::Vec2(e.path[i].x, e.path[i].y), radius + kMargin);
+    if (c > best_clear) {
+      best_clear = c;
+      best = e.path[i];
+    }
+  }
+  return best;
+}
+
+json disturb(const RecoveryOptions& o, int k, const graph::Graph& g, const geometry::World& world, learn::Observer& obs,
+             ServiceSet& services, TruePoses& truth, dds::Writer<msgs::Obstacle>& obstacle_out,
+             dds::Writer<msgs::Goal>& goal_out) {
   const uint32_t version = obs.sits.back().model_version;
   // Situated first, on the final model.
   obs.pump_until(services, [&] { return !obs.sits.empty() && obs.sits.back().model_version == version && obs.sits.back().situated; });
-  const uint32_t e0 = obs.sits.back().seq;
-  const uint32_t place = e0 + static_cast<uint32_t>(o.place_after), remove = e0 + static_cast<uint32_t>(o.remove_at);
+  // A goal no planner answers: the branch detector then stops the robot after each event for
+  // plan_wait, which gives this experiment the time to put the obstacle down and take it away
+  // while the robot stands (in lock-step the robot is otherwise far faster than a reaction).
+  const uint32_t goal_id = static_cast<uint32_t>(1000 + k);
+  msgs::Goal hold{};
+  hold.id = goal_id;
+  hold.active = true;
+  std::vector<float> zeros(obs.inputs.back().p.size(), 0.0f);
+  msgs::borrow(hold.p, zeros);
+  std::string why = "recovery experiment: stop at each event";
+  hold.source = why.data();
+  const uint32_t asked = truth.events.empty() ? 0 : truth.events.rbegin()->first;
+  goal_out.write(hold);
+  uint32_t first = 0;
+  obs.pump_until(services, [&] {
+    for (auto it = truth.events.upper_bound(asked); it != truth.events.end(); ++it)
+      if (it->second.awaiting) {
+        first = it->first;
+        return true;
+      }
+    return false;
+  });
+  // The 1st stop is the 1st branch: the obstacle goes down at the 2nd, on the edge the robot
+  // takes from there, and away at the 4th.
+  const uint32_t place = first + static_cast<uint32_t>(o.place_after - 1), remove = first + static_cast<uint32_t>(o.remove_at - 1);
   obs.pump_until(services, [&] { return truth.events.count(place) > 0 && truth.events.at(place).pose.has_value(); });
-  const graph::Pose at = *truth.events.at(place).pose;
-  const double d = o.distances[static_cast<size_t>(k) % o.distances.size()];
+  const TruePoses::Event& pe = truth.events.at(place);
+  const std::optional<int> node = g.locate(*pe.pose);
+  const graph::Edge* edge = nullptr;
+  if (node) edge = g.edge(*node, g.nodes[static_cast<size_t>(*node)].kind == graph::NodeKind::Terminal ? 0 : pe.decision);
+  const std::optional<graph::Point> spot = edge != nullptr ? on_edge(*edge, world, o.radius) : std::nullopt;
   msgs::Obstacle ob{};
   ob.id = static_cast<uint32_t>(k + 1);
   ob.action = msgs::obstacle::kAdd;
   ob.shape = msgs::obstacle::kCircle;
-  ob.x = at.x + d * std::cos(at.yaw);
-  ob.y = at.y + d * std::sin(at.yaw);
   ob.radius = o.radius;
-  obstacle_out.write(ob);
-  std::cerr << "  disturbance " << k + 1 << ": situated at event " << e0 << ", obstacle at (" << ob.x << ", " << ob.y
-            << ") after event " << place;
+  if (spot) {
+    ob.x = spot->x;
+    ob.y = spot->y;
+    obstacle_out.write(ob);
+  }
+  std::cerr << "  disturbance " << k + 1 << ": stops from event " << first;
+  if (spot) std::cerr << ", obstacle at (" << ob.x << ", " << ob.y << ") after event " << place;
+  else std::cerr << ", no edge of the true graph from event " << place << " (node not located): no obstacle";
   obs.pump_until(services, [&] { return truth.events.count(remove) > 0; });
   msgs::Obstacle off{};
   off.id = ob.id;
   off.action = msgs::obstacle::kRemove;
   obstacle_out.write(off);
+  msgs::Goal go{};
+  go.id = goal_id;
+  go.active = false;
+  std::string cancel = "cancel";
+  go.source = cancel.data();
+  goal_out.write(go);
+  if (!spot) {
+    std::cerr << "\n";
+    const uint32_t next = remove + kEventsBetween;
+    obs.pump_until(services, [&] { return truth.events.count(next) > 0; });
+    return json{{"disturbance", k + 1}, {"placed", false}, {"lost", false}, {"recovered", false}, {"steps", json::array()}};
+  }
+  const uint32_t e0 = first;
   // Until situated again after the removal (having lost it), or max_events.
-  std::optional<uint32_t> lost, recovered;
+  constexpr int64_t kNone = -1;
+  int64_t lost = kNone, recovered = kNone;  // event numbers
   const uint32_t last = remove + static_cast<uint32_t>(o.max_events);
   obs.pump_until(services, [&] {
+    lost = recovered = kNone;  // each look scans the events from the placement again
     for (uint32_t s = place + 1; s <= last; ++s) {
       const learn::Sit* st = situation(obs, s, version);
       if (st == nullptr) return false;
-      if (!lost && !st->situated) lost = s;
-      if (lost && s >= remove && st->situated) {
+      if (lost == kNone && !st->situated) lost = s;
+      if (lost != kNone && s >= remove && st->situated) {
         recovered = s;
         return true;
       }
     }
     return true;
   });
-  const uint32_t end = recovered ? *recovered + 2 : last;
+  const uint32_t end = recovered != kNone ? static_cast<uint32_t>(recovered) + 2 : last;
   obs.pump_until(services, [&] { return situation(obs, end, version) != nullptr; });
   json steps = json::array();
   for (uint32_t s = e0; s <= end; ++s) {
@@ -98,22 +163,24 @@ json disturb(const RecoveryOptions& o, int k, learn::Observer& obs, ServiceSet& 
                      {"situated", st->situated}});
   }
   json row{{"disturbance", k + 1},
+           {"placed", true},
            {"situated_at", e0},
            {"placed_after", place},
            {"removed_at", remove},
-           {"obstacle", {{"x", ob.x}, {"y", ob.y}, {"radius", o.radius}, {"ahead_m", d}}},
-           {"lost", lost.has_value()},
-           {"lost_at", lost ? json(*lost) : json(nullptr)},
-           {"recovered", recovered.has_value()},
-           {"recovered_at", recovered ? json(*recovered) : json(nullptr)},
+           {"obstacle", {{"x", ob.x}, {"y", ob.y}, {"radius", o.radius}, {"node", *node}, {"edge_to", edge->to}}},
+           {"lost", lost != kNone},
+           {"lost_at", lost != kNone ? json(lost) : json(nullptr)},
+           {"recovered", recovered != kNone},
+           {"recovered_at", recovered != kNone ? json(recovered) : json(nullptr)},
            {"steps", steps}};
-  if (recovered) {
-    row["steps_to_recover_after_removal"] = *recovered - remove;
-    row["steps_lost"] = *recovered - *lost;
+  if (recovered != kNone) {
+    row["steps_to_recover_after_removal"] = recovered - static_cast<int64_t>(remove);
+    row["steps_lost"] = recovered - lost;
   }
-  std::cerr << (lost ? (recovered ? ", lost at " + std::to_string(*lost) + ", situated again at " + std::to_string(*recovered)
-                                  : ", lost at " + std::to_string(*lost) + ", not recovered")
-                     : ", situatedness never lost")
+  std::cerr << (lost != kNone ? (recovered != kNone ? ", lost at " + std::to_string(lost) + ", situated again at " +
+                                                          std::to_string(recovered)
+                                                    : ", lost at " + std::to_string(lost) + ", not recovered")
+                              : ", situatedness never lost")
             << "\n";
   // Quiet travel before the next one.
   const uint32_t next = end + kEventsBetween;
@@ -123,8 +190,10 @@ json disturb(const RecoveryOptions& o, int k, learn::Observer& obs, ServiceSet& 
 
 json summarise(const json& rows) {
   std::vector<double> after, lost_steps;
-  int lost = 0, recovered = 0;
+  int placed = 0, lost = 0, recovered = 0;
   for (const json& r : rows) {
+    if (!r["placed"].get<bool>()) continue;
+    ++placed;
     lost += r["lost"].get<bool>() ? 1 : 0;
     if (r.contains("steps_to_recover_after_removal")) {
       ++recovered;
@@ -137,6 +206,7 @@ json summarise(const json& rows) {
     return json{*std::min_element(v.begin(), v.end()), *std::max_element(v.begin(), v.end())};
   };
   return json{{"disturbances", rows.size()},
+              {"placed", placed},
               {"lost", lost},
               {"recovered", recovered},
               {"median_steps_to_recover_after_removal", after.empty() ? json(nullptr) : json(median_of(after))},
@@ -150,11 +220,17 @@ json summarise(const json& rows) {
 int run_recovery(const RecoveryOptions& options) {
   RecoveryOptions o = options;
   if (o.place_after < 1 || o.remove_at <= o.place_after) throw std::invalid_argument("--place-after/--remove-at: need 1 <= place < remove");
-  if (o.distances.empty()) throw std::invalid_argument("--distances: at least one");
+  if (!(o.hold_s > 0.0)) throw std::invalid_argument("--hold: must be > 0 s");
   const std::string ws_path = workspace::resolve_workspace(o.learn.workspace, workspace::default_search_dirs()).string();
   const workspace::Workspace ws = workspace::load_workspace(ws_path);
   const fs::path out(o.learn.out);
   fs::create_directories(out);
+  // The robot's stops at events while the experiment holds it (see disturb()).
+  o.learn.set.insert(o.learn.set.begin(), "branch_detector.plan_wait=" + std::to_string(o.hold_s));
+  graph::ProbeConfig probe_cfg = graph::default_probe_config();
+  probe_cfg.chain = chain_config_from_sets(o.learn.set);
+  std::cerr << "recovery: probing the true graph of " << ws.name << "\n";
+  const graph::ProbeResult probe = graph::probe(ws.world, ws.name, ws.start, probe_cfg);
   const std::vector<uint64_t> seeds = o.learn.seeds.empty() ? std::vector<uint64_t>{o.learn.seed} : parse_seed_range(o.learn.seeds);
   json all_rows = json::array(), per_seed = json::array();
   for (uint64_t seed : seeds) {
@@ -165,12 +241,14 @@ int run_recovery(const RecoveryOptions& options) {
     TruePoses truth(participant);
     namespace t = msgs::topics;
     dds::Writer<msgs::Obstacle> obstacle_out(participant, dds::ros_topic_name("", t::kObstacles), t::qos(t::kObstacles, true));
+    dds::Writer<msgs::Goal> goal_out(participant, dds::ros_topic_name("", t::kGoal), t::qos(t::kGoal, true));
     learn::Hooks hooks;
     hooks.on_pump = [&] { truth.pump(); };
     hooks.after_trials = [&](learn::Observer& obs, ServiceSet& services) {
       if (!obstacle_out.wait_for_matched(1, 20s)) throw std::runtime_error("the simulator does not hear /obstacles");
       json rows = json::array();
-      for (int k = 0; k < o.disturbances; ++k) rows.push_back(disturb(o, k, obs, services, truth, obstacle_out));
+      for (int k = 0; k < o.disturbances; ++k)
+        rows.push_back(disturb(o, k, probe.graph, ws.world, obs, services, truth, obstacle_out, goal_out));
       return rows;
     };
     json run = learn::run_seed(o.learn, seed, dir, ws_path, participant, domain, hooks);
@@ -179,7 +257,7 @@ int run_recovery(const RecoveryOptions& options) {
     json result{{"workspace", ws.name},
                 {"seed", seed},
                 {"settings", {{"disturbances", o.disturbances}, {"place_after", o.place_after}, {"remove_at", o.remove_at},
-                              {"distances_m", o.distances}, {"radius_m", o.radius}, {"max_events", o.max_events},
+                              {"hold_s", o.hold_s}, {"radius_m", o.radius}, {"max_events", o.max_events},
                               {"trials", o.learn.trials}, {"recipe", o.learn.recipe}, {"set", o.learn.set}}},
                 {"model", run["trials"].back()["mspe"]},
                 {"summary", summarise(rows)},
@@ -218,7 +296,8 @@ void add_experiment_recovery_command(CLI::App& experiment) {
   c->add_option("--disturbances", o->disturbances, "obstacles per seed")->capture_default_str();
   c->add_option("--place-after", o->place_after, "events after situated at which the obstacle is put down")->capture_default_str();
   c->add_option("--remove-at", o->remove_at, "events after situated at which it is taken away")->capture_default_str();
-  c->add_option("--distances", o->distances, "m ahead of the robot at placement, used in turn")->delimiter(',')->capture_default_str();
+  c->add_option("--hold", o->hold_s, "s the robot stands after each event while disturbed (branch_detector.plan_wait)")
+      ->capture_default_str();
   c->add_option("--radius", o->radius, "m, radius of the disc obstacle")->capture_default_str();
   c->add_option("--max-events", o->max_events, "events after removal before giving up on recovery")->capture_default_str();
   c->add_option("--set", o->learn.set, "service.param=value for one service (repeatable)");

@@ -6,7 +6,6 @@
 // situatedness; the number of steps to recover is measured per disturbance, over placements
 // and seeds. Writes DIR/recovery.json and figures.
 #include <string>
-#include <vector>
 
 #include "experiment_learn.hpp"
 
@@ -19,7 +18,7 @@ struct RecoveryOptions {
   int disturbances = 6;                     // obstacles per seed, one after another
   int place_after = 2;                      // events after the situated one at which the obstacle is put down
   int remove_at = 4;                        // events after the situated one at which it is taken away
-  std::vector<double> distances{0.7, 1.0};  // m ahead of the robot's true pose at placement, in turn
+  double hold_s = 1.0;                      // s of wall time the robot stands after each event while disturbed
   double radius = 0.25;                     // m, the obstacle is a disc
   int max_events = 40;                      // events after removal before a disturbance counts as not recovered
   bool figures = true;

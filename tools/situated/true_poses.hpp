@@ -36,7 +36,7 @@ class TruePoses {
     });
     ev_->take_each([&](const msgs::BranchEvent& m) {
       const double st = msgs::from_stamp(m.header.stamp);
-      Event e{m.seq, m.kind, m.decision, m.decision_source, m.travel_distance, std::nullopt};
+      Event e{m.seq, m.kind, m.decision, m.decision_source, m.travel_distance, std::nullopt, m.awaiting_plan};
       for (auto it = recent_.rbegin(); it != recent_.rend(); ++it)
         if (std::abs(it->first - st) < 1e-6) {
           e.pose = it->second;
@@ -67,6 +67,7 @@ class TruePoses {
     uint8_t kind, decision, source;
     float distance;
     std::optional<graph::Pose> pose;
+    bool awaiting = false;  // the robot stopped after it for a plan
   };
   struct PlanMsg {
     uint32_t id;
@@ -77,6 +78,10 @@ class TruePoses {
     std::vector<std::string> alternatives;  // other distinct programs found, least cost first
     std::vector<double> alternative_costs;
   };
+  // The latest true pose (none before the first /ground_truth).
+  std::optional<graph::Pose> latest() const {
+    return recent_.empty() ? std::nullopt : std::optional<graph::Pose>(recent_.back().second);
+  }
   std::map<uint32_t, Event> events;
   std::deque<PlanMsg> plans;  // a deque: what points into it stays valid while more arrive
 
