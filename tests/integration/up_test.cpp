@@ -113,7 +113,8 @@ TEST(Up, ScenarioServeRestartAndCleanStop) {
   EXPECT_EQ(*code, 0) << log();
   EXPECT_NE(log().find("up: every service stopped"), std::string::npos) << log();
   EXPECT_TRUE(children_of(launcher).empty());
-  for (const json& m : services_of(run)["services"]) {
+  const json last = services_of(run);  // kept: a range-for over a temporary's member would dangle
+  for (const json& m : last["services"]) {
     const int pid = m["pid"].get<int>();
     if (pid > 0) {
       EXPECT_NE(kill(pid, 0), 0) << m["name"] << " still runs";
