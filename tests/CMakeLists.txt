@@ -109,7 +109,7 @@ add_executable(integration_recovery_test integration/recovery_test.cpp)
     GTest::gtest GTest::gtest_main situated_warnings)
   target_compile_definitions(integration_recovery_test PRIVATE SITUATED_BIN_DIR="${CMAKE_RUNTIME_OUTPUT_DIRECTORY}")
   add_dependencies(integration_recovery_test situated kohonen_encoder model_trainer situator world_simulator sensor_driver branch_detector)
-  gtest_discover_tests(integration_recovery_test DISCOVERY_TIMEOUT 30 PROPERTIES LABELS integration TIMEOUT 400)
+  gtest_discover_tests(integration_recovery_test DISCOVERY_TIMEOUT 30 PROPERTIES LABELS integration TIMEOUT 700)
 
 # The Docker deployment: docker-compose.yml validates and every service's config file loads.
 add_test(NAME DeployCompose.ConfigsAndCompose

@@ -18,9 +18,10 @@ TEST(Recovery, DisturbancesAreConsistent) {
   const fs::path out = situated::test::out_dir("recovery");
   auto p = situated::test::start_situated(out, "recovery.log",
                                           {"experiment", "recovery", "--workspace", "t-maze", "--seed", "1", "--trials",
-                                           "102", "--tests", "1", "--disturbances", "2", "--domain", "67", "--out",
+                                           "102", "--tests", "1", "--iterations", "4000", "--max-runs", "1",
+                                           "--disturbances", "2", "--domain", "67", "--out",
                                            (out / "run").string(), "--no-figures"});
-  const auto rc = p.wait(300s);
+  const auto rc = p.wait(600s);  // a sanitizer build trains slowly
   const std::string log = situated::test::read_file(out / "recovery.log");
   ASSERT_TRUE(rc.has_value()) << log;
   ASSERT_EQ(*rc, 0) << log;
