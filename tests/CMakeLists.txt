@@ -11,6 +11,21 @@ function(situated_add_test name)
   gtest_discover_tests(${name} DISCOVERY_TIMEOUT 30)
 endfunction()
 
+# situated_add_integration_test(NAME SOURCES ... LIBS ... DEPENDS ... TIMEOUT S): a GoogleTest
+# executable over loopback DDS, labelled `integration`, built after the binaries it starts.
+function(situated_add_integration_test name)
+  cmake_parse_arguments(T "" "TIMEOUT" "SOURCES;LIBS;DEPENDS" ${ARGN})
+  add_executable(${name} ${T_SOURCES})
+  target_link_libraries(${name} PRIVATE ${T_LIBS} GTest::gtest GTest::gtest_main situated_warnings)
+  target_compile_definitions(${name} PRIVATE
+    SITUATED_SOURCE_DIR="${SITUATED_SOURCE_DIR}"
+    SITUATED_BIN_DIR="${CMAKE_RUNTIME_OUTPUT_DIRECTORY}")
+  if(T_DEPENDS)
+    add_dependencies(${name} ${T_DEPENDS})
+  endif()
+  gtest_discover_tests(${name} DISCOVERY_TIMEOUT 30 PROPERTIES LABELS integration TIMEOUT ${T_TIMEOUT})
+endfunction()
+
 add_subdirectory(common/geometry)
 add_subdirectory(common/workspace)
 add_subdirectory(common/dds)
@@ -29,14 +44,10 @@ situated_add_test(range_profile_test SOURCES services/sensor_driver/range_profil
 situated_add_test(detector_test SOURCES services/branch_detector/detector_test.cpp LIBS branch_detector_kernel)
 situated_add_test(sim_test SOURCES services/world_simulator/sim_test.cpp LIBS world_simulator_kernel)
 
-# Integration over loopback DDS: real processes, domains 30-49.
-  add_executable(integration_wander_test integration/wander_test.cpp)
-  target_link_libraries(integration_wander_test PRIVATE situated_dds situated_launch nlohmann_json::nlohmann_json
-    GTest::gtest GTest::gtest_main situated_warnings)
-  target_compile_definitions(integration_wander_test PRIVATE SITUATED_SOURCE_DIR="${SITUATED_SOURCE_DIR}"
-    SITUATED_BIN_DIR="${CMAKE_RUNTIME_OUTPUT_DIRECTORY}")
-  add_dependencies(integration_wander_test situated world_simulator sensor_driver branch_detector)
-  gtest_discover_tests(integration_wander_test DISCOVERY_TIMEOUT 30 PROPERTIES LABELS integration TIMEOUT 400)
+# Integration over loopback DDS: real processes, each test on domains of its own (30-52, 60-69).
+situated_add_integration_test(integration_wander_test SOURCES integration/wander_test.cpp TIMEOUT 400
+  LIBS situated_dds situated_launch nlohmann_json::nlohmann_json
+  DEPENDS situated world_simulator sensor_driver branch_detector)
 
   add_executable(service_docs_test integration/service_docs_test.cpp)
   target_link_libraries(service_docs_test PRIVATE GTest::gtest GTest::gtest_main situated_warnings)
@@ -45,12 +56,9 @@ situated_add_test(sim_test SOURCES services/world_simulator/sim_test.cpp LIBS wo
   add_dependencies(service_docs_test world_simulator sensor_driver branch_detector kohonen_encoder model_trainer situator chaotic_planner)
   gtest_discover_tests(service_docs_test DISCOVERY_TIMEOUT 30)
 
-  add_executable(integration_robustness_test integration/robustness_test.cpp)
-  target_link_libraries(integration_robustness_test PRIVATE situated_msgs situated_dds situated_launch
-    GTest::gtest GTest::gtest_main situated_warnings)
-  target_compile_definitions(integration_robustness_test PRIVATE SITUATED_BIN_DIR="${CMAKE_RUNTIME_OUTPUT_DIRECTORY}")
-  add_dependencies(integration_robustness_test world_simulator sensor_driver branch_detector)
-  gtest_discover_tests(integration_robustness_test DISCOVERY_TIMEOUT 30 PROPERTIES LABELS integration TIMEOUT 120)
+situated_add_integration_test(integration_robustness_test SOURCES integration/robustness_test.cpp TIMEOUT 120
+  LIBS situated_msgs situated_dds situated_launch
+  DEPENDS world_simulator sensor_driver branch_detector)
 
 situated_add_test(record_file_test SOURCES common/store/record_file_test.cpp LIBS situated_store)
 situated_add_test(situator_test SOURCES services/situator/situator_test.cpp LIBS situator_kernel)
@@ -59,57 +67,37 @@ situated_add_test(encoding_test SOURCES services/kohonen_encoder/encoding_test.c
     LIBS kohonen_encoder_io situated_proto situated_store)
 situated_add_test(dataset_io_test SOURCES services/model_trainer/dataset_io_test.cpp LIBS model_trainer_io)
 
-add_executable(integration_encoder_test integration/encoder_test.cpp)
-  target_link_libraries(integration_encoder_test PRIVATE situated_msgs situated_dds situated_launch
-    GTest::gtest GTest::gtest_main situated_warnings)
-  target_compile_definitions(integration_encoder_test PRIVATE SITUATED_BIN_DIR="${CMAKE_RUNTIME_OUTPUT_DIRECTORY}")
-  add_dependencies(integration_encoder_test kohonen_encoder model_trainer situator world_simulator sensor_driver branch_detector)
-  gtest_discover_tests(integration_encoder_test DISCOVERY_TIMEOUT 30 PROPERTIES LABELS integration TIMEOUT 120)
+situated_add_integration_test(integration_encoder_test SOURCES integration/encoder_test.cpp TIMEOUT 120
+  LIBS situated_msgs situated_dds situated_launch
+  DEPENDS kohonen_encoder model_trainer situator world_simulator sensor_driver branch_detector)
 situated_add_test(planner_policy_test SOURCES services/chaotic_planner/planner_test.cpp LIBS chaotic_planner_kernel)
 situated_add_test(learn_eval_test SOURCES tools/situated/learn_eval_test.cpp LIBS situated_learn_eval)
 situated_add_test(attractor_eval_test SOURCES tools/situated/attractor_eval_test.cpp LIBS situated_attractor_eval situated_core)
 situated_add_test(training_test SOURCES services/model_trainer/training_test.cpp LIBS model_trainer_kernel model_trainer_ckpt)
 
-add_executable(integration_learn_test integration/learn_test.cpp)
-  target_link_libraries(integration_learn_test PRIVATE situated_msgs situated_dds situated_launch situated_rnn
-    nlohmann_json::nlohmann_json GTest::gtest GTest::gtest_main situated_warnings)
-  target_compile_definitions(integration_learn_test PRIVATE SITUATED_BIN_DIR="${CMAKE_RUNTIME_OUTPUT_DIRECTORY}")
-  add_dependencies(integration_learn_test situated kohonen_encoder model_trainer situator world_simulator sensor_driver branch_detector)
-  gtest_discover_tests(integration_learn_test DISCOVERY_TIMEOUT 30 PROPERTIES LABELS integration TIMEOUT 400)
+situated_add_integration_test(integration_learn_test SOURCES integration/learn_test.cpp TIMEOUT 400
+  LIBS situated_msgs situated_dds situated_launch situated_rnn nlohmann_json::nlohmann_json
+  DEPENDS situated kohonen_encoder model_trainer situator world_simulator sensor_driver branch_detector)
 
-add_executable(integration_status_test integration/status_test.cpp)
-  target_link_libraries(integration_status_test PRIVATE situated_launch GTest::gtest GTest::gtest_main situated_warnings)
-  target_compile_definitions(integration_status_test PRIVATE SITUATED_BIN_DIR="${CMAKE_RUNTIME_OUTPUT_DIRECTORY}")
-  add_dependencies(integration_status_test situated world_simulator sensor_driver)
-  gtest_discover_tests(integration_status_test DISCOVERY_TIMEOUT 30 PROPERTIES LABELS integration TIMEOUT 120)
+situated_add_integration_test(integration_status_test SOURCES integration/status_test.cpp TIMEOUT 120
+  LIBS situated_launch
+  DEPENDS situated world_simulator sensor_driver)
 
-add_executable(integration_plan_test integration/plan_test.cpp)
-  target_link_libraries(integration_plan_test PRIVATE situated_msgs situated_dds situated_launch situated_rnn
-    GTest::gtest GTest::gtest_main situated_warnings)
-  target_compile_definitions(integration_plan_test PRIVATE SITUATED_BIN_DIR="${CMAKE_RUNTIME_OUTPUT_DIRECTORY}")
-  add_dependencies(integration_plan_test situated chaotic_planner kohonen_encoder situator world_simulator sensor_driver branch_detector)
-  gtest_discover_tests(integration_plan_test DISCOVERY_TIMEOUT 30 PROPERTIES LABELS integration TIMEOUT 200)
+situated_add_integration_test(integration_plan_test SOURCES integration/plan_test.cpp TIMEOUT 200
+  LIBS situated_msgs situated_dds situated_launch situated_rnn
+  DEPENDS situated chaotic_planner kohonen_encoder situator world_simulator sensor_driver branch_detector)
 
-add_executable(integration_up_test integration/up_test.cpp)
-  target_link_libraries(integration_up_test PRIVATE situated_launch nlohmann_json::nlohmann_json
-    GTest::gtest GTest::gtest_main situated_warnings)
-  target_compile_definitions(integration_up_test PRIVATE SITUATED_BIN_DIR="${CMAKE_RUNTIME_OUTPUT_DIRECTORY}")
-  add_dependencies(integration_up_test situated chaotic_planner kohonen_encoder model_trainer situator world_simulator sensor_driver branch_detector)
-  gtest_discover_tests(integration_up_test DISCOVERY_TIMEOUT 30 PROPERTIES LABELS integration TIMEOUT 400)
+situated_add_integration_test(integration_up_test SOURCES integration/up_test.cpp TIMEOUT 400
+  LIBS situated_launch nlohmann_json::nlohmann_json
+  DEPENDS situated chaotic_planner kohonen_encoder model_trainer situator world_simulator sensor_driver branch_detector)
 
-add_executable(integration_replay_learn_test integration/replay_learn_test.cpp)
-  target_link_libraries(integration_replay_learn_test PRIVATE situated_msgs situated_dds situated_launch model_trainer_ckpt
-    GTest::gtest GTest::gtest_main situated_warnings)
-  target_compile_definitions(integration_replay_learn_test PRIVATE SITUATED_BIN_DIR="${CMAKE_RUNTIME_OUTPUT_DIRECTORY}")
-  add_dependencies(integration_replay_learn_test situated kohonen_encoder model_trainer situator world_simulator sensor_driver branch_detector)
-  gtest_discover_tests(integration_replay_learn_test DISCOVERY_TIMEOUT 30 PROPERTIES LABELS integration TIMEOUT 400)
+situated_add_integration_test(integration_replay_learn_test SOURCES integration/replay_learn_test.cpp TIMEOUT 400
+  LIBS situated_msgs situated_dds situated_launch model_trainer_ckpt
+  DEPENDS situated kohonen_encoder model_trainer situator world_simulator sensor_driver branch_detector)
 
-add_executable(integration_recovery_test integration/recovery_test.cpp)
-  target_link_libraries(integration_recovery_test PRIVATE situated_launch nlohmann_json::nlohmann_json
-    GTest::gtest GTest::gtest_main situated_warnings)
-  target_compile_definitions(integration_recovery_test PRIVATE SITUATED_BIN_DIR="${CMAKE_RUNTIME_OUTPUT_DIRECTORY}")
-  add_dependencies(integration_recovery_test situated kohonen_encoder model_trainer situator world_simulator sensor_driver branch_detector)
-  gtest_discover_tests(integration_recovery_test DISCOVERY_TIMEOUT 30 PROPERTIES LABELS integration TIMEOUT 700)
+situated_add_integration_test(integration_recovery_test SOURCES integration/recovery_test.cpp TIMEOUT 700
+  LIBS situated_launch nlohmann_json::nlohmann_json
+  DEPENDS situated kohonen_encoder model_trainer situator world_simulator sensor_driver branch_detector)
 
 # The Docker deployment: docker-compose.yml validates and every service's config file loads.
 add_test(NAME DeployCompose.ConfigsAndCompose
@@ -117,18 +105,11 @@ add_test(NAME DeployCompose.ConfigsAndCompose
 set_tests_properties(DeployCompose.ConfigsAndCompose PROPERTIES LABELS deploy TIMEOUT 60)
 
 # `situated experiment attractor` on checkpoints made by the test (no DDS), and once learning (DDS domain 65).
-add_executable(integration_attractor_test integration/attractor_test.cpp)
-  target_link_libraries(integration_attractor_test PRIVATE model_trainer_ckpt kohonen_encoder_io situated_rnn situated_launch
-    nlohmann_json::nlohmann_json GTest::gtest GTest::gtest_main situated_warnings)
-  target_compile_definitions(integration_attractor_test PRIVATE SITUATED_BIN_DIR="${CMAKE_RUNTIME_OUTPUT_DIRECTORY}")
-  add_dependencies(integration_attractor_test situated kohonen_encoder model_trainer situator world_simulator sensor_driver branch_detector)
-  gtest_discover_tests(integration_attractor_test DISCOVERY_TIMEOUT 30 PROPERTIES LABELS integration TIMEOUT 120)
+situated_add_integration_test(integration_attractor_test SOURCES integration/attractor_test.cpp TIMEOUT 120
+  LIBS model_trainer_ckpt kohonen_encoder_io situated_rnn situated_launch nlohmann_json::nlohmann_json
+  DEPENDS situated kohonen_encoder model_trainer situator world_simulator sensor_driver branch_detector)
 # `situated record` / `situated replay` over loopback DDS (domains 60-64) and the reference MCAP
 # reader (tools/mcap-check, node + @mcap/core installed by deploy/install-deps.sh).
-add_executable(integration_record_replay_test integration/record_replay_test.cpp)
-  target_link_libraries(integration_record_replay_test PRIVATE situated_msgs situated_dds situated_launch
-    situated_mcap nlohmann_json::nlohmann_json GTest::gtest GTest::gtest_main situated_warnings)
-  target_compile_definitions(integration_record_replay_test PRIVATE SITUATED_SOURCE_DIR="${SITUATED_SOURCE_DIR}"
-    SITUATED_BIN_DIR="${CMAKE_RUNTIME_OUTPUT_DIRECTORY}")
-  add_dependencies(integration_record_replay_test situated)
-  gtest_discover_tests(integration_record_replay_test DISCOVERY_TIMEOUT 30 PROPERTIES LABELS integration TIMEOUT 200)
+situated_add_integration_test(integration_record_replay_test SOURCES integration/record_replay_test.cpp TIMEOUT 200
+  LIBS situated_msgs situated_dds situated_launch situated_mcap nlohmann_json::nlohmann_json
+  DEPENDS situated)
