@@ -64,13 +64,6 @@ json vec_json(const Eigen::Ref<const Eigen::VectorXd>& v) {
   return a;
 }
 
-double median(std::vector<double> v) {
-  if (v.empty()) return NAN;
-  std::sort(v.begin(), v.end());
-  const size_t n = v.size();
-  return n % 2 ? v[n / 2] : 0.5 * (v[n / 2 - 1] + v[n / 2]);
-}
-
 json dimension_json(const ae::CorrelationDimension& d) {
   return {{"dimension", d.dimension}, {"r_lo", d.r_lo}, {"r_hi", d.r_hi}, {"fit_r2", d.fit_r2}, {"points", d.points},
           {"coincident_pairs", d.coincident_pairs}, {"r", d.r}, {"c", d.c}};
@@ -448,25 +441,16 @@ json analyse(const AttractorOptions& o, const Inputs& in, uint64_t seed) {
   return result;
 }
 
-std::string fmt(double v, int digits) {
-  if (!std::isfinite(v)) return "-";
-  std::ostringstream s;
-  s.setf(std::ios::fixed);
-  s.precision(digits);
-  s << v;
-  return s.str();
-}
-
 void print_row(std::ostream& md, const std::string& label, const json& r) {
   const json& b = r["between"];
   const json& c = r["comparison"];
-  md << "| " << label << " | " << fmt(b["max_normalised_mean_nn"].get<double>(), 4) << " | "
-     << fmt(b["median_noise_floor"].get<double>(), 4) << " | " << fmt(b["ratio_to_floor"].get<double>(), 2) << " | "
+  md << "| " << label << " | " << fixed(b["max_normalised_mean_nn"].get<double>(), 4) << " | "
+     << fixed(b["median_noise_floor"].get<double>(), 4) << " | " << fixed(b["ratio_to_floor"].get<double>(), 2) << " | "
      << (b["same_invariant_set"].get<bool>() ? "yes" : "no") << " | "
-     << fmt(r["pooled"]["correlation"]["dimension"].get<double>(), 2) << " [" << fmt(r["pooled"]["correlation"]["r_lo"].get<double>(), 4)
-     << ", " << fmt(r["pooled"]["correlation"]["r_hi"].get<double>(), 4) << "] | " << r["pooled"]["distinct_states"] << " | "
+     << fixed(r["pooled"]["correlation"]["dimension"].get<double>(), 2) << " [" << fixed(r["pooled"]["correlation"]["r_lo"].get<double>(), 4)
+     << ", " << fixed(r["pooled"]["correlation"]["r_hi"].get<double>(), 4) << "] | " << r["pooled"]["distinct_states"] << " | "
      << c["orbit_p_clusters_recurrent"] << " | " << r["environment"]["recurrent_nodes"] << " | " << c["env_p_clusters"] << " | "
-     << fmt(c["share_orbit_steps_near_true_p"].get<double>(), 3) << " | " << fmt(c["share_true_nodes_visited_by_orbit"].get<double>(), 3)
+     << fixed(c["share_orbit_steps_near_true_p"].get<double>(), 3) << " | " << fixed(c["share_true_nodes_visited_by_orbit"].get<double>(), 3)
      << " |";
   if (r.contains("synchrony")) md << " " << r["synchrony"]["converged_at_step"] << " |";
   md << "\n";

@@ -73,6 +73,11 @@ dds::QosProfile recorder_qos(std::string_view topic, bool lockstep);
 // Parses "A..B" or "A" into the seeds A..B; throws std::invalid_argument naming the text.
 std::vector<uint64_t> parse_seed_range(const std::string& text);
 
+// The median of v (NaN when v is empty).
+double median(std::vector<double> v);
+// v with `digits` digits after the point ("-" when not finite), for the experiments' tables.
+std::string fixed(double v, int digits);
+
 // The simulator, profile and detector parameters the services of a run start with: their
 // defaults with the run's --set entries for world_simulator, sensor_driver and branch_detector
 // applied, so that the true graph is probed for the robot the run has. Bad entries throw

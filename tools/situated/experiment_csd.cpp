@@ -27,6 +27,7 @@
 #include <vector>
 
 #include "command.hpp"
+#include "experiment_common.hpp"
 #include "plots.hpp"
 #include "situated/core/random.hpp"
 #include "situated/model_trainer/checkpoint_io.hpp"
@@ -221,22 +222,6 @@ json bake_json(const std::vector<Entry>& entries) {
   return a;
 }
 
-double median(std::vector<double> v) {
-  if (v.empty()) return std::numeric_limits<double>::quiet_NaN();
-  std::sort(v.begin(), v.end());
-  const size_t n = v.size();
-  return n % 2 == 1 ? v[n / 2] : 0.5 * (v[n / 2 - 1] + v[n / 2]);
-}
-
-std::string fmt(double v, int digits) {
-  if (!std::isfinite(v)) return "-";
-  std::ostringstream s;
-  s.setf(std::ios::fixed);
-  s.precision(digits);
-  s << v;
-  return s.str();
-}
-
 }  // namespace
 
 int run_csd_experiment(const CsdOptions& o) {
@@ -270,8 +255,8 @@ int run_csd_experiment(const CsdOptions& o) {
               {"optimum", program_json(optimum)}};
   std::cout << "problem: travel " << main_problem.episode << ", start seq " << main_problem.start_seq << ", goal seq "
             << main_problem.goal_seq << " (" << main_problem.lead << " events on; the robot took "
-            << main_problem.robot_program << ", cost " << fmt(robot.terms.total, 4) << "); exhaustive optimum "
-            << optimum.program << ", cost " << fmt(optimum.terms.total, 4) << "\n";
+            << main_problem.robot_program << ", cost " << fixed(robot.terms.total, 4) << "); exhaustive optimum "
+            << optimum.program << ", cost " << fixed(optimum.terms.total, 4) << "\n";
 
   // Fig. 10: one CSD run, every iteration recorded.
   {
@@ -310,10 +295,10 @@ int run_csd_experiment(const CsdOptions& o) {
                                    {"E_c", ecj}, {"E_m", em}, {"x", x}}},
                        {"samples", samples}, {"programs", programs},
                        {"best", r.best >= 0 ? json(r.programs[static_cast<size_t>(r.best)].result.program) : json(nullptr)}};
-    std::cout << "Fig. 10: " << r.iterations << " CSD iterations in " << fmt(ms, 1) << " ms, " << r.samples.size()
+    std::cout << "Fig. 10: " << r.iterations << " CSD iterations in " << fixed(ms, 1) << " ms, " << r.samples.size()
               << " samples, " << r.programs.size() << " distinct programs:";
     for (const plan::FoundProgram& f : r.programs)
-      std::cout << " " << f.result.program << " (E " << fmt(f.result.terms.total, 4) << ", x" << f.count << ")";
+      std::cout << " " << f.result.program << " (E " << fixed(f.result.terms.total, 4) << ", x" << f.count << ")";
     std::cout << "\n";
   }
 
@@ -327,7 +312,7 @@ int run_csd_experiment(const CsdOptions& o) {
     const plan::D2Study st = plan::d2_study(cost, c, sc);
     const double s = ms_since(t0) / 1000.0;
     json runs = json::array();
-    std::cout << "d2 study (" << sc.d2_count << " x " << sc.iterations << " iterations) in " << fmt(s, 2)
+    std::cout << "d2 study (" << sc.d2_count << " x " << sc.iterations << " iterations) in " << fixed(s, 2)
               << " s; distinct programs per d2:";
     for (const plan::D2Run& run : st.runs) {
       json programs = json::array();
@@ -343,7 +328,7 @@ int run_csd_experiment(const CsdOptions& o) {
                       {"best", best ? json(best->result.program) : json(nullptr)},
                       {"best_cost", best ? json(best->result.terms.total) : json(nullptr)},
                       {"found_optimum", best != nullptr && best->result.terms.total <= optimum.terms.total + kTie}});
-      std::cout << " " << fmt(run.d2, 1) << ":" << run.distinct;
+      std::cout << " " << fixed(run.d2, 1) << ":" << run.distinct;
     }
     std::cout << "\n";
     result["d2_study"] = {{"iterations_per_d2", sc.iterations}, {"iterations", st.iterations}, {"seconds", s},
@@ -392,11 +377,11 @@ int run_csd_experiment(const CsdOptions& o) {
               << "| method | program | tau | cost E | = optimum | wall ms |\n|---|---|---|---|---|---|\n";
     for (const Entry& e : first)
       std::cout << "| " << e.method << " | " << (e.found ? e.result.program : "-") << " | " << e.result.tau << " | "
-                << (e.found ? fmt(e.result.terms.total, 4) : "-") << " | "
+                << (e.found ? fixed(e.result.terms.total, 4) : "-") << " | "
                 << (e.found && e.result.program == first.back().result.program
                         ? "yes"
                         : (e.found && e.result.terms.total <= first.back().result.terms.total + kTie ? "cost tie" : "no"))
-                << " | " << fmt(e.ms, 2) << " |\n";
+                << " | " << fixed(e.ms, 2) << " |\n";
     if (o.problems > 0) {
       std::cout << "\nBake-off on " << o.problems << " problems (" << distinct.size()
                 << " distinct start/goal pairs; searches seeded " << o.seed + 1 << ".." << o.seed + static_cast<uint64_t>(o.problems)
@@ -406,7 +391,7 @@ int run_csd_experiment(const CsdOptions& o) {
         const double mx = excess[m].empty() ? std::numeric_limits<double>::quiet_NaN()
                                             : *std::max_element(excess[m].begin(), excess[m].end());
         std::cout << "| " << m << " | " << same[m] << "/" << o.problems << " | " << optimal[m] << "/" << o.problems << " | "
-                  << fmt(median(excess[m]), 4) << " | " << fmt(mx, 4) << " | " << fmt(median(ms[m]), 2) << " |\n";
+                  << fixed(median(excess[m]), 4) << " | " << fixed(mx, 4) << " | " << fixed(median(ms[m]), 2) << " |\n";
       }
     }
   }

@@ -354,15 +354,6 @@ Spread spread(std::vector<double> v) {
   return s;
 }
 
-std::string fmt(double v, int prec) {
-  if (!std::isfinite(v)) return "-";
-  std::ostringstream ss;
-  ss.setf(std::ios::fixed);
-  ss.precision(prec);
-  ss << v;
-  return ss.str();
-}
-
 json summarize(const std::vector<json>& runs, const LearnOptions& o, const std::string& ws_name, std::ostream& md) {
   const std::vector<std::string> fields{"samples", "iterations", "restarts", "train_seconds", "mse_per_output_unit",
                                         "avg_steps_to_situate", "avg_steps_memoryless", "mspe", "mspe_mean_baseline",
@@ -386,15 +377,15 @@ json summarize(const std::vector<json>& runs, const LearnOptions& o, const std::
     }
     auto cell = [&](const std::string& f, int prec) {
       const Spread& s = sp[f];
-      return fmt(s.median, prec) + " [" + fmt(s.lo, prec) + ", " + fmt(s.hi, prec) + "]";
+      return fixed(s.median, prec) + " [" + fixed(s.lo, prec) + ", " + fixed(s.hi, prec) + "]";
     };
     std::string paper = "-";
     if (k < std::size(kPaper))
       paper = std::to_string(kPaper[k].samples) + " / " + std::to_string(kPaper[k].iterations) + " / " +
-              fmt(kPaper[k].steps, 1) + " / " + fmt(kPaper[k].mspe, 3);
-    md << "| " << k + 1 << " | " << fmt(sp["samples"].median, 0) << " | " << cell("iterations", 0) << " | "
+              fixed(kPaper[k].steps, 1) + " / " + fixed(kPaper[k].mspe, 3);
+    md << "| " << k + 1 << " | " << fixed(sp["samples"].median, 0) << " | " << cell("iterations", 0) << " | "
        << cell("restarts", 0) << " | " << cell("train_seconds", 2) << " | " << cell("avg_steps_to_situate", 1) << " ("
-       << fmt(sp["avg_steps_memoryless"].median, 1) << ") | " << cell("mspe", 4) << " | " << cell("mspe_mean_baseline", 4)
+       << fixed(sp["avg_steps_memoryless"].median, 1) << ") | " << cell("mspe", 4) << " | " << cell("mspe_mean_baseline", 4)
        << " | " << cell("mspe_memoryless", 4) << " | " << cell("one_step_mse_after_situated", 4) << " | " << paper
        << " |\n";
     if (k < std::size(kPaper))

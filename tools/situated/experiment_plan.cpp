@@ -69,13 +69,6 @@ std::string verdict(const GraphWalk& w, int goal, double shortest) {
   return w.distance <= shortest * 1.05 + 1e-9 ? "optimal" : "redundant";
 }
 
-double median(std::vector<double> v) {
-  if (v.empty()) return NAN;
-  std::sort(v.begin(), v.end());
-  const size_t n = v.size();
-  return n % 2 ? v[n / 2] : 0.5 * (v[n / 2 - 1] + v[n / 2]);
-}
-
 json run_pairs(const PlanOptions& o, const graph::Graph& g, const graph::Reachability& reach, learn::Observer& obs,
                ServiceSet& services, TruePoses& truth, dds::Writer<msgs::Goal>& goal_out, uint64_t seed) {
   Rng rng(seed * 7919 + 13);

@@ -34,13 +34,6 @@ constexpr int kEventsBetween = 3;  // events of quiet travel between two disturb
 
 json vec(const learn::Vec& v) { return json(v); }
 
-double median_of(std::vector<double> v) {
-  if (v.empty()) return NAN;
-  std::sort(v.begin(), v.end());
-  const size_t n = v.size();
-  return n % 2 ? v[n / 2] : 0.5 * (v[n / 2 - 1] + v[n / 2]);
-}
-
 // The situation of event `seq` under the latest model, if it has arrived.
 const learn::Sit* situation(const learn::Observer& obs, uint32_t seq, uint32_t model_version) {
   for (auto it = obs.sits.rbegin(); it != obs.sits.rend(); ++it)
@@ -209,9 +202,9 @@ json summarise(const json& rows) {
               {"placed", placed},
               {"lost", lost},
               {"recovered", recovered},
-              {"median_steps_to_recover_after_removal", after.empty() ? json(nullptr) : json(median_of(after))},
+              {"median_steps_to_recover_after_removal", after.empty() ? json(nullptr) : json(median(after))},
               {"range_steps_to_recover_after_removal", range(after)},
-              {"median_steps_lost", lost_steps.empty() ? json(nullptr) : json(median_of(lost_steps))},
+              {"median_steps_lost", lost_steps.empty() ? json(nullptr) : json(median(lost_steps))},
               {"range_steps_lost", range(lost_steps)}};
 }
 
