@@ -15,6 +15,28 @@ namespace situated::mcap {
 
 using detail::Builder;
 
+namespace {
+// One Schema or Channel record, the same in the data section and in the summary.
+void put_schema(Builder& b, const Schema& s) {
+  const size_t at = b.begin_record(Opcode::Schema);
+  b.u16(s.id);
+  b.str(s.name);
+  b.str(s.encoding);
+  b.bytes(s.data);
+  b.end_record(at);
+}
+
+void put_channel(Builder& b, const Channel& c) {
+  const size_t at = b.begin_record(Opcode::Channel);
+  b.u16(c.id);
+  b.u16(c.schema_id);
+  b.str(c.topic);
+  b.str(c.message_encoding);
+  b.string_map(c.metadata);
+  b.end_record(at);
+}
+}  // namespace
+
 uint32_t crc32(std::span<const uint8_t> bytes, uint32_t crc) {
   // zlib's crc32 is CRC-32/IEEE (reflected 0xEDB88320, init and final xor 0xFFFFFFFF), the one
   // MCAP specifies; chunks of at most UINT_MAX bytes at a time.
@@ -98,12 +120,7 @@ uint16_t Writer::add_schema(const std::string& name, const std::string& encoding
   s.encoding = encoding;
   s.data.assign(data.begin(), data.end());
   Builder b(chunk_);
-  const size_t at = b.begin_record(Opcode::Schema);
-  b.u16(s.id);
-  b.str(s.name);
-  b.str(s.encoding);
-  b.bytes(s.data);
-  b.end_record(at);
+  put_schema(b, s);
   schemas_.push_back(std::move(s));
   return schemas_.back().id;
 }
@@ -125,13 +142,7 @@ uint16_t Writer::add_channel(uint16_t schema_id, const std::string& topic,
   c.message_encoding = message_encoding;
   c.metadata = metadata;
   Builder b(chunk_);
-  const size_t at = b.begin_record(Opcode::Channel);
-  b.u16(c.id);
-  b.u16(c.schema_id);
-  b.str(c.topic);
-  b.str(c.message_encoding);
-  b.string_map(c.metadata);
-  b.end_record(at);
+  put_channel(b, c);
   channels_.push_back(std::move(c));
   return channels_.back().id;
 }
@@ -243,25 +254,10 @@ void Writer::close() {
     if (out.size() > begin) groups.push_back({op, summary_start + begin, out.size() - begin});
   };
   size_t begin = out.size();
-  for (const Schema& s : schemas_) {
-    at = b.begin_record(Opcode::Schema);
-    b.u16(s.id);
-    b.str(s.name);
-    b.str(s.encoding);
-    b.bytes(s.data);
-    b.end_record(at);
-  }
+  for (const Schema& s : schemas_) put_schema(b, s);
   group(Opcode::Schema, begin);
   begin = out.size();
-  for (const Channel& c : channels_) {
-    at = b.begin_record(Opcode::Channel);
-    b.u16(c.id);
-    b.u16(c.schema_id);
-    b.str(c.topic);
-    b.str(c.message_encoding);
-    b.string_map(c.metadata);
-    b.end_record(at);
-  }
+  for (const Channel& c : channels_) put_channel(b, c);
   group(Opcode::Channel, begin);
 
   stats_.schema_count = static_cast<uint16_t>(schemas_.size());
