@@ -74,10 +74,11 @@ void Params::load_node(const YAML::Node& node, const std::string& prefix, const 
       load_node(v, key + ".", file);
       continue;
     }
-    auto it = entries_.find(key);
-    if (it == entries_.end()) throw ConfigError(file + ": unknown parameter '" + key + "'");
-    if (!v.IsScalar()) throw ConfigError(file + ": parameter '" + key + "' must be a single value");
-    it->second.set(v.Scalar(), file + ": parameter '" + key + "'");
+    if (!v.IsScalar()) {
+      if (entries_.count(key) == 0) throw ConfigError(file + ": unknown parameter '" + key + "'");
+      throw ConfigError(file + ": parameter '" + key + "' must be a single value");
+    }
+    set(key, v.Scalar(), file);
   }
 }
 
