@@ -76,7 +76,7 @@ void ServiceSet::start(const std::string& name, const std::vector<std::string>& 
   std::vector<std::string> all = common_;
   all.insert(all.end(), args.begin(), args.end());
   launch::ProcessSpec spec = launch::service_spec(name, std::move(all), log_dir_.string());
-  spec.own_process_group = own_groups_;
+  spec.own_process_group = policy_.has_value();  // supervised: Ctrl-C reaches the supervisor only
   Supervised s{spec, std::nullopt, launch::RestartTracker(policy_.value_or(launch::default_restart_policy())), -1.0};
   s.proc.emplace(spec);
   s.tracker.started(now_s());
@@ -87,7 +87,6 @@ void ServiceSet::supervise(const launch::RestartPolicy& policy, std::function<vo
   launch::validate(policy);
   policy_ = policy;
   log_ = std::move(log);
-  own_groups_ = true;  // Ctrl-C reaches the supervisor only; it stops the services in order
   for (Supervised& s : procs_) s.tracker = launch::RestartTracker(policy);
 }
 
@@ -172,6 +171,13 @@ std::vector<uint32_t> parse_size_list(const std::string& text, const std::string
   return out;
 }
 
+SetEntry parse_set_entry(const std::string& entry) {
+  const size_t dot = entry.find('.'), eq = entry.find('=');
+  if (dot == std::string::npos || eq == std::string::npos || eq < dot)
+    throw std::invalid_argument("--set: '" + entry + "' is not service.param=value");
+  return {entry.substr(0, dot), entry.substr(dot + 1, eq - dot - 1), entry.substr(eq + 1)};
+}
+
 graph::ChainConfig chain_config_from_sets(const std::vector<std::string>& sets) {
   world_simulator::NodeConfig sim = world_simulator::default_node_config();
   sensor_driver::NodeConfig profile = sensor_driver::default_node_config();
@@ -181,14 +187,11 @@ graph::ChainConfig chain_config_from_sets(const std::vector<std::string>& sets) 
   sensor_driver::declare(profile_params, profile);
   branch_detector::declare(detector_params, detector);
   for (const std::string& s : sets) {
-    const size_t dot = s.find('.'), eq = s.find('=');
-    if (dot == std::string::npos || eq == std::string::npos || eq < dot)
-      throw service::ConfigError("--set: '" + s + "' is not service.param=value");
-    const std::string service = s.substr(0, dot), name = s.substr(dot + 1, eq - dot - 1), value = s.substr(eq + 1);
+    const SetEntry e = parse_set_entry(s);
     const std::string where = "--set " + s;
-    if (service == "world_simulator") sim_params.set(name, value, where);
-    else if (service == "sensor_driver") profile_params.set(name, value, where);
-    else if (service == "branch_detector") detector_params.set(name, value, where);
+    if (e.service == "world_simulator") sim_params.set(e.name, e.value, where);
+    else if (e.service == "sensor_driver") profile_params.set(e.name, e.value, where);
+    else if (e.service == "branch_detector") detector_params.set(e.name, e.value, where);
   }
   graph::ChainConfig c = graph::default_chain_config();
   c.sim = sim.sim;

@@ -60,7 +60,6 @@ class ServiceSet {
   std::filesystem::path log_dir_;
   std::vector<std::string> common_;
   std::vector<Supervised> procs_;
-  bool own_groups_ = false;
   std::optional<launch::RestartPolicy> policy_;
   std::function<void(const std::string&)> log_;
 };
@@ -77,6 +76,12 @@ std::vector<uint64_t> parse_seed_range(const std::string& text);
 double median(std::vector<double> v);
 // v with `digits` digits after the point ("-" when not finite), for the experiments' tables.
 std::string fixed(double v, int digits);
+
+// One --set entry "service.param=value"; throws std::invalid_argument for another shape.
+struct SetEntry {
+  std::string service, name, value;
+};
+SetEntry parse_set_entry(const std::string& entry);
 
 // The simulator, profile and detector parameters the services of a run start with: their
 // defaults with the run's --set entries for world_simulator, sensor_driver and branch_detector

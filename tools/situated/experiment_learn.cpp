@@ -193,14 +193,12 @@ std::vector<std::string> service_args(const LearnOptions& o, const std::string& 
   std::vector<std::pair<std::string, std::string>> flags;
   for (size_t i = 0; i + 1 < own.size(); i += 2) flags.emplace_back(own[i], own[i + 1]);
   for (const std::string& s : o.set) {
-    const size_t dot = s.find('.'), eq = s.find('=');
-    if (dot == std::string::npos || eq == std::string::npos || eq < dot)
-      throw std::invalid_argument("--set: '" + s + "' is not service.param=value");
-    if (s.substr(0, dot) != service) continue;
-    const std::string name = "--" + s.substr(dot + 1, eq - dot - 1), value = s.substr(eq + 1);
+    const SetEntry e = parse_set_entry(s);
+    if (e.service != service) continue;
+    const std::string name = "--" + e.name;
     auto it = std::find_if(flags.begin(), flags.end(), [&](const auto& f) { return f.first == name; });
-    if (it != flags.end()) it->second = value;
-    else flags.emplace_back(name, value);
+    if (it != flags.end()) it->second = e.value;
+    else flags.emplace_back(name, e.value);
   }
   std::vector<std::string> out;
   for (const auto& [name, value] : flags) {
