@@ -77,20 +77,28 @@ json run_pairs(const PlanOptions& o, const graph::Graph& g, const graph::Reachab
     if (it == truth.events.end() || !it->second.pose) return std::nullopt;
     return g.locate(*it->second.pose);
   };
-  // The goal images: the mean sensory input the robot met at each node, from its own travel.
-  auto goal_image = [&](int node) -> std::optional<learn_eval::Vec> {
-    learn_eval::Vec sum;
-    int n = 0;
+  // The goal images: the mean sensory input the robot met at each node, from its own travel
+  // (one pass over the inputs, each event located once).
+  auto goal_images = [&] {
+    std::vector<learn_eval::Vec> sum(static_cast<size_t>(g.size()));
+    std::vector<int> count(static_cast<size_t>(g.size()), 0);
     for (const learn::Input& in : obs.inputs) {
-      if (node_of(in.seq) != node) continue;
-      if (sum.empty()) sum.assign(in.p.size(), 0.0);
-      for (size_t i = 0; i < sum.size(); ++i) sum[i] += in.p[i];
-      ++n;
+      const std::optional<int> node = node_of(in.seq);
+      if (!node) continue;
+      learn_eval::Vec& s = sum[static_cast<size_t>(*node)];
+      if (s.empty()) s.assign(in.p.size(), 0.0);
+      for (size_t i = 0; i < s.size(); ++i) s[i] += in.p[i];
+      ++count[static_cast<size_t>(*node)];
     }
-    if (n == 0) return std::nullopt;
-    for (double& v : sum) v /= n;
-    return sum;
+    std::vector<std::optional<learn_eval::Vec>> images(static_cast<size_t>(g.size()));
+    for (size_t b = 0; b < images.size(); ++b) {
+      if (count[b] == 0) continue;
+      for (double& v : sum[b]) v /= count[b];
+      images[b] = std::move(sum[b]);
+    }
+    return images;
   };
+
 
   json rows = json::array();
   std::vector<double> ratios, plan_ms;
@@ -109,8 +117,7 @@ json run_pairs(const PlanOptions& o, const graph::Graph& g, const graph::Reachab
     // A goal the robot can tell apart: no other node's image within the situator's threshold
     // in every unit (two nodes that look alike are one goal to the robot; --ambiguous-goals
     // allows them, judged by the node).
-    std::vector<std::optional<learn_eval::Vec>> images(static_cast<size_t>(g.size()));
-    for (int b = 0; b < g.size(); ++b) images[static_cast<size_t>(b)] = goal_image(b);
+    const std::vector<std::optional<learn_eval::Vec>> images = goal_images();
     auto distinct = [&](int b) {
       for (int c = 0; c < g.size(); ++c) {
         if (c == b || !images[static_cast<size_t>(c)]) continue;
