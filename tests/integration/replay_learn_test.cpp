@@ -24,6 +24,7 @@ using situated::test::out_dir;
 using situated::test::read_file;
 using situated::test::start_service;
 using situated::test::start_situated;
+using situated::test::wait_for;
 namespace dds = situated::dds;
 namespace msgs = situated::msgs;
 namespace mt = situated::model_trainer;
@@ -86,11 +87,10 @@ TEST(ReplayLearn, RecordedEventsGiveTheSameModelAsTheLiveRun) {
                                                     std::to_string(kReplayDomain), "--wait-timeout", "20"});
   ASSERT_EQ(player.wait(120s).value_or(-1), 0) << read_file(out / "replay.log");
   size_t seen = 0;
-  const auto until = std::chrono::steady_clock::now() + 60s;
-  while (seen < static_cast<size_t>(kSamples) && std::chrono::steady_clock::now() < until) {
+  wait_for([&] {
     inputs.take_each([&](const msgs::SensoryInput&) { ++seen; });
-    std::this_thread::sleep_for(20ms);
-  }
+    return seen >= static_cast<size_t>(kSamples);
+  }, 60s, 20ms);
   ASSERT_GE(seen, static_cast<size_t>(kSamples)) << "the encoder did not encode the replayed events";
   std::this_thread::sleep_for(500ms);  // the trainer has them too (same writer, reliable)
   msgs::TrainRequest req{};
@@ -98,11 +98,10 @@ TEST(ReplayLearn, RecordedEventsGiveTheSameModelAsTheLiveRun) {
   req.samples = kSamples;
   train_out.write(req);
   bool answered = false;
-  const auto until2 = std::chrono::steady_clock::now() + 120s;
-  while (!answered && std::chrono::steady_clock::now() < until2) {
+  wait_for([&] {
     models.take_each([&](const msgs::Model& m) { answered = answered || m.request_id == 1; });
-    std::this_thread::sleep_for(50ms);
-  }
+    return answered;
+  }, 120s, 50ms);
   ASSERT_TRUE(answered) << read_file(replay / "model_trainer.log");
   const mt::Checkpoint replayed = mt::load_checkpoint((replay / "state" / "trainer" / "model.ckpt").string());
 

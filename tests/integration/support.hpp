@@ -1,6 +1,9 @@
 #pragma once
 // Shared by the integration tests: per-test output folders and services started by PID.
+#include <chrono>
 #include <filesystem>
+#include <functional>
+#include <thread>
 #include <fstream>
 #include <string>
 #include <vector>
@@ -20,6 +23,17 @@ inline std::filesystem::path out_dir(const std::string& name) {
 inline std::string read_file(const std::filesystem::path& p) {
   std::ifstream in(p);
   return {std::istreambuf_iterator<char>(in), std::istreambuf_iterator<char>()};
+}
+
+// Polls done() every `period` until it is true (true) or `timeout` has passed (false).
+inline bool wait_for(const std::function<bool()>& done, std::chrono::milliseconds timeout,
+                     std::chrono::milliseconds period = std::chrono::milliseconds(100)) {
+  const auto until = std::chrono::steady_clock::now() + timeout;
+  while (!done()) {
+    if (std::chrono::steady_clock::now() > until) return false;
+    std::this_thread::sleep_for(period);
+  }
+  return true;
 }
 
 // Starts the service <name> of this build with its output in out/<name>.log; stopped by its

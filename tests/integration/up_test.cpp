@@ -22,18 +22,10 @@ using namespace std::chrono_literals;
 using situated::test::out_dir;
 using situated::test::read_file;
 using situated::test::start_situated;
+using situated::test::wait_for;
 
 namespace {
 constexpr int kDomain = 50;  // this test's own DDS domain
-
-bool wait_for(const std::function<bool()>& done, std::chrono::seconds timeout) {
-  const auto until = std::chrono::steady_clock::now() + timeout;
-  while (!done()) {
-    if (std::chrono::steady_clock::now() > until) return false;
-    std::this_thread::sleep_for(100ms);
-  }
-  return true;
-}
 
 json services_of(const fs::path& dir) {
   const std::string text = read_file(dir / "services.json");

@@ -41,7 +41,7 @@ const learn::Sit* situation(const learn::Observer& obs, uint32_t seq, uint32_t m
   return nullptr;
 }
 
-constexpr double kMargin = 0.05;   // m, the disc keeps this from the walls and the ray to it is this much longer
+constexpr double kMargin = 0.05;   // m, searched beyond the disc when it is placed where it clears the walls most
 
 // Where on an edge of the true graph to put the disc: the point of the robot's path along it,
 // between 30% and 70% of the way, that clears the walls most.
