@@ -28,6 +28,7 @@ add_executable(situated
   experiment_attractor.cpp
   bench_pipeline.cpp
   bench_train.cpp
+  report.cpp
   plots.cpp)
 target_compile_definitions(situated PRIVATE SITUATED_SOURCE_DIR="${SITUATED_SOURCE_DIR}")
 target_link_libraries(situated PRIVATE situated_msgs situated_dds situated_launch situated_workspace

@@ -18,6 +18,7 @@
 #include "record.hpp"
 #include "status.hpp"
 #include "goal.hpp"
+#include "report.hpp"
 #include "up.hpp"
 
 #include <exception>
@@ -46,6 +47,7 @@ int main(int argc, char** argv) {
   situated::tools::add_bench_pipeline_command(bench);
   situated::tools::add_bench_train_command(bench);
   situated::tools::add_bench_plan_command(bench);
+  situated::tools::add_report_command(app);
 
   try {
     app.parse(argc, argv);

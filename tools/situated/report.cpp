@@ -1,0 +1,638 @@
+#include "report.hpp"
+
+#include <CLI/CLI.hpp>
+#include <nlohmann/json.hpp>
+
+#include <algorithm>
+#include <chrono>
+#include <filesystem>
+#include <fstream>
+#include <iostream>
+#include <map>
+#include <optional>
+#include <sstream>
+#include <thread>
+#include <unistd.h>
+
+#include "command.hpp"
+#include "experiment_common.hpp"
+#include "plots.hpp"
+#include "situated/dds/shutdown.hpp"
+#include "situated/launch/process.hpp"
+#include "situated/workspace/workspace.hpp"
+
+namespace situated::tools {
+namespace {
+
+namespace fs = std::filesystem;
+using nlohmann::json;
+
+// What the step's runner leaves beside the result: the command, its wall time and exit code.
+constexpr const char* kStepRecord = "report-step.json";
+// How often a running step is checked for a stop request.
+constexpr std::chrono::milliseconds kPollInterval{200};
+// A learned model's files inside a learning run's directory.
+const fs::path kCheckpoint = fs::path("state") / "trainer" / "model.ckpt";
+
+std::optional<json> load_json(const fs::path& file) {
+  std::ifstream in(file);
+  if (!in) return std::nullopt;
+  json j = json::parse(in, nullptr, false);
+  if (j.is_discarded()) {
+    std::cerr << "report: " << file.string() << " is not valid JSON; its step counts as not run\n";
+    return std::nullopt;
+  }
+  return j;
+}
+
+std::string command_line(const std::vector<std::string>& args) {
+  std::string s = "situated";
+  for (const std::string& a : args) s += " " + a;
+  return s;
+}
+
+// median [min, max] (n) of the finite values of v, with `digits` digits.
+struct Spread {
+  std::vector<double> v;
+  void add(double x) {
+    if (std::isfinite(x)) v.push_back(x);
+  }
+  std::string str(int digits) const {
+    if (v.empty()) return "-";
+    const auto [lo, hi] = std::minmax_element(v.begin(), v.end());
+    if (v.size() == 1) return fixed(v.front(), digits);
+    return fixed(median(v), digits) + " [" + fixed(*lo, digits) + ", " + fixed(*hi, digits) + "]";
+  }
+  double med() const { return median(v); }
+};
+
+double num(const json& j, const char* key) {
+  return j.contains(key) && j[key].is_number() ? j[key].get<double>() : std::nan("");
+}
+
+// The paper's results (sections 5.1-5.3 and 6), one run each.
+struct PaperTrial {
+  int samples, iterations;
+  double steps, mspe;
+};
+constexpr PaperTrial kPaperTable1[] = {{49, 20000, 19.4, 0.131}, {102, 20000, 9.6, 0.072}, {193, 40000, 5.2, 0.009}};
+constexpr double kPaperFig6GoodShare = 0.70;  // "more than 70 percent" of unit errors below 0.1
+constexpr double kFig6GoodError = 0.1;        // the paper's "good" prediction
+constexpr double kGoodLookaheadMspe = 0.01;   // a test travel whose 7-step lookahead we call accurate
+constexpr int kPaperFig10Programs = 4;        // 101, 01010, 110, 00 in 2,500 iterations
+constexpr double kFig13D2[] = {2.2, 3.8, 5.0};
+#ifdef NDEBUG
+constexpr const char* kBuild = "optimised";
+#else
+constexpr const char* kBuild = "debug (assertions on)";
+#endif
+
+class Report {
+ public:
+  Report(const ReportOptions& o, fs::path runs, uint64_t figure_seed, const std::vector<ReportStep>& steps, fs::path out)
+      : o_(o), runs_(std::move(runs)), figure_seed_(figure_seed), out_(std::move(out)) {
+    for (const ReportStep& s : steps) steps_[s.name] = s;
+    fs::create_directories(out_ / "figures");
+  }
+
+  std::string markdown() {
+    header();
+    fig3();
+    table1();
+    fig6_fig7();
+    fig8();
+    fig10();
+    fig11_planning();
+    fig12_fig13();
+    fig15();
+    bakeoff();
+    std::ostringstream all;
+    all << head_.str() << "\n## Summary\n\n" << summary_.str() << "\n" << body_.str();
+    all << "\n## Steps\n\n| step | directory | state | wall s |\n|---|---|---|---|\n";
+    for (const auto& [name, s] : steps_) {
+      const std::optional<json> rec = load_json(fs::path(s.dir) / kStepRecord);
+      const bool done = fs::exists(fs::path(s.dir) / s.result);
+      all << "| " << name << " | `" << s.dir << "` | " << (done ? (rec ? "run by the report" : "collected") : "not run") << " | "
+          << (rec ? fixed(num(*rec, "seconds"), 0) : "-") << " |\n";
+    }
+    return all.str();
+  }
+
+ private:
+  const ReportStep* step(const std::string& name) const {
+    const auto it = steps_.find(name);
+    return it == steps_.end() ? nullptr : &it->second;
+  }
+  std::optional<json> result(const std::string& name) const {
+    const ReportStep* s = step(name);
+    return s ? load_json(fs::path(s->dir) / s->result) : std::nullopt;
+  }
+  void command(const std::string& name) {
+    const ReportStep* s = step(name);
+    if (!s) return;
+    body_ << "\n```\n" << command_line(s->args) << "\n```\n";
+  }
+  void missing(const std::string& name) { body_ << "\n*Not run yet* (step `" << name << "`): run `situated report` again.\n"; }
+  // Copies runs/<from> to figures/<to> and links it; says so when the figure is missing.
+  void figure(const fs::path& from, const std::string& to, const std::string& caption) {
+    std::error_code ec;
+    if (!fs::exists(from)) {
+      body_ << "\n*(figure " << from.filename().string() << " was not drawn)*\n";
+      return;
+    }
+    fs::copy_file(from, out_ / "figures" / to, fs::copy_options::overwrite_existing, ec);
+    if (ec) {
+      body_ << "\n*(figure " << to << " not copied: " << ec.message() << ")*\n";
+      return;
+    }
+    body_ << "\n![" << caption << "](figures/" << to << ")\n";
+  }
+  void claim(const std::string& what, const std::string& paper, const std::string& ours, const std::string& verdict) {
+    summary_ << "| " << what << " | " << paper << " | " << ours << " | " << verdict << " |\n";
+  }
+
+  void header() {
+    head_ << "# Reproduction report: " << o_.workspace << "\n\n"
+          << "Each result of Tani's paper (sections 5.1-5.3 and 6; the paper reports one run of each) beside ours, "
+             "measured over seeds: cells are median [min, max] over the seeds named in each section. "
+             "Made by\n\n```\n"
+          << "situated report --workspace " << o_.workspace << " --out " << out_.string() << " --runs " << runs_.string()
+          << " --learn-seeds " << o_.learn_seeds << " --plan-seeds " << o_.plan_seeds << " --recovery-seeds "
+          << o_.recovery_seeds << " --attractor-seeds " << o_.attractor_seeds << " --trials " << o_.trials << " --pairs "
+          << o_.pairs << " --disturbances " << o_.disturbances << " --d2-iterations " << o_.d2_iterations
+          << " --attractor-steps " << o_.attractor_steps << "\n```\n\n"
+          << "which runs every experiment below (or collects it from `" << runs_.string()
+          << "` when it has already run) and rewrites this page. Single-run figures (Figs. 6, 7, 10, 12, 13, 15) use the "
+             "model of learning seed "
+          << figure_seed_ << " of the improved recipe, the seed whose final-trial MSPE is the sweep's median. "
+          << "Machine: " << std::thread::hardware_concurrency() << " hardware threads, " << kBuild << " build.\n";
+    summary_ << "| result | paper (one run) | ours | |\n|---|---|---|---|\n";
+  }
+
+  void fig3() {
+    body_ << "\n## Fig. 3: a travel and its sensory flow\n\n"
+          << "Paper: an example of the robot's travel under random branching, and the sensory flow along it.\n";
+    const std::optional<json> w = result("wander");
+    if (!w) return missing("wander");
+    body_ << "\nOurs: " << (*w)["events"] << " events (" << (*w)["branch_events"] << " branches, " << (*w)["terminal_events"]
+          << " terminal points), " << fixed(num(*w, "path_m"), 1) << " m travelled in " << fixed(num(*w, "sim_seconds"), 0)
+          << " s simulated, " << (*w)["collisions"] << " collisions.\n";
+    command("wander");
+    figure(fs::path(step("wander")->dir) / "trajectory.png", "fig3_trajectory.png", "Fig. 3: travel and sensory flow");
+  }
+
+  void table1() {
+    body_ << "\n## Table 1: learning trials\n\n"
+          << "The protocol of section 5.1: wander, retrain from random weights at each dataset size, then 10 test travels "
+             "from arbitrary starts (open loop until situated, then a 7-step closed-loop lookahead on a random motor "
+             "program, executed and compared). MSPE = mean square prediction error per sensory unit. Baselines measured on "
+             "the same tests: predicting the training mean, and a memoryless predictor (docs/LEARNING.md).\n";
+    for (const std::string recipe : {"paper", "improved"}) {
+      const std::string name = "learn-" + recipe;
+      body_ << "\n### " << (recipe == "paper" ? "The paper's recipe" : "Improved recipe (warm-up closed loop, stride 2, Adam)")
+            << "\n";
+      const std::optional<json> s = result(name);
+      if (!s) {
+        missing(name);
+        continue;
+      }
+      body_ << "\nSeeds " << (*s)["seeds"].get<std::string>() << " (" << (*s)["failed_seeds"] << " failed).\n\n"
+            << "| trial | samples | iterations | steps to situate | MSPE | MSPE, mean baseline | MSPE, memoryless | paper: "
+               "samples / iterations / steps / MSPE |\n|---|---|---|---|---|---|---|---|\n";
+      for (const json& row : (*s)["table"]) {
+        const auto cell = [&](const char* key, int digits) {
+          if (!row.contains(key)) return std::string("-");
+          const json& c = row[key];
+          return fixed(num(c, "median"), digits) + " [" + fixed(num(c, "min"), digits) + ", " + fixed(num(c, "max"), digits) + "]";
+        };
+        const int trial = row["trial"].get<int>();
+        body_ << "| " << trial << " | " << fixed(num(row["samples"], "median"), 0) << " | " << cell("iterations", 0) << " | "
+              << cell("avg_steps_to_situate", 1) << " | " << cell("mspe", 4) << " | " << cell("mspe_mean_baseline", 4) << " | "
+              << cell("mspe_memoryless", 4) << " | ";
+        if (trial >= 1 && trial <= 3) {
+          const PaperTrial& p = kPaperTable1[trial - 1];
+          body_ << p.samples << " / " << p.iterations << " / " << p.steps << " / " << p.mspe;
+        }
+        body_ << " |\n";
+      }
+      const json& last = (*s)["table"].back();
+      const double mspe = num(last["mspe"], "median"), steps = num(last["avg_steps_to_situate"], "median");
+      const PaperTrial& p3 = kPaperTable1[2];
+      const bool met = mspe <= p3.mspe && steps <= p3.steps;
+      claim("Table 1, final trial (" + recipe + " recipe): MSPE, steps to situate", fixed(p3.mspe, 3) + ", " + fixed(p3.steps, 1),
+            fixed(mspe, 4) + ", " + fixed(steps, 1) + " (median of " + fixed(num(last["mspe"], "n"), 0) + " seeds)",
+            met ? "met" : "not met");
+      command(name);
+    }
+    figure(runs_ / "table1.png", "table1.png", "Table 1: MSPE and steps to situate against samples, both recipes, beside the paper");
+  }
+
+  // The per-seed learning runs of the improved sweep's final trial.
+  std::vector<std::pair<uint64_t, json>> final_trials(const std::string& sweep) const {
+    std::vector<std::pair<uint64_t, json>> r;
+    const ReportStep* s = step(sweep);
+    if (!s) return r;
+    for (uint64_t seed : parse_seed_range(o_.learn_seeds)) {
+      const std::optional<json> l = load_json(fs::path(s->dir) / ("seed-" + std::to_string(seed)) / "learning.json");
+      if (l && l->contains("trials") && !(*l)["trials"].empty()) r.emplace_back(seed, (*l)["trials"].back());
+    }
+    return r;
+  }
+
+  void fig6_fig7() {
+    body_ << "\n## Figs. 6 and 7: prediction error and lookahead\n\n"
+          << "Paper (final trial): more than 70% of the unit prediction errors below 0.1 (Fig. 6); a lookahead for the program "
+             "1100111 that \"agrees very well\" with the sensory sequence the robot then met (Fig. 7).\n";
+    const auto trials = final_trials("learn-improved");
+    if (trials.empty()) return missing("learn-improved");
+    Spread good, accurate;
+    for (const auto& [seed, t] : trials) {
+      double below = 0, all = 0, travels = 0, ok = 0;
+      for (const json& tr : t["test_travels"]) {
+        if (!tr.value("situated", false)) continue;
+        ++travels;
+        if (num(tr, "mspe") < kGoodLookaheadMspe) ++ok;
+        const json& a = tr["actual"];
+        const json& p = tr["predicted"];
+        for (size_t i = 0; i < std::min(a.size(), p.size()); ++i)
+          for (size_t u = 0; u < std::min(a[i].size(), p[i].size()); ++u) {
+            ++all;
+            if (std::abs(a[i][u].get<double>() - p[i][u].get<double>()) < kFig6GoodError) ++below;
+          }
+      }
+      if (all > 0) good.add(below / all);
+      if (travels > 0) accurate.add(ok / travels);
+    }
+    body_ << "\nOurs (improved recipe, final trial, " << trials.size() << " seeds): share of unit errors below 0.1 "
+          << good.str(3) << "; share of situated test travels whose 7-step lookahead MSPE is below " << kGoodLookaheadMspe << ": "
+          << accurate.str(2) << ".\n";
+    claim("Fig. 6: unit lookahead errors below 0.1", "> 0.70", good.str(3), good.med() > kPaperFig6GoodShare ? "met" : "not met");
+    claim("Fig. 7: situated test travels with an accurate 7-step lookahead (MSPE < 0.01)", "\"agrees very well\" (one travel)",
+          accurate.str(2), "measured");
+    command("learn-improved");
+    const fs::path seed_dir = fs::path(step("learn-improved")->dir) / ("seed-" + std::to_string(figure_seed_));
+    figure(seed_dir / "fig6_error_histogram.png", "fig6_error_histogram.png", "Fig. 6: lookahead error histogram");
+    figure(seed_dir / "fig7b_lookahead.png", "fig7b_lookahead.png", "Fig. 7 b: lookahead against actual");
+  }
+
+  void fig8() {
+    body_ << "\n## Fig. 8: recovery from a temporary obstacle\n\n"
+          << "Paper (one travel): predictions wrong from the 2nd branch after the obstacle was placed; obstacle removed at the "
+             "4th; correct again after the 6th, i.e. 2 branches after removal.\n";
+    const ReportStep* s = step("recovery");
+    if (!s || !fs::exists(fs::path(s->dir) / s->result)) return missing("recovery");
+    int placed = 0, lost = 0, recovered = 0;
+    Spread after, lost_steps;
+    for (uint64_t seed : parse_seed_range(o_.recovery_seeds)) {
+      const std::optional<json> r = load_json(fs::path(s->dir) / ("seed-" + std::to_string(seed)) / "recovery.json");
+      if (!r) continue;
+      for (const json& d : (*r)["disturbances"]) {
+        if (!d.value("placed", false)) continue;
+        ++placed;
+        if (d.value("lost", false)) ++lost;
+        if (d.value("recovered", false)) {
+          ++recovered;
+          after.add(num(d, "steps_to_recover_after_removal"));
+        }
+        lost_steps.add(num(d, "steps_lost"));
+      }
+    }
+    body_ << "\nOurs (seeds " << o_.recovery_seeds << ", " << placed << " disturbances): situatedness lost in " << lost << ", regained in "
+          << recovered << "; events from removal to regained " << after.str(1) << "; events without situatedness " << lost_steps.str(1)
+          << ".\n";
+    claim("Fig. 8: recovered after the obstacle's removal", "yes, 2 branches after removal (one travel)",
+          std::to_string(recovered) + " of " + std::to_string(lost) + " lost; " + after.str(1) + " events after removal",
+          lost > 0 && recovered == lost ? "met" : "partly");
+    command("recovery");
+    figure(fs::path(s->dir) / ("seed-" + std::to_string(parse_seed_range(o_.recovery_seeds).front())) / "recovery_fig8.png",
+           "fig8_recovery.png", "Fig. 8 b: actual against predicted per branch step, one seed");
+  }
+
+  void fig10() {
+    body_ << "\n## Fig. 10: one chaotic search\n\n"
+          << "Paper: 2,500 CSD iterations from A to the dead end B; " << kPaperFig10Programs
+          << " distinct motor programs at the stable phase (101, 01010, 110, 00).\n";
+    const std::optional<json> c = result("csd");
+    if (!c) return missing("csd");
+    const json& f = (*c)["fig10"];
+    int optimal = 0;
+    for (const json& p : f["programs"]) optimal += p.value("equals_optimum", false) ? 1 : 0;
+    body_ << "\nOurs (model of seed " << figure_seed_ << ", a start and goal " << "from its test travels): " << f["programs"].size()
+          << " distinct programs at the stable phase in " << f["iterations"] << " iterations, " << optimal
+          << " of them the model's optimum (exhaustive search through the model: " << (*c)["optimum"]["program"].get<std::string>()
+          << "); best found " << f["best"].get<std::string>() << "; the run took " << fixed(num(f, "ms"), 1) << " ms.\n";
+    claim("Fig. 10: distinct programs in 2,500 CSD iterations", std::to_string(kPaperFig10Programs), std::to_string(f["programs"].size()) + " (one run)",
+          f["programs"].size() > 1 ? "shown" : "not shown");
+    command("csd");
+    figure(fs::path(step("csd")->dir) / "csd_fig10.png", "fig10_csd.png", "Fig. 10: cost history and motor program raster");
+  }
+
+  void fig11_planning() {
+    body_ << "\n## Fig. 11 and planning success\n\n"
+          << "Paper (one goal): of the 4 programs found, 2 nearly optimal, 1 redundant, 1 to a wrong goal whose sensory image "
+             "resembled the goal's. No success rate is given; issue 4 sets ours: 90% of goals with median optimality ratio "
+             "<= 1.1.\n";
+    body_ << "\nOurs: per seed, learn (improved recipe, " << parse_size_list(o_.trials, "--trials", 2).back() << " samples), then "
+          << o_.pairs
+          << " goals drawn from the true graph's distinguishable nodes; plan from the situated state, execute, judge by the true "
+             "graph. Every distinct program the planner found for a goal is walked through the true graph (optimal / "
+             "redundant / wrong goal).\n\n"
+          << "| search | seeds | success rate | median optimality ratio | median plan ms | programs found per goal | optimal / "
+             "redundant / wrong goal |\n|---|---|---|---|---|---|---|\n";
+    bool any = false;
+    for (const std::string search : {"csd", "sd"}) {
+      Spread success, ratio, ms, found;
+      std::map<std::string, int> verdicts;
+      int seeds = 0;
+      for (uint64_t seed : parse_seed_range(o_.plan_seeds)) {
+        const std::optional<json> p = result("plan-" + search + "/seed-" + std::to_string(seed));
+        if (!p) continue;
+        ++seeds;
+        success.add(num(*p, "success_rate"));
+        ratio.add(num(*p, "median_optimality_ratio"));
+        ms.add(num(*p, "median_plan_ms"));
+        for (const json& pair : (*p)["pairs"]) {
+          if (!pair.contains("programs_found")) continue;
+          found.add(static_cast<double>(pair["programs_found"].size()));
+          for (const json& f : pair["programs_found"]) ++verdicts[f.value("verdict", "?")];
+        }
+      }
+      if (seeds == 0) continue;
+      any = true;
+      body_ << "| " << (search == "csd" ? "chaotic steepest descent" : "steepest descent with momentum") << " | " << seeds << " | "
+            << success.str(2) << " | " << ratio.str(3) << " | " << ms.str(1) << " | " << found.str(1) << " | " << verdicts["optimal"]
+            << " / " << verdicts["redundant"] << " / " << verdicts["wrong goal"] << " |\n";
+      if (search == "csd") {
+        claim("Fig. 11: distinct programs found per goal (optimal / redundant / wrong goal)", "4 (2 / 1 / 1), one goal",
+              found.str(1) + " (" + std::to_string(verdicts["optimal"]) + " / " + std::to_string(verdicts["redundant"]) + " / " +
+                  std::to_string(verdicts["wrong goal"]) + " over all goals)",
+              "measured");
+        claim("Planning: goals reached by CSD (issue 4: >= 0.9, ratio <= 1.1)", "not given",
+              success.str(2) + ", ratio " + fixed(ratio.med(), 3), success.med() >= 0.9 && ratio.med() <= 1.1 ? "met" : "not met");
+      } else {
+        claim("Planning: goals reached by steepest descent alone (paper: trapped in local minima)", "not measured",
+              success.str(2), "measured");
+      }
+    }
+    if (!any) return missing("plan-csd/seed-" + std::to_string(parse_seed_range(o_.plan_seeds).front()));
+    command("plan-csd/seed-" + std::to_string(parse_seed_range(o_.plan_seeds).front()));
+    body_ << "(and `--search sd` for steepest descent; one run per seed)\n";
+    const std::string first = "plan-csd/seed-" + std::to_string(parse_seed_range(o_.plan_seeds).front());
+    if (const ReportStep* s = step(first))
+      figure(fs::path(s->dir) / "fig11.png", "fig11_programs.png", "Fig. 11: the programs found for one goal, walked through the true graph");
+  }
+
+  void fig12_fig13() {
+    body_ << "\n## Figs. 12 and 13: the d2 study\n\n"
+          << "Paper: d2 from 2.2 to 5.4 in steps of 0.4, 40,000 iterations each, 100 samples at the stable phase: the number of "
+             "distinct programs falls as d2 grows (one program at 5.4); small d2 spreads the costs widely and changes program "
+             "almost every cycle, large d2 gives near-optimal costs and repeats programs, trapped for long periods.\n";
+    const std::optional<json> c = result("csd");
+    if (!c) return missing("csd");
+    body_ << "\nOurs (the problem of Fig. 10):\n\n| d2 | distinct programs | median sampled cost | largest repeat count | finds the "
+             "model's optimum |\n|---|---|---|---|---|\n";
+    int at_top = -1, at_bottom = -1, rises = 0;
+    const json& runs = (*c)["d2_study"]["runs"];
+    for (const json& r : runs) {
+      std::vector<double> costs;
+      int repeat = 0;
+      for (const json& p : r["programs"]) {
+        for (int i = 0; i < p["count"].get<int>(); ++i) costs.push_back(num(p, "cost"));
+        repeat = std::max(repeat, p["count"].get<int>());
+      }
+      body_ << "| " << fixed(num(r, "d2"), 1) << " | " << r["distinct"] << " | " << fixed(median(costs), 4) << " | " << repeat << " | "
+            << (r.value("found_optimum", false) ? "yes" : "no") << " |\n";
+      if (&r == &runs.front()) at_bottom = r["distinct"].get<int>();
+      if (&r != &runs.front() && r["distinct"].get<int>() > at_top) ++rises;
+      at_top = r["distinct"].get<int>();
+    }
+    claim("Fig. 12: distinct programs at the smallest and largest d2", "falls with d2; 1 at 5.4",
+          std::to_string(at_bottom) + " -> " + std::to_string(at_top) + " (" + std::to_string(rises) + " rise(s) on the way; one run)",
+          at_top < at_bottom ? (at_top == 1 ? "met" : "trend") : "not met");
+    body_ << "\nThe whole study took " << fixed(num((*c)["d2_study"], "seconds"), 2) << " s (" << (*c)["d2_study"]["iterations"]
+          << " iterations). Fig. 13 shows d2 = " << kFig13D2[0] << ", " << kFig13D2[1] << ", " << kFig13D2[2] << ".\n";
+    command("csd");
+    figure(fs::path(step("csd")->dir) / "fig12_d2.png", "fig12_d2.png", "Fig. 12: distinct programs against d2");
+    figure(fs::path(step("csd")->dir) / "fig13_hist.png", "fig13_hist.png", "Fig. 13: cost and repeat histograms");
+  }
+
+  void fig15() {
+    body_ << "\n## Fig. 15: the global attractor\n\n"
+          << "Paper: closed-loop forward computation under a random motor program for 2,000 steps, first 100 dropped; the "
+             "orbits of two context units from several initial contexts all reach the same invariant set, with a highly "
+             "one-dimensional structure.\n";
+    int runs = 0, same = 0;
+    Spread dim, ratio;
+    for (uint64_t seed : parse_seed_range(o_.attractor_seeds)) {
+      const std::optional<json> a = result("attractor/seed-" + std::to_string(seed));
+      if (!a) continue;
+      ++runs;
+      if ((*a)["between"].value("same_invariant_set", false)) ++same;
+      dim.add(num((*a)["pooled"]["correlation"], "dimension"));
+      ratio.add(num((*a)["between"], "ratio_to_floor"));
+    }
+    if (runs == 0) return missing("attractor/seed-" + std::to_string(parse_seed_range(o_.attractor_seeds).front()));
+    body_ << "\nOurs (" << runs << " learned models, 5 initial contexts each, independent random programs; docs/ATTRACTOR.md): one "
+          << "invariant set in " << same << " of " << runs << " (between-orbit distance against a two-halves noise floor, ratio "
+          << ratio.str(2) << "); correlation dimension of the pooled orbits " << dim.str(2) << ".\n";
+    claim("Fig. 15: orbits from different contexts on one invariant set", "yes (one model)",
+          std::to_string(same) + " of " + std::to_string(runs) + " models; dimension " + dim.str(2), same == runs ? "met" : "partly");
+    const std::string first = "attractor/seed-" + std::to_string(parse_seed_range(o_.attractor_seeds).front());
+    command(first);
+    figure(fs::path(step(first)->dir) / "attractor_fig15.png", "fig15_attractor.png", "Fig. 15: context orbits from 5 initial contexts");
+  }
+
+  void bakeoff() {
+    const std::optional<json> c = result("csd");
+    if (!c || !c->contains("bakeoff")) return;
+    const json& b = (*c)["bakeoff"];
+    body_ << "\n## Beyond the paper: planner bake-off through the model\n\n"
+          << "The same " << b["summary"][0]["problems"] << " problems (start and goal from the test travels of seed " << figure_seed_
+          << "), " << b["iterations"] << " iterations or evaluations each; excess cost over the model's optimum (exhaustive search).\n\n"
+          << "| method | finds the model's optimum | median excess cost | max excess cost | median ms |\n|---|---|---|---|---|\n";
+    for (const json& m : b["summary"])
+      body_ << "| " << m["method"].get<std::string>() << " | " << m["optimal_cost"] << " of " << m["problems"] << " | "
+            << fixed(num(m, "median_excess_cost"), 4) << " | " << fixed(num(m, "max_excess_cost"), 4) << " | "
+            << fixed(num(m, "median_ms"), 2) << " |\n";
+    command("csd");
+  }
+
+  const ReportOptions& o_;
+  fs::path runs_;
+  uint64_t figure_seed_;
+  fs::path out_;
+  std::map<std::string, ReportStep> steps_;
+  std::ostringstream head_, summary_, body_;
+};
+
+// Runs one step as a child `situated` (its output goes to the terminal: progress), records its
+// command, wall time and exit code; false when it failed or a stop was requested.
+bool run_step(const ReportStep& s, dds::ShutdownGuard& guard) {
+  fs::create_directories(s.dir);
+  launch::ProcessSpec spec;
+  spec.name = s.name;
+  spec.program = launch::executable_dir() + "/situated";
+  spec.args = s.args;
+  const auto t0 = std::chrono::steady_clock::now();
+  launch::Process p(spec);
+  std::optional<int> rc;
+  while (!(rc = p.wait(kPollInterval))) {
+    if (guard.requested()) {
+      std::cerr << "report: stopping " << s.name << "\n";
+      p.stop();
+      return false;
+    }
+  }
+  const double seconds = std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
+  std::ofstream(fs::path(s.dir) / kStepRecord)
+      << json{{"command", command_line(s.args)}, {"seconds", seconds}, {"exit_code", *rc}}.dump(1) << "\n";
+  if (*rc != 0) std::cerr << "report: step " << s.name << " failed (exit " << *rc << "), see its output above\n";
+  return *rc == 0 && fs::exists(fs::path(s.dir) / s.result);
+}
+
+}  // namespace
+
+std::vector<ReportStep> report_steps(const ReportOptions& o, const std::string& runs_dir, uint64_t figure_seed) {
+  const fs::path runs(runs_dir);
+  const std::string ws = o.workspace;
+  std::vector<ReportStep> steps;
+  const auto add = [&](std::string name, std::string result, std::vector<std::string> args, std::string model = {}) {
+    const std::string dir = (runs / name).string();
+    args.push_back("--out");
+    args.push_back(dir);
+    steps.push_back({std::move(name), dir, std::move(result), std::move(args), std::move(model)});
+  };
+  const std::string first_learn = std::to_string(parse_seed_range(o.learn_seeds).front());
+  // Planning and recovery learn their own model on the final trial's dataset size.
+  const std::string final_size = std::to_string(parse_size_list(o.trials, "--trials", 2).back());
+  add("wander", "wander.json", {"experiment", "wander", "--workspace", ws, "--seed", first_learn});
+  for (const std::string recipe : {"paper", "improved"})
+    add("learn-" + recipe, "summary.json",
+        {"experiment", "learn", "--workspace", ws, "--seeds", o.learn_seeds, "--recipe", recipe, "--trials", o.trials});
+  const fs::path model_run = runs / "learn-improved" / ("seed-" + std::to_string(figure_seed));
+  add("csd", "csd.json",
+      {"experiment", "csd", "--checkpoint", (model_run / kCheckpoint).string(), "--sequence", (model_run / "learning.json").string(),
+       "--seed", std::to_string(figure_seed), "--d2-iterations", std::to_string(o.d2_iterations)},
+      (model_run / kCheckpoint).string());
+  for (uint64_t seed : parse_seed_range(o.attractor_seeds)) {
+    const fs::path run = runs / "learn-improved" / ("seed-" + std::to_string(seed));
+    add("attractor/seed-" + std::to_string(seed), "attractor.json",
+        {"experiment", "attractor", "--checkpoint", (run / kCheckpoint).string(), "--sequence", (run / "learning.json").string(),
+         "--seed", std::to_string(seed), "--steps", std::to_string(o.attractor_steps)},
+        (run / kCheckpoint).string());
+  }
+  add("recovery", "summary.json",
+      {"experiment", "recovery", "--workspace", ws, "--seeds", o.recovery_seeds, "--trials", final_size, "--disturbances",
+       std::to_string(o.disturbances)});
+  for (const std::string search : {"csd", "sd"})
+    for (uint64_t seed : parse_seed_range(o.plan_seeds))
+      add("plan-" + search + "/seed-" + std::to_string(seed), "planning.json",
+          {"experiment", "plan", "--workspace", ws, "--seed", std::to_string(seed), "--trials", final_size, "--pairs",
+           std::to_string(o.pairs), "--search", search});
+  return steps;
+}
+
+uint64_t median_mspe_seed(const std::string& sweep_dir, const std::vector<uint64_t>& seeds, uint64_t fallback) {
+  std::vector<std::pair<double, uint64_t>> v;
+  for (uint64_t seed : seeds) {
+    const std::optional<json> l = load_json(fs::path(sweep_dir) / ("seed-" + std::to_string(seed)) / "learning.json");
+    if (!l || !l->contains("trials") || (*l)["trials"].empty()) continue;
+    const double mspe = num((*l)["trials"].back(), "mspe");
+    if (std::isfinite(mspe) && fs::exists(fs::path(sweep_dir) / ("seed-" + std::to_string(seed)) / kCheckpoint))
+      v.emplace_back(mspe, seed);
+  }
+  if (v.empty()) return fallback;
+  std::sort(v.begin(), v.end());
+  return v[(v.size() - 1) / 2].second;
+}
+
+std::string report_markdown(const ReportOptions& o, const std::string& runs_dir, uint64_t figure_seed,
+                            const std::vector<ReportStep>& steps, const std::string& out_dir) {
+  return Report(o, runs_dir, figure_seed, steps, out_dir).markdown();
+}
+
+int run_report(const ReportOptions& options) {
+  ReportOptions o = options;
+  if (o.runs.empty()) o.runs = (fs::path(o.out) / "runs").string();
+  // Checks the seed lists and the workspace before anything runs.
+  for (const std::string* s : {&o.learn_seeds, &o.plan_seeds, &o.recovery_seeds, &o.attractor_seeds}) parse_seed_range(*s);
+  parse_size_list(o.trials, "--trials", 2);
+  workspace::resolve_workspace(o.workspace, workspace::default_search_dirs());
+  dds::ShutdownGuard guard;
+  const std::vector<uint64_t> learn_seeds = parse_seed_range(o.learn_seeds);
+  const fs::path sweep = fs::path(o.runs) / "learn-improved";
+
+  // Two passes: the steps on a learned model need the figure seed, known once the sweep is there.
+  int failed = 0;
+  for (const bool on_model : {false, true}) {
+    const uint64_t figure_seed = median_mspe_seed(sweep.string(), learn_seeds, learn_seeds.front());
+    const std::vector<ReportStep> steps = report_steps(o, o.runs, figure_seed);
+    for (size_t i = 0; i < steps.size(); ++i) {
+      const ReportStep& s = steps[i];
+      if (s.model.empty() == on_model) continue;
+      const bool done = fs::exists(fs::path(s.dir) / s.result);
+      if (done && !o.rerun) {
+        std::cout << "report: [" << i + 1 << "/" << steps.size() << "] " << s.name << ": collected from " << s.dir << "\n";
+        continue;
+      }
+      if (o.collect_only) {
+        std::cout << "report: [" << i + 1 << "/" << steps.size() << "] " << s.name << ": not run (--collect-only)\n";
+        continue;
+      }
+      if (on_model && !fs::exists(s.model)) {
+        std::cerr << "report: " << s.name << " skipped: no model at " << s.model << "\n";
+        ++failed;
+        continue;
+      }
+      std::cout << "report: [" << i + 1 << "/" << steps.size() << "] " << s.name << ": " << command_line(s.args) << std::endl;
+      if (!run_step(s, guard)) ++failed;
+      if (guard.requested()) {
+        std::cerr << "report: interrupted; run it again to resume\n";
+        return kExitInterrupted;
+      }
+    }
+  }
+  const uint64_t figure_seed = median_mspe_seed(sweep.string(), learn_seeds, learn_seeds.front());
+  const std::vector<ReportStep> steps = report_steps(o, o.runs, figure_seed);
+  // The Table 1 figure: both sweeps' summaries beside the paper.
+  const fs::path paper_summary = fs::path(o.runs) / "learn-paper" / "summary.json";
+  const fs::path improved_summary = sweep / "summary.json";
+  if (fs::exists(paper_summary) || fs::exists(improved_summary))
+    run_plot("report_plot.py", {"table1", (fs::path(o.runs) / "table1.png").string(), paper_summary.string(), improved_summary.string()});
+  fs::create_directories(o.out);
+  const fs::path md = fs::path(o.out) / "report.md";
+  std::ofstream(md) << report_markdown(o, o.runs, figure_seed, steps, o.out);
+  std::cout << "wrote " << md.string() << (failed ? " (" + std::to_string(failed) + " step(s) failed or were skipped)" : "") << "\n";
+  return failed ? kExitFailure : 0;
+}
+
+void add_report_command(CLI::App& app) {
+  auto o = std::make_shared<ReportOptions>();
+  CLI::App* c = app.add_subcommand(
+      "report",
+      "run (or collect) every experiment on one workspace and write OUT/report.md with figures: each result of the paper "
+      "(Table 1, Figs. 3, 6, 7, 8, 10, 11, 12, 13, 15) beside ours, with commands, seeds and spread; a step whose result is "
+      "already in --runs is collected, so an interrupted report resumes");
+  c->add_option("--workspace", o->workspace, "workspace name (deploy/workspaces) or path")->capture_default_str();
+  c->add_option("--out", o->out, "directory of report.md and figures/")->capture_default_str();
+  c->add_option("--runs", o->runs, "directory of the experiments' runs (default OUT/runs)");
+  c->add_option("--learn-seeds", o->learn_seeds, "seeds of the Table 1 sweeps (A..B)")->capture_default_str();
+  c->add_option("--plan-seeds", o->plan_seeds, "seeds of the planning runs, CSD and steepest descent")->capture_default_str();
+  c->add_option("--recovery-seeds", o->recovery_seeds, "seeds of the recovery experiment")->capture_default_str();
+  c->add_option("--attractor-seeds", o->attractor_seeds, "learning seeds whose models the attractor is measured on")
+      ->capture_default_str();
+  c->add_option("--trials", o->trials, "dataset sizes of the learning trials")->capture_default_str();
+  c->add_option("--pairs", o->pairs, "goals per planning seed")->capture_default_str()->check(CLI::PositiveNumber);
+  c->add_option("--disturbances", o->disturbances, "obstacles per recovery seed")->capture_default_str()->check(CLI::PositiveNumber);
+  c->add_option("--d2-iterations", o->d2_iterations, "CSD iterations per d2 value (paper: 40000)")
+      ->capture_default_str()
+      ->check(CLI::PositiveNumber);
+  c->add_option("--attractor-steps", o->attractor_steps, "closed-loop steps per orbit (paper: 2000)")
+      ->capture_default_str()
+      ->check(CLI::Range(200, 1000000));
+  c->add_flag("--rerun", o->rerun, "run every step, even those whose result is already in --runs");
+  c->add_flag("--collect-only", o->collect_only, "run nothing: write the report from what is in --runs");
+  set_action(*c, [o] { return run_report(*o); });
+}
+
+}  // namespace situated::tools
