@@ -113,3 +113,8 @@ situated_add_integration_test(integration_attractor_test SOURCES integration/att
 situated_add_integration_test(integration_record_replay_test SOURCES integration/record_replay_test.cpp TIMEOUT 200
   LIBS situated_msgs situated_dds situated_launch situated_mcap nlohmann_json::nlohmann_json
   DEPENDS situated)
+
+# `situated report` on a tiny t-maze run: every experiment once (DDS domain 68), collect, resume.
+situated_add_integration_test(integration_report_test SOURCES integration/report_test.cpp TIMEOUT 1500
+  LIBS situated_launch nlohmann_json::nlohmann_json
+  DEPENDS situated kohonen_encoder model_trainer situator world_simulator sensor_driver branch_detector chaotic_planner)

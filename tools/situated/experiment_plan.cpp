@@ -363,6 +363,8 @@ void add_experiment_plan_command(CLI::App& experiment) {
   c->add_option("--trials", o->learn.trials, "learning trials before planning (dataset sizes)")->capture_default_str();
   c->add_option("--tests", o->learn.tests, "test travels per learning trial")->capture_default_str();
   c->add_option("--recipe", o->learn.recipe, "training recipe: paper or improved")->capture_default_str();
+  c->add_option("--iterations", o->learn.iterations, "BPTT iterations per training run (paper: 20000)")->capture_default_str();
+  c->add_option("--max-runs", o->learn.max_runs, "training runs from fresh weights at most")->capture_default_str();
   c->add_option("--search", o->search, "planner: csd, sd, random, annealing, exhaustive")->capture_default_str();
   c->add_flag("--replan", o->replan, "receding horizon: plan again at every situated event");
   c->add_option("--tau-max", o->tau_max, "longest program (paper: 15)")->capture_default_str();

@@ -130,7 +130,10 @@ class Report {
   void command(const std::string& name) {
     const ReportStep* s = step(name);
     if (!s) return;
-    body_ << "\n```\n" << command_line(s->args) << "\n```\n";
+    // What ran, when the report ran it; else the command that makes it.
+    const std::optional<json> rec = load_json(fs::path(s->dir) / kStepRecord);
+    const std::string ran = rec && (*rec)["command"].is_string() ? (*rec)["command"].get<std::string>() : command_line(s->args);
+    body_ << "\n```\n" << ran << "\n```\n";
   }
   void missing(const std::string& name) { body_ << "\n*Not run yet* (step `" << name << "`): run `situated report` again.\n"; }
   // Copies runs/<from> to figures/<to> and links it; says so when the figure is missing.
@@ -157,7 +160,7 @@ class Report {
              "measured over seeds: cells are median [min, max] over the seeds named in each section. "
              "Made by\n\n```\n"
           << "situated report --workspace " << o_.workspace << " --out " << out_.string() << " --runs " << runs_.string()
-          << " --learn-seeds " << o_.learn_seeds << " --plan-seeds " << o_.plan_seeds << " --recovery-seeds "
+          << " --tests " << o_.tests << " --iterations " << o_.iterations << " --max-runs " << o_.max_runs << " --learn-seeds " << o_.learn_seeds << " --plan-seeds " << o_.plan_seeds << " --recovery-seeds "
           << o_.recovery_seeds << " --attractor-seeds " << o_.attractor_seeds << " --trials " << o_.trials << " --pairs "
           << o_.pairs << " --disturbances " << o_.disturbances << " --d2-iterations " << o_.d2_iterations
           << " --attractor-steps " << o_.attractor_steps << "\n```\n\n"
@@ -496,24 +499,36 @@ std::vector<ReportStep> report_steps(const ReportOptions& o, const std::string& 
   const fs::path runs(runs_dir);
   const std::string ws = o.workspace;
   std::vector<ReportStep> steps;
-  const auto add = [&](std::string name, std::string result, std::vector<std::string> args, std::string model = {}) {
+  // dds: the experiment runs services over DDS (and takes --domain).
+  const auto add = [&](std::string name, std::string result, std::vector<std::string> args, std::string model = {},
+                       bool dds = true) {
     const std::string dir = (runs / name).string();
     args.push_back("--out");
     args.push_back(dir);
+    if (dds && o.domain >= 0) {
+      args.push_back("--domain");
+      args.push_back(std::to_string(o.domain));
+    }
     steps.push_back({std::move(name), dir, std::move(result), std::move(args), std::move(model)});
   };
   const std::string first_learn = std::to_string(parse_seed_range(o.learn_seeds).front());
   // Planning and recovery learn their own model on the final trial's dataset size.
   const std::string final_size = std::to_string(parse_size_list(o.trials, "--trials", 2).back());
+  const std::vector<std::string> training{"--iterations", std::to_string(o.iterations), "--max-runs", std::to_string(o.max_runs)};
+  const auto with_training = [&](std::vector<std::string> args) {
+    args.insert(args.end(), training.begin(), training.end());
+    return args;
+  };
   add("wander", "wander.json", {"experiment", "wander", "--workspace", ws, "--seed", first_learn});
   for (const std::string recipe : {"paper", "improved"})
     add("learn-" + recipe, "summary.json",
-        {"experiment", "learn", "--workspace", ws, "--seeds", o.learn_seeds, "--recipe", recipe, "--trials", o.trials});
+        with_training({"experiment", "learn", "--workspace", ws, "--seeds", o.learn_seeds, "--recipe", recipe, "--trials", o.trials,
+                       "--tests", std::to_string(o.tests)}));
   const fs::path model_run = runs / "learn-improved" / ("seed-" + std::to_string(figure_seed));
   add("csd", "csd.json",
       {"experiment", "csd", "--checkpoint", (model_run / kCheckpoint).string(), "--sequence", (model_run / "learning.json").string(),
        "--seed", std::to_string(figure_seed), "--d2-iterations", std::to_string(o.d2_iterations)},
-      (model_run / kCheckpoint).string());
+      (model_run / kCheckpoint).string(), false);
   for (uint64_t seed : parse_seed_range(o.attractor_seeds)) {
     const fs::path run = runs / "learn-improved" / ("seed-" + std::to_string(seed));
     add("attractor/seed-" + std::to_string(seed), "attractor.json",
@@ -522,13 +537,13 @@ std::vector<ReportStep> report_steps(const ReportOptions& o, const std::string& 
         (run / kCheckpoint).string());
   }
   add("recovery", "summary.json",
-      {"experiment", "recovery", "--workspace", ws, "--seeds", o.recovery_seeds, "--trials", final_size, "--disturbances",
-       std::to_string(o.disturbances)});
+      with_training({"experiment", "recovery", "--workspace", ws, "--seeds", o.recovery_seeds, "--trials", final_size,
+                     "--disturbances", std::to_string(o.disturbances)}));
   for (const std::string search : {"csd", "sd"})
     for (uint64_t seed : parse_seed_range(o.plan_seeds))
       add("plan-" + search + "/seed-" + std::to_string(seed), "planning.json",
-          {"experiment", "plan", "--workspace", ws, "--seed", std::to_string(seed), "--trials", final_size, "--pairs",
-           std::to_string(o.pairs), "--search", search});
+          with_training({"experiment", "plan", "--workspace", ws, "--seed", std::to_string(seed), "--trials", final_size,
+                         "--pairs", std::to_string(o.pairs), "--search", search}));
   return steps;
 }
 
@@ -622,6 +637,13 @@ void add_report_command(CLI::App& app) {
   c->add_option("--attractor-seeds", o->attractor_seeds, "learning seeds whose models the attractor is measured on")
       ->capture_default_str();
   c->add_option("--trials", o->trials, "dataset sizes of the learning trials")->capture_default_str();
+  c->add_option("--tests", o->tests, "test travels per learning trial of the Table 1 sweeps")->capture_default_str()->check(CLI::PositiveNumber);
+  c->add_option("--iterations", o->iterations, "BPTT iterations per training run, every learning step (paper: 20000)")
+      ->capture_default_str()
+      ->check(CLI::PositiveNumber);
+  c->add_option("--max-runs", o->max_runs, "training runs from fresh weights at most, every learning step")
+      ->capture_default_str()
+      ->check(CLI::PositiveNumber);
   c->add_option("--pairs", o->pairs, "goals per planning seed")->capture_default_str()->check(CLI::PositiveNumber);
   c->add_option("--disturbances", o->disturbances, "obstacles per recovery seed")->capture_default_str()->check(CLI::PositiveNumber);
   c->add_option("--d2-iterations", o->d2_iterations, "CSD iterations per d2 value (paper: 40000)")
@@ -630,6 +652,8 @@ void add_report_command(CLI::App& app) {
   c->add_option("--attractor-steps", o->attractor_steps, "closed-loop steps per orbit (paper: 2000)")
       ->capture_default_str()
       ->check(CLI::Range(200, 1000000));
+  c->add_option("--domain", o->domain, "DDS domain of every experiment (default: each picks a free one of its own)")
+      ->check(CLI::Range(0, 232));
   c->add_flag("--rerun", o->rerun, "run every step, even those whose result is already in --runs");
   c->add_flag("--collect-only", o->collect_only, "run nothing: write the report from what is in --runs");
   set_action(*c, [o] { return run_report(*o); });

@@ -24,10 +24,14 @@ struct ReportOptions {
   std::string recovery_seeds = "1..3";   // Fig. 8
   std::string attractor_seeds = "1..3";  // Fig. 15, on the learned models of these seeds
   std::string trials = "49,102,193";     // dataset sizes of the learning trials (paper: 49,102,193)
+  int tests = 10;                        // test travels per learning trial of the sweeps (paper: 10)
+  int iterations = 20000;                // BPTT iterations per training run, every learning step (paper: 20000)
+  int max_runs = 5;                      // training runs from fresh weights at most, every learning step
   int pairs = 10;                        // goals per planning seed
   int disturbances = 6;                  // obstacles per recovery seed
   int d2_iterations = 40000;             // CSD iterations per d2 value (paper: 40000)
   int attractor_steps = 2000;            // closed-loop steps per orbit (paper: 2000)
+  int domain = -1;                       // DDS domain of every step (-1: each picks one of its own)
   bool rerun = false;                    // run every step even when its result is there
   bool collect_only = false;             // never run a step: report what is there
 };

@@ -1,0 +1,135 @@
+// situated report end to end on a small t-maze run (every experiment once, tiny sizes, DDS
+// domain 68): report.md has every section of the paper's results with its figure copied beside
+// it, its numbers are those of the runs' result files, a second call collects instead of running,
+// and a step whose result is missing is run again on its own (resume).
+#include <gtest/gtest.h>
+#include <nlohmann/json.hpp>
+
+#include <chrono>
+#include <filesystem>
+#include <fstream>
+#include <regex>
+#include <set>
+
+#include "support.hpp"
+
+namespace fs = std::filesystem;
+using json = nlohmann::json;
+using namespace std::chrono_literals;
+
+namespace {
+
+std::vector<std::string> report_args(const fs::path& out, std::vector<std::string> extra = {}) {
+  std::vector<std::string> a{"report", "--workspace", "t-maze", "--out", (out / "report").string(), "--runs",
+                             (out / "runs").string(), "--learn-seeds", "1..1", "--plan-seeds", "1..1",
+                             "--recovery-seeds", "1..1", "--attractor-seeds", "1..1", "--trials", "49",
+                             "--tests", "3", "--iterations", "3000", "--max-runs", "1", "--pairs", "1",
+                             "--disturbances", "1", "--d2-iterations", "800", "--attractor-steps", "300",
+                             "--domain", "68"};
+  a.insert(a.end(), extra.begin(), extra.end());
+  return a;
+}
+
+json load(const fs::path& p) {
+  std::ifstream in(p);
+  return json::parse(in);
+}
+
+}  // namespace
+
+TEST(Report, RunsEveryExperimentCollectsAndResumes) {
+  const fs::path out = situated::test::out_dir("report");
+  {
+    auto p = situated::test::start_situated(out, "first.log", report_args(out));
+    const auto rc = p.wait(900s);  // a sanitizer build learns slowly
+    const std::string log = situated::test::read_file(out / "first.log");
+    ASSERT_TRUE(rc.has_value()) << log;
+    ASSERT_EQ(*rc, 0) << log;
+  }
+  const std::string md = situated::test::read_file(out / "report" / "report.md");
+  for (const char* section : {"## Fig. 3", "## Table 1", "## Figs. 6 and 7", "## Fig. 8", "## Fig. 10", "## Fig. 11",
+                              "## Figs. 12 and 13", "## Fig. 15", "## Summary"})
+    EXPECT_NE(md.find(section), std::string::npos) << section << "\n" << md;
+  EXPECT_EQ(md.find("Not run yet"), std::string::npos) << md;
+
+  // Every figure linked is there, and the figures of all those results are linked.
+  std::set<std::string> linked;
+  const std::regex link(R"(\]\(figures/([^)]+)\))");
+  for (auto it = std::sregex_iterator(md.begin(), md.end(), link); it != std::sregex_iterator(); ++it) linked.insert((*it)[1]);
+  for (const std::string& f : linked) EXPECT_TRUE(fs::exists(out / "report" / "figures" / f)) << f;
+  for (const char* f : {"fig3_trajectory.png", "table1.png", "fig6_error_histogram.png", "fig7b_lookahead.png",
+                        "fig8_recovery.png", "fig10_csd.png", "fig11_programs.png", "fig12_d2.png", "fig13_hist.png",
+                        "fig15_attractor.png"})
+    EXPECT_EQ(linked.count(f), 1u) << f;
+
+  // The numbers are the runs': the final trial's median MSPE of each sweep, the d2 study's counts.
+  for (const char* recipe : {"paper", "improved"}) {
+    const json s = load(out / "runs" / (std::string("learn-") + recipe) / "summary.json");
+    char mspe[32];
+    std::snprintf(mspe, sizeof mspe, "%.4f", s["table"].back()["mspe"]["median"].get<double>());
+    EXPECT_NE(md.find(std::string("(") + recipe + " recipe): MSPE, steps to situate | 0.009, 5.2 | " + mspe), std::string::npos)
+        << recipe << " " << mspe << "\n" << md;
+  }
+  const json csd = load(out / "runs" / "csd" / "csd.json");
+  for (const json& r : csd["d2_study"]["runs"]) {
+    char row[32];
+    std::snprintf(row, sizeof row, "| %.1f | %d |", r["d2"].get<double>(), r["distinct"].get<int>());
+    EXPECT_NE(md.find(row), std::string::npos) << row;
+  }
+  const json plan = load(out / "runs" / "plan-csd" / "seed-1" / "planning.json");
+  char rate[16];
+  std::snprintf(rate, sizeof rate, "%.2f", plan["success_rate"].get<double>());
+  EXPECT_NE(md.find(std::string("| chaotic steepest descent | 1 | ") + rate + " |"), std::string::npos) << md;
+
+  // A second call collects: nothing runs again.
+  const auto recorded = fs::last_write_time(out / "runs" / "wander" / "report-step.json");
+  {
+    auto p = situated::test::start_situated(out, "second.log", report_args(out));
+    const auto rc = p.wait(120s);
+    ASSERT_TRUE(rc.has_value());
+    EXPECT_EQ(*rc, 0) << situated::test::read_file(out / "second.log");
+  }
+  const std::string second = situated::test::read_file(out / "second.log");
+  EXPECT_EQ(second.find("situated experiment"), std::string::npos) << second;
+  EXPECT_NE(second.find("wander: collected"), std::string::npos) << second;
+  EXPECT_EQ(fs::last_write_time(out / "runs" / "wander" / "report-step.json"), recorded);
+
+  // Resume: only the step whose result is gone runs again.
+  fs::remove(out / "runs" / "plan-sd" / "seed-1" / "planning.json");
+  {
+    auto p = situated::test::start_situated(out, "third.log", report_args(out));
+    const auto rc = p.wait(600s);
+    ASSERT_TRUE(rc.has_value());
+    EXPECT_EQ(*rc, 0) << situated::test::read_file(out / "third.log");
+  }
+  const std::string third = situated::test::read_file(out / "third.log");
+  EXPECT_NE(third.find("plan-sd/seed-1: situated experiment plan"), std::string::npos) << third;
+  EXPECT_EQ(third.find("plan-csd/seed-1: situated experiment plan"), std::string::npos) << third;
+  EXPECT_TRUE(fs::exists(out / "runs" / "plan-sd" / "seed-1" / "planning.json"));
+
+  // --collect-only with a step missing: nothing runs, and the report names the step as not run.
+  fs::remove_all(out / "runs" / "attractor");
+  {
+    auto p = situated::test::start_situated(out, "fourth.log", report_args(out, {"--collect-only"}));
+    const auto rc = p.wait(120s);
+    ASSERT_TRUE(rc.has_value());
+    EXPECT_EQ(*rc, 0) << situated::test::read_file(out / "fourth.log");
+  }
+  const std::string partial = situated::test::read_file(out / "report" / "report.md");
+  EXPECT_NE(partial.find("*Not run yet* (step `attractor/seed-1`)"), std::string::npos) << partial;
+}
+
+TEST(Report, BadArgumentsAreRefusedBeforeAnythingRuns) {
+  const fs::path out = situated::test::out_dir("report-bad");
+  for (const std::vector<std::string>& bad :
+       {std::vector<std::string>{"report", "--workspace", "no-such-workspace", "--out", (out / "a").string()},
+        std::vector<std::string>{"report", "--workspace", "t-maze", "--learn-seeds", "x..y", "--out", (out / "b").string()},
+        std::vector<std::string>{"report", "--workspace", "t-maze", "--trials", "49,1", "--out", (out / "c").string()}}) {
+    auto p = situated::test::start_situated(out, "bad.log", bad);
+    const auto rc = p.wait(30s);
+    ASSERT_TRUE(rc.has_value());
+    EXPECT_NE(*rc, 0) << bad[2] << " " << bad[4];
+    EXPECT_FALSE(fs::exists(out / "a" / "runs")) << situated::test::read_file(out / "bad.log");
+    EXPECT_FALSE(fs::exists(out / "b")) << situated::test::read_file(out / "bad.log");
+  }
+}
