@@ -35,6 +35,39 @@ using namespace std::chrono_literals;
 
 namespace {
 
+// |p-hat - p| per unit below which a predicted step counts as right: the situator's threshold.
+constexpr double kRightPrediction = 0.15;
+
+// Where a plan's predictions part from what the robot met: per step k (the event n+2+k, the
+// program's k-th decision taken at n+1+k) the largest unit error; the first step above
+// kRightPrediction, or -1 when every step the robot has met so far was predicted right.
+struct PredictionCheck {
+  json predicted = json::array(), actual = json::array();
+  std::vector<double> max_error;
+  int first_wrong = -1;
+};
+PredictionCheck check_predictions(const std::vector<float>& predicted, size_t units, uint32_t n,
+                                  const std::deque<learn::Input>& inputs) {
+  PredictionCheck c;
+  if (units == 0 || predicted.size() % units != 0) return c;
+  for (size_t k = 0; k < predicted.size() / units; ++k) {
+    const uint32_t seq = n + 2 + static_cast<uint32_t>(k);
+    const auto in = std::find_if(inputs.rbegin(), inputs.rend(), [&](const learn::Input& i) { return i.seq == seq; });
+    if (in == inputs.rend() || in->p.size() != units) break;
+    json pk = json::array();
+    double worst = 0.0;
+    for (size_t i = 0; i < units; ++i) {
+      pk.push_back(predicted[k * units + i]);
+      worst = std::max(worst, std::abs(static_cast<double>(predicted[k * units + i]) - in->p[i]));
+    }
+    c.predicted.push_back(pk);
+    c.actual.push_back(in->p);
+    c.max_error.push_back(worst);
+    if (c.first_wrong < 0 && worst >= kRightPrediction) c.first_wrong = static_cast<int>(k);
+  }
+  return c;
+}
+
 
 // A program walked through the true graph from `start` (terminal nodes take their entry and
 // go on by decision 0): the nodes passed, the distance and the robot's path along the edges.
@@ -103,6 +136,7 @@ json run_pairs(const PlanOptions& o, const graph::Graph& g, const graph::Reachab
   json rows = json::array();
   std::vector<double> ratios, plan_ms;
   int successes = 0, reached_any = 0;
+  std::map<std::string, int> misses{{"model error", 0}, {"look-alike goal", 0}, {"unjudged", 0}};
   int redraws = 0, empty_draws = 0, distinguishable = -1;
   constexpr int kMaxRedraws = 3;  // per goal asked for, at most
   for (int k = 0; k < o.pairs; ++k) {
@@ -216,6 +250,19 @@ json run_pairs(const PlanOptions& o, const graph::Graph& g, const graph::Reachab
     row["success"] = success;
     row["reached_on_the_way"] = reached;
     row["route_length_m"] = length;
+    row["cost_goal"] = made_v->cost_goal;
+    // Where a miss comes from: the model mispredicted the route (a step predicted wrong), or it
+    // predicted the route right and the goal's image matched the node the robot did reach.
+    const PredictionCheck check = check_predictions(made_v->predicted, image.size(), n, obs.inputs);
+    row["predicted"] = check.predicted;
+    row["actual"] = check.actual;
+    row["prediction_max_error"] = check.max_error;
+    row["first_wrong_step"] = check.first_wrong >= 0 ? json(check.first_wrong) : json(nullptr);
+    if (!success) {
+      const std::string why = check.max_error.empty() ? "unjudged" : check.first_wrong >= 0 ? "model error" : "look-alike goal";
+      row["miss"] = why;
+      ++misses[why];
+    }
     plan_ms.push_back(made_v->plan_ms);
     if (start) {
       if (const auto best = graph::shortest_route(g, *start, goal, graph::RouteMetric::Distance)) {
@@ -245,7 +292,7 @@ json run_pairs(const PlanOptions& o, const graph::Graph& g, const graph::Reachab
     successes += success ? 1 : 0;
     reached_any += reached ? 1 : 0;
     std::cerr << "  goal " << goal_id << ": node " << goal << ", plan " << made_v->program << " from event " << n
-              << (success ? ": arrived" : ": missed") << (row.contains("optimality_ratio") ? ", ratio " + std::to_string(row["optimality_ratio"].get<double>()) : "")
+              << (success ? ": arrived" : ": missed (" + row["miss"].get<std::string>() + ")") << (row.contains("optimality_ratio") ? ", ratio " + std::to_string(row["optimality_ratio"].get<double>()) : "")
               << "\n";
     rows.push_back(row);
     // Let the robot wander a few events before the next goal (a new start).
@@ -262,6 +309,7 @@ json run_pairs(const PlanOptions& o, const graph::Graph& g, const graph::Reachab
               {"success_rate", given > 0 ? static_cast<double>(successes) / given : 0.0},
               {"reached_on_the_way_rate", given > 0 ? static_cast<double>(reached_any) / given : 0.0},
               {"median_optimality_ratio", median(ratios)},
+              {"misses", misses},
               {"median_plan_ms", median(plan_ms)}};
 }
 

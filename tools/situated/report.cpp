@@ -91,7 +91,10 @@ class Report {
  public:
   Report(const ReportOptions& o, fs::path runs, uint64_t figure_seed, const std::vector<ReportStep>& steps, fs::path out)
       : o_(o), runs_(std::move(runs)), figure_seed_(figure_seed), out_(std::move(out)) {
-    for (const ReportStep& s : steps) steps_[s.name] = s;
+    for (const ReportStep& s : steps) {
+      steps_[s.name] = s;
+      order_.push_back(s.name);
+    }
     fs::create_directories(out_ / "figures");
   }
 
@@ -109,7 +112,8 @@ class Report {
     std::ostringstream all;
     all << head_.str() << "\n## Summary\n\n" << summary_.str() << "\n" << body_.str();
     all << "\n## Steps\n\n| step | directory | state | wall s |\n|---|---|---|---|\n";
-    for (const auto& [name, s] : steps_) {
+    for (const std::string& name : order_) {
+      const ReportStep& s = steps_.at(name);
       const std::optional<json> rec = load_json(fs::path(s.dir) / kStepRecord);
       const bool done = fs::exists(fs::path(s.dir) / s.result);
       all << "| " << name << " | `" << s.dir << "` | " << (done ? (rec ? "run by the report" : "collected") : "not run") << " | "
@@ -413,7 +417,7 @@ class Report {
           std::to_string(at_bottom) + " -> " + std::to_string(at_top) + " (" + std::to_string(rises) + " rise(s) on the way; one run)",
           at_top < at_bottom ? (at_top == 1 ? "met" : "trend") : "not met");
     body_ << "\nThe whole study took " << fixed(num((*c)["d2_study"], "seconds"), 2) << " s (" << (*c)["d2_study"]["iterations"]
-          << " iterations). Fig. 13 shows d2 = " << kFig13D2[0] << ", " << kFig13D2[1] << ", " << kFig13D2[2] << ".\n";
+          << " iterations). Fig. 13 shows d2 = " << fixed(kFig13D2[0], 1) << ", " << fixed(kFig13D2[1], 1) << ", " << fixed(kFig13D2[2], 1) << ".\n";
     command("csd");
     figure(fs::path(step("csd")->dir) / "fig12_d2.png", "fig12_d2.png", "Fig. 12: distinct programs against d2");
     figure(fs::path(step("csd")->dir) / "fig13_hist.png", "fig13_hist.png", "Fig. 13: cost and repeat histograms");
@@ -465,6 +469,7 @@ class Report {
   uint64_t figure_seed_;
   fs::path out_;
   std::map<std::string, ReportStep> steps_;
+  std::vector<std::string> order_;  // the steps in the order they run
   std::ostringstream head_, summary_, body_;
 };
 

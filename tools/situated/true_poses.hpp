@@ -46,7 +46,8 @@ class TruePoses {
     });
     plans_->take_each([&](const msgs::Plan& m) {
       PlanMsg p{m.id, m.status, m.goal_id, m.situation_seq, std::string(m.program._buffer, m.program._buffer + m.program._length),
-                m.plan_ms, m.cost, {}, {}};
+                m.plan_ms, m.cost, m.cost_goal, std::vector<float>(m.predicted._buffer, m.predicted._buffer + m.predicted._length),
+                {}, {}};
       for (char& c : p.program) c = c ? '1' : '0';
       // The other distinct programs the search found, concatenated in the message.
       uint32_t at = 0;
@@ -75,6 +76,8 @@ class TruePoses {
     uint32_t goal_id, situation_seq;
     std::string program;
     double plan_ms, cost;
+    double cost_goal;                        // E_g of the program
+    std::vector<float> predicted;            // tau x P, step-major: p-hat at the events n+2 .. n+1+tau
     std::vector<std::string> alternatives;  // other distinct programs found, least cost first
     std::vector<double> alternative_costs;
   };
