@@ -8,6 +8,7 @@
 #include <chrono>
 #include <filesystem>
 #include <fstream>
+#include <map>
 #include <regex>
 #include <set>
 
@@ -80,6 +81,33 @@ TEST(Report, RunsEveryExperimentCollectsAndResumes) {
   char rate[16];
   std::snprintf(rate, sizeof rate, "%.2f", plan["success_rate"].get<double>());
   EXPECT_NE(md.find(std::string("| chaotic steepest descent | 1 | ") + rate + " |"), std::string::npos) << md;
+
+  // Each miss of the planning run is classified by the plan's own predictions, consistently.
+  std::map<std::string, int> misses;
+  for (const json& p : plan["pairs"]) {
+    if (!p.contains("program")) continue;  // no plan made: nothing to judge
+    ASSERT_EQ(p["predicted_nodes"].size(), p["actual_nodes"].size());
+    ASSERT_EQ(p["predicted"].size(), p["actual_nodes"].size());
+    size_t agree = 0;
+    while (agree < p["actual_nodes"].size() && p["predicted_nodes"][agree] == p["actual_nodes"][agree]) ++agree;
+    if (agree < p["actual_nodes"].size()) {
+      EXPECT_EQ(p["first_wrong_step"], static_cast<int>(agree));
+    } else {
+      EXPECT_TRUE(p["first_wrong_step"].is_null());
+    }
+    if (p["success"].get<bool>()) {
+      EXPECT_FALSE(p.contains("miss"));
+      continue;
+    }
+    const std::string why = p["miss"];
+    ++misses[why];
+    if (why == "model error") {
+      EXPECT_FALSE(p["first_wrong_step"].is_null());
+    } else if (why == "cost") {
+      EXPECT_TRUE(p["first_wrong_step"].is_null());
+    }
+  }
+  for (const auto& [why, count] : plan["misses"].items()) EXPECT_EQ(count.get<int>(), misses[why]) << why;
 
   // A second call collects: nothing runs again.
   const auto recorded = fs::last_write_time(out / "runs" / "wander" / "report-step.json");

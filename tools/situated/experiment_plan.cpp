@@ -12,6 +12,7 @@
 #include <deque>
 #include <filesystem>
 #include <fstream>
+#include <functional>
 #include <iostream>
 #include <map>
 #include <memory>
@@ -35,35 +36,48 @@ using namespace std::chrono_literals;
 
 namespace {
 
-// |p-hat - p| per unit below which a predicted step counts as right: the situator's threshold.
-constexpr double kRightPrediction = 0.15;
-
-// Where a plan's predictions part from what the robot met: per step k (the event n+2+k, the
-// program's k-th decision taken at n+1+k) the largest unit error; the first step above
-// kRightPrediction, or -1 when every step the robot has met so far was predicted right.
+// Where a plan's predictions part from what the robot met. Each predicted step k (p-hat at
+// the event n+2+k, after the program's k-th decision at n+1+k) is read as the node whose image
+// is nearest to it (Euclidean), beside the node the robot really was at; the first step where
+// they differ is where the model went wrong, -1 when every step the robot has met so far was
+// read as the right node.
 struct PredictionCheck {
   json predicted = json::array(), actual = json::array();
-  std::vector<double> max_error;
+  std::vector<double> max_error;     // largest unit error per step
+  std::vector<int> predicted_node, actual_node;
   int first_wrong = -1;
 };
 PredictionCheck check_predictions(const std::vector<float>& predicted, size_t units, uint32_t n,
-                                  const std::deque<learn::Input>& inputs) {
+                                  const std::deque<learn::Input>& inputs,
+                                  const std::vector<std::optional<learn_eval::Vec>>& images,
+                                  const std::function<std::optional<int>(uint32_t)>& node_of) {
   PredictionCheck c;
   if (units == 0 || predicted.size() % units != 0) return c;
+  const auto nearest = [&](const float* q) {
+    int best = -1;
+    double best_d = 0.0;
+    for (size_t b = 0; b < images.size(); ++b) {
+      if (!images[b] || images[b]->size() != units) continue;
+      double d = 0.0;
+      for (size_t i = 0; i < units; ++i) d += (q[i] - (*images[b])[i]) * (q[i] - (*images[b])[i]);
+      if (best < 0 || d < best_d) best = static_cast<int>(b), best_d = d;
+    }
+    return best;
+  };
   for (size_t k = 0; k < predicted.size() / units; ++k) {
     const uint32_t seq = n + 2 + static_cast<uint32_t>(k);
     const auto in = std::find_if(inputs.rbegin(), inputs.rend(), [&](const learn::Input& i) { return i.seq == seq; });
-    if (in == inputs.rend() || in->p.size() != units) break;
-    json pk = json::array();
+    const std::optional<int> node = node_of(seq);
+    if (in == inputs.rend() || in->p.size() != units || !node) break;
+    const float* q = predicted.data() + k * units;
     double worst = 0.0;
-    for (size_t i = 0; i < units; ++i) {
-      pk.push_back(predicted[k * units + i]);
-      worst = std::max(worst, std::abs(static_cast<double>(predicted[k * units + i]) - in->p[i]));
-    }
-    c.predicted.push_back(pk);
+    for (size_t i = 0; i < units; ++i) worst = std::max(worst, std::abs(static_cast<double>(q[i]) - in->p[i]));
+    c.predicted.push_back(std::vector<float>(q, q + units));
     c.actual.push_back(in->p);
     c.max_error.push_back(worst);
-    if (c.first_wrong < 0 && worst >= kRightPrediction) c.first_wrong = static_cast<int>(k);
+    c.predicted_node.push_back(nearest(q));
+    c.actual_node.push_back(*node);
+    if (c.first_wrong < 0 && c.predicted_node.back() != *node) c.first_wrong = static_cast<int>(k);
   }
   return c;
 }
@@ -136,7 +150,7 @@ json run_pairs(const PlanOptions& o, const graph::Graph& g, const graph::Reachab
   json rows = json::array();
   std::vector<double> ratios, plan_ms;
   int successes = 0, reached_any = 0;
-  std::map<std::string, int> misses{{"model error", 0}, {"look-alike goal", 0}, {"unjudged", 0}};
+  std::map<std::string, int> misses{{"model error", 0}, {"cost", 0}, {"unjudged", 0}};
   int redraws = 0, empty_draws = 0, distinguishable = -1;
   constexpr int kMaxRedraws = 3;  // per goal asked for, at most
   for (int k = 0; k < o.pairs; ++k) {
@@ -251,15 +265,19 @@ json run_pairs(const PlanOptions& o, const graph::Graph& g, const graph::Reachab
     row["reached_on_the_way"] = reached;
     row["route_length_m"] = length;
     row["cost_goal"] = made_v->cost_goal;
-    // Where a miss comes from: the model mispredicted the route (a step predicted wrong), or it
-    // predicted the route right and the goal's image matched the node the robot did reach.
-    const PredictionCheck check = check_predictions(made_v->predicted, image.size(), n, obs.inputs);
+    // Where a miss comes from: the model read a step of the route as another node than the one
+    // the robot met ("model error"), or it foresaw the route right and the program, by the
+    // model's own prediction, ends elsewhere than the goal ("cost": the least cost it found
+    // did not end at the goal).
+    const PredictionCheck check = check_predictions(made_v->predicted, image.size(), n, obs.inputs, images, node_of);
     row["predicted"] = check.predicted;
     row["actual"] = check.actual;
     row["prediction_max_error"] = check.max_error;
+    row["predicted_nodes"] = check.predicted_node;
+    row["actual_nodes"] = check.actual_node;
     row["first_wrong_step"] = check.first_wrong >= 0 ? json(check.first_wrong) : json(nullptr);
     if (!success) {
-      const std::string why = check.max_error.empty() ? "unjudged" : check.first_wrong >= 0 ? "model error" : "look-alike goal";
+      const std::string why = check.max_error.empty() ? "unjudged" : check.first_wrong >= 0 ? "model error" : "cost";
       row["miss"] = why;
       ++misses[why];
     }

@@ -343,14 +343,17 @@ class Report {
           << o_.pairs
           << " goals drawn from the true graph's distinguishable nodes; plan from the situated state, execute, judge by the true "
              "graph. Every distinct program the planner found for a goal is walked through the true graph (optimal / "
-             "redundant / wrong goal).\n\n"
+             "redundant / wrong goal). A miss is a model error when a predicted step of the chosen program is nearest to the "
+             "image of another node than the one the robot met there, else a cost miss (the model foresaw the route and "
+             "that it ends elsewhere: the least cost found was not at the goal).\n\n"
           << "| search | seeds | success rate | median optimality ratio | median plan ms | programs found per goal | optimal / "
-             "redundant / wrong goal |\n|---|---|---|---|---|---|---|\n";
+             "redundant / wrong goal | misses: model error / cost |\n|---|---|---|---|---|---|---|---|\n";
     bool any = false;
     for (const std::string search : {"csd", "sd"}) {
       Spread success, ratio, ms, found;
-      std::map<std::string, int> verdicts;
+      std::map<std::string, int> verdicts, misses;
       int seeds = 0;
+      bool judged = false;  // runs older than the miss classification have none
       for (uint64_t seed : parse_seed_range(o_.plan_seeds)) {
         const std::optional<json> p = result("plan-" + search + "/seed-" + std::to_string(seed));
         if (!p) continue;
@@ -358,6 +361,10 @@ class Report {
         success.add(num(*p, "success_rate"));
         ratio.add(num(*p, "median_optimality_ratio"));
         ms.add(num(*p, "median_plan_ms"));
+        if (p->contains("misses")) {
+          judged = true;
+          for (const auto& [why, count] : (*p)["misses"].items()) misses[why] += count.get<int>();
+        }
         for (const json& pair : (*p)["pairs"]) {
           if (!pair.contains("programs_found")) continue;
           found.add(static_cast<double>(pair["programs_found"].size()));
@@ -368,7 +375,8 @@ class Report {
       any = true;
       body_ << "| " << (search == "csd" ? "chaotic steepest descent" : "steepest descent with momentum") << " | " << seeds << " | "
             << success.str(2) << " | " << ratio.str(3) << " | " << ms.str(1) << " | " << found.str(1) << " | " << verdicts["optimal"]
-            << " / " << verdicts["redundant"] << " / " << verdicts["wrong goal"] << " |\n";
+            << " / " << verdicts["redundant"] << " / " << verdicts["wrong goal"] << " | "
+            << (judged ? std::to_string(misses["model error"]) + " / " + std::to_string(misses["cost"]) : "-") << " |\n";
       if (search == "csd") {
         claim("Fig. 11: distinct programs found per goal (optimal / redundant / wrong goal)", "4 (2 / 1 / 1), one goal",
               found.str(1) + " (" + std::to_string(verdicts["optimal"]) + " / " + std::to_string(verdicts["redundant"]) + " / " +
