@@ -8,6 +8,9 @@
 search: csd  # csd (eqs. 7-8, the paper), sd (eq. 6), random, annealing, exhaustive
 replan: false  # receding horizon: plan again at every situated event (the paper: plan once)
 goal_tolerance: 0.15  # replan: per-unit |p - p_d| below which the goal is reached
+monitor: false  # plan once, but plan again from an event whose input departs from the plan's prediction by more than surprise
+surprise: 0.3  # monitor: per-unit |p - p-hat| above which an event surprises the plan
+max_replans: 3  # monitor: new plans per goal after the first, at most
 replan_done_at_plan_end: false  # replan: DONE where the latest plan's program ends (false: when p matches the goal)
 max_alternatives: 8  # distinct programs reported beside the chosen one
 cost.tau_max: 15  # steps of the cascade, the longest program (paper: 15)

@@ -116,6 +116,47 @@ std::string verdict(const GraphWalk& w, int goal, double shortest) {
   return w.distance <= shortest * 1.05 + 1e-9 ? "optimal" : "redundant";
 }
 
+// The error no model of this encoding can go below: the graph is deterministic, so the input
+// at an event is fixed by the edge that led to it (the previous node and this one), and what
+// varies between visits of one edge (where along the approach the branch was detected, hence
+// the profile, the Kohonen winner, the distance) is unpredictable from the route. Mean square
+// deviation per unit from the edge's (and, coarser, the node's) mean input over the travel.
+json noise_floor(const std::deque<learn::Input>& inputs, const std::function<std::optional<int>(uint32_t)>& node_of) {
+  std::map<std::pair<int, int>, std::vector<const learn::Input*>> by_edge;
+  std::map<int, std::vector<const learn::Input*>> by_node;
+  std::optional<int> prev;
+  uint32_t prev_seq = 0;
+  for (const learn::Input& in : inputs) {
+    const std::optional<int> node = node_of(in.seq);
+    if (node) {
+      by_node[*node].push_back(&in);
+      if (prev && in.seq == prev_seq + 1) by_edge[{*prev, *node}].push_back(&in);
+    }
+    prev = node;
+    prev_seq = in.seq;
+  }
+  const auto floor = [](const auto& groups) {
+    double sum = 0.0;
+    size_t values = 0;
+    for (const auto& [key, members] : groups) {
+      if (members.empty()) continue;
+      const size_t units = members.front()->p.size();
+      std::vector<double> mean(units, 0.0);
+      for (const learn::Input* m : members)
+        for (size_t i = 0; i < units && i < m->p.size(); ++i) mean[i] += m->p[i] / static_cast<double>(members.size());
+      for (const learn::Input* m : members)
+        for (size_t i = 0; i < units && i < m->p.size(); ++i) {
+          sum += (m->p[i] - mean[i]) * (m->p[i] - mean[i]);
+          ++values;
+        }
+    }
+    return values ? sum / static_cast<double>(values) : std::nan("");
+  };
+  size_t events = 0;
+  for (const auto& [key, members] : by_edge) events += members.size();
+  return json{{"per_edge", floor(by_edge)}, {"per_node", floor(by_node)}, {"edges_seen", by_edge.size()}, {"events", events}};
+}
+
 json run_pairs(const PlanOptions& o, const graph::Graph& g, const graph::Reachability& reach, learn::Observer& obs,
                ServiceSet& services, TruePoses& truth, dds::Writer<msgs::Goal>& goal_out, uint64_t seed) {
   Rng rng(seed * 7919 + 13);
@@ -147,6 +188,9 @@ json run_pairs(const PlanOptions& o, const graph::Graph& g, const graph::Reachab
   };
 
 
+  const json floor = noise_floor(obs.inputs, node_of);
+  std::cerr << "  noise floor of the inputs (MSE per unit around each edge's mean): " << floor["per_edge"] << " over "
+            << floor["events"] << " events, " << floor["edges_seen"] << " edges\n";
   json rows = json::array();
   std::vector<double> ratios, plan_ms;
   int successes = 0, reached_any = 0;
@@ -328,6 +372,7 @@ json run_pairs(const PlanOptions& o, const graph::Graph& g, const graph::Reachab
               {"reached_on_the_way_rate", given > 0 ? static_cast<double>(reached_any) / given : 0.0},
               {"median_optimality_ratio", median(ratios)},
               {"misses", misses},
+              {"noise_floor", floor},
               {"median_plan_ms", median(plan_ms)}};
 }
 

@@ -18,6 +18,10 @@ void declare(service::Params& p, NodeConfig& c) {
   p.add("search", &c.search, "csd (eqs. 7-8, the paper), sd (eq. 6), random, annealing, exhaustive");
   p.add("replan", &k.replan, "receding horizon: plan again at every situated event (the paper: plan once)");
   p.add("goal_tolerance", &k.goal_tolerance, "replan: per-unit |p - p_d| below which the goal is reached");
+  p.add("monitor", &k.monitor,
+        "plan once, but plan again from an event whose input departs from the plan's prediction by more than surprise");
+  p.add("surprise", &k.surprise, "monitor: per-unit |p - p-hat| above which an event surprises the plan");
+  p.add("max_replans", &k.max_replans, "monitor: new plans per goal after the first, at most");
   p.add("replan_done_at_plan_end", &k.replan_done_at_plan_end,
         "replan: DONE where the latest plan's program ends (false: when p matches the goal)");
   p.add("max_alternatives", &k.max_alternatives, "distinct programs reported beside the chosen one");

@@ -37,6 +37,9 @@ void validate(const PlannerConfig& c) {
   plan::validate(c.exhaustive);
   if (!(c.goal_tolerance > 0.0)) throw std::invalid_argument("goal_tolerance must be > 0");
   if (c.max_alternatives < 0) throw std::invalid_argument("max_alternatives must be >= 0");
+  if (!(c.surprise > 0.0)) throw std::invalid_argument("surprise must be > 0");
+  if (c.max_replans < 0) throw std::invalid_argument("max_replans must be >= 0");
+  if (c.monitor && c.replan) throw std::invalid_argument("monitor and replan are two policies: choose one");
 }
 
 Planner::Planner(const PlannerConfig& cfg) : cfg_(cfg) { validate(cfg_); }
@@ -59,6 +62,7 @@ void Planner::set_goal(const Eigen::VectorXd& goal) {
   done_ = false;
   planned_ = false;
   remaining_ = 0;
+  replans_ = 0;
 }
 
 void Planner::cancel_goal() {
@@ -80,6 +84,17 @@ Decision Planner::on_event(const Observation& o) {
   }
   // The paper: the program, once made, is executed to its end; the goal is where it ends.
   if (!cfg_.replan && planned_) {
+    // Plan monitoring: this event's input against the plan's prediction for it.
+    if (cfg_.monitor && step_ < expected_.cols()) {
+      const double miss = (o.p - expected_.col(step_)).cwiseAbs().maxCoeff();
+      ++step_;
+      if (miss > cfg_.surprise && o.situated && replans_ < cfg_.max_replans) {
+        ++replans_;
+        Decision again = plan_from(o);
+        again.why = "planned again: the input departs from the plan's prediction by " + std::to_string(miss);
+        return again;
+      }
+    }
     if (--remaining_ <= 0) {
       done_ = true;
       d.status = Status::kDone;
@@ -167,6 +182,11 @@ Decision Planner::plan_from(const Observation& o) {
   d.why = "planned";
   planned_ = true;
   remaining_ = d.best.tau + 1;  // the goal is the event after the program's last decision
+  // What the plan expects at the events n+1 .. n+1+tau: p-hat_{n+1}, then the cascade's.
+  expected_.resize(next.p.size(), d.best.predicted.cols() + 1);
+  expected_.col(0) = next.p;
+  expected_.rightCols(d.best.predicted.cols()) = d.best.predicted;
+  step_ = 0;
   return d;
 }
 

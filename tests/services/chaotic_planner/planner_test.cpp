@@ -77,6 +77,79 @@ TEST(ChaoticPlannerPolicy, RecedingHorizonCanStopWhereTheLatestPlanEnds) {
   EXPECT_FALSE(pl.goal_active());
 }
 
+TEST(ChaoticPlannerPolicy, MonitorKeepsAPlanWhoseEventsComeAsPredicted) {
+  cp::PlannerConfig c = fast(cp::Search::kExhaustive);
+  c.monitor = true;
+  c.surprise = 1e-9;  // only the predicted input itself, at its own event, is no surprise
+  cp::Planner pl(c);
+  const rnn::ForwardModel model = rnn::ForwardModel::random(rnn::sizes_defaults(), 1.0, 5);
+  pl.set_model(model);
+  pl.set_goal(Eigen::VectorXd::Constant(5, 0.2));
+  const cp::Observation start = obs(0, true, 0.8);
+  const cp::Decision d = pl.on_event(start);
+  ASSERT_EQ(d.status, cp::Status::kNew);
+  // The events come exactly as the plan predicted them: p-hat_1 from eq. (2), then the cascade.
+  const Eigen::VectorXd first = rnn::step(model, start.p, start.x, start.c).p;
+  cp::Observation o = obs(1, true);
+  o.p = first;
+  EXPECT_EQ(pl.on_event(o).status, cp::Status::kContinue);
+  for (int k = 0; k < d.best.tau - 1; ++k) {
+    o.seq = static_cast<uint32_t>(2 + k);
+    o.p = d.best.predicted.col(k);
+    EXPECT_EQ(pl.on_event(o).status, cp::Status::kContinue) << "step " << k;
+  }
+  o.seq = static_cast<uint32_t>(1 + d.best.tau);
+  o.p = d.best.predicted.col(d.best.tau - 1);
+  EXPECT_EQ(pl.on_event(o).status, cp::Status::kDone) << "the goal is where the program ends";
+}
+
+TEST(ChaoticPlannerPolicy, MonitorPlansAgainWhereTheInputDepartsFromThePrediction) {
+  cp::PlannerConfig c = fast(cp::Search::kExhaustive);
+  c.monitor = true;
+  c.surprise = 0.3;
+  c.max_replans = 1;
+  cp::Planner pl(c);
+  const rnn::ForwardModel model = rnn::ForwardModel::random(rnn::sizes_defaults(), 1.0, 5);
+  pl.set_model(model);
+  pl.set_goal(Eigen::VectorXd::Constant(5, 0.2));
+  const cp::Observation start = obs(0, true, 0.8);
+  ASSERT_EQ(pl.on_event(start).status, cp::Status::kNew);
+  // An input far from p-hat_1 in every unit (>= 0.5 away).
+  const Eigen::VectorXd first = rnn::step(model, start.p, start.x, start.c).p;
+  cp::Observation o = obs(1, false);
+  for (Eigen::Index i = 0; i < o.p.size(); ++i) o.p(i) = first(i) > 0.5 ? 0.0 : 1.0;
+  EXPECT_EQ(pl.on_event(o).status, cp::Status::kContinue) << "not situated: nothing to plan from";
+  o.seq = 2;
+  o.situated = true;
+  o.p = Eigen::VectorXd::Constant(5, 2.0);  // departs from any p-hat in (0, 1) by more than 1
+  const cp::Decision again = pl.on_event(o);
+  ASSERT_EQ(again.status, cp::Status::kNew) << again.why;
+  EXPECT_NE(again.why.find("planned again"), std::string::npos) << again.why;
+  // The replan budget is spent: a surprise now is executed through, to the new program's end.
+  uint32_t seq = 3;
+  for (int k = 0; k < again.best.tau; ++k) {
+    o.seq = seq++;
+    EXPECT_EQ(pl.on_event(o).status, cp::Status::kContinue) << "step " << k;
+  }
+  o.seq = seq;
+  EXPECT_EQ(pl.on_event(o).status, cp::Status::kDone);
+  // A new goal has its own budget.
+  pl.set_goal(Eigen::VectorXd::Constant(5, 0.3));
+  ASSERT_EQ(pl.on_event(obs(10, true, 0.8)).status, cp::Status::kNew);
+  o.seq = 11;
+  EXPECT_EQ(pl.on_event(o).status, cp::Status::kNew) << "planned again for the new goal";
+}
+
+TEST(ChaoticPlannerPolicy, MonitorAndRecedingHorizonAreRefusedTogether) {
+  cp::PlannerConfig c = fast(cp::Search::kCsd);
+  c.monitor = true;
+  c.replan = true;
+  EXPECT_THROW(cp::Planner{c}, std::invalid_argument);
+  c.replan = false;
+  c.surprise = 0.0;
+  EXPECT_THROW(cp::Planner{c}, std::invalid_argument);
+}
+
 TEST(ChaoticPlannerPolicy, SameInputsSamePlanAndEverySearchWorks) {
   const rnn::ForwardModel m = rnn::ForwardModel::random(rnn::sizes_defaults(), 1.0, 9);
   for (cp::Search s : {cp::Search::kCsd, cp::Search::kSd, cp::Search::kRandom, cp::Search::kAnnealing, cp::Search::kExhaustive}) {

@@ -5,9 +5,10 @@
 // situated_plan runs from there, so the program's entries are the decisions x_{n+1}, x_{n+2}, ...
 // at the events after n (the robot already took x_n at event n).
 //
-// Two policies: the paper's (plan once, at the first situated event, and execute the whole
-// program) and receding horizon (plan again at every situated event; the goal is reached when
-// the sensory input matches p_d).
+// Three policies: the paper's (plan once, at the first situated event, and execute the whole
+// program), the paper's with plan monitoring (plan again where the input departs from the
+// plan's prediction) and receding horizon (plan again at every situated event; the goal is
+// reached when the sensory input matches p_d).
 #include <Eigen/Core>
 #include <cstdint>
 #include <optional>
@@ -31,6 +32,14 @@ struct PlannerConfig {
   // program has been executed, i.e. where that plan predicts the goal (true): re-planning then
   // only corrects the route on the way, the stopping rule stays the paper's.
   bool replan_done_at_plan_end = false;
+  // Plan monitoring (with the paper's plan-once policy): the program is executed, but the input
+  // met at each event is compared with the plan's prediction for it; when some unit departs by
+  // more than `surprise`, the model was wrong about where the robot is, and the planner plans
+  // again from that event (if situated), at most `max_replans` times per goal. The goal is
+  // still where the (latest) program ends.
+  bool monitor = false;
+  double surprise = 0.3;          // per-unit |p - p-hat| above which an event surprises the plan
+  int max_replans = 3;            // new plans per goal after the first, at most
   plan::CostConfig cost = plan::cost_config_defaults();
   plan::CsdConfig csd = plan::csd_config_defaults();
   plan::SdConfig sd = plan::sd_config_defaults();
@@ -86,6 +95,9 @@ class Planner {
   Eigen::VectorXd goal_;
   bool done_ = false;
   int remaining_ = 0;       // entries of the executing program not yet used (paper policy)
+  Eigen::MatrixXd expected_;  // monitor: P x (tau + 1), the plan's p-hat at each event after the one it answers
+  int step_ = 0;            // monitor: events since the plan was made
+  int replans_ = 0;         // monitor: new plans for this goal after its first
   bool planned_ = false;
   uint64_t plans_ = 0;      // searches so far: each uses seed + plans_
 };
