@@ -80,7 +80,7 @@ TEST(Report, RunsEveryExperimentCollectsAndResumes) {
   const json plan = load(out / "runs" / "plan-csd" / "seed-1" / "planning.json");
   char rate[16];
   std::snprintf(rate, sizeof rate, "%.2f", plan["success_rate"].get<double>());
-  EXPECT_NE(md.find(std::string("| chaotic steepest descent | 1 | ") + rate + " |"), std::string::npos) << md;
+  EXPECT_NE(md.find(std::string("| chaotic steepest descent, plan once (the paper) | 1 | ") + rate + " |"), std::string::npos) << md;
 
   // Each miss of the planning run is classified by the plan's own predictions, consistently.
   std::map<std::string, int> misses;

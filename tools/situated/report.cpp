@@ -81,6 +81,19 @@ constexpr double kFig6GoodError = 0.1;        // the paper's "good" prediction
 constexpr double kGoodLookaheadMspe = 0.01;   // a test travel whose 7-step lookahead we call accurate
 constexpr int kPaperFig10Programs = 4;        // 101, 01010, 110, 00 in 2,500 iterations
 constexpr double kFig13D2[] = {2.2, 3.8, 5.0};
+
+// The planners of the planning study: each a step per seed, plan-<name>/seed-S.
+struct PlannerVariant {
+  const char* name;
+  const char* label;
+  std::vector<std::string> args;  // of `situated experiment plan`
+};
+const PlannerVariant kPlanners[] = {
+    {"csd", "chaotic steepest descent, plan once (the paper)", {"--search", "csd"}},
+    {"sd", "steepest descent with momentum, plan once", {"--search", "sd"}},
+    {"csd-monitor", "CSD with plan monitoring (beyond the paper: plan again where the input departs from the prediction)",
+     {"--search", "csd", "--set", "chaotic_planner.monitor=true"}},
+};
 #ifdef NDEBUG
 constexpr const char* kBuild = "optimised";
 #else
@@ -349,7 +362,8 @@ class Report {
           << "| search | seeds | success rate | median optimality ratio | median plan ms | programs found per goal | optimal / "
              "redundant / wrong goal | misses: model error / cost |\n|---|---|---|---|---|---|---|---|\n";
     bool any = false;
-    for (const std::string search : {"csd", "sd"}) {
+    for (const PlannerVariant& planner : kPlanners) {
+      const std::string search = planner.name;
       Spread success, ratio, ms, found;
       std::map<std::string, int> verdicts, misses;
       int seeds = 0;
@@ -373,7 +387,7 @@ class Report {
       }
       if (seeds == 0) continue;
       any = true;
-      body_ << "| " << (search == "csd" ? "chaotic steepest descent" : "steepest descent with momentum") << " | " << seeds << " | "
+      body_ << "| " << planner.label << " | " << seeds << " | "
             << success.str(2) << " | " << ratio.str(3) << " | " << ms.str(1) << " | " << found.str(1) << " | " << verdicts["optimal"]
             << " / " << verdicts["redundant"] << " / " << verdicts["wrong goal"] << " | "
             << (judged ? std::to_string(misses["model error"]) + " / " + std::to_string(misses["cost"]) : "-") << " |\n";
@@ -384,14 +398,17 @@ class Report {
               "measured");
         claim("Planning: goals reached by CSD (issue 4: >= 0.9, ratio <= 1.1)", "not given",
               success.str(2) + ", ratio " + fixed(ratio.med(), 3), success.med() >= 0.9 && ratio.med() <= 1.1 ? "met" : "not met");
-      } else {
+      } else if (search == "sd") {
         claim("Planning: goals reached by steepest descent alone (paper: trapped in local minima)", "not measured",
               success.str(2), "measured");
+      } else {
+        claim("Planning: goals reached by CSD with plan monitoring (beyond the paper)", "-",
+              success.str(2) + ", ratio " + fixed(ratio.med(), 3), success.med() >= 0.9 && ratio.med() <= 1.1 ? "met" : "not met");
       }
     }
     if (!any) return missing("plan-csd/seed-" + std::to_string(parse_seed_range(o_.plan_seeds).front()));
     command("plan-csd/seed-" + std::to_string(parse_seed_range(o_.plan_seeds).front()));
-    body_ << "(and `--search sd` for steepest descent; one run per seed)\n";
+    body_ << "(one run per seed and planner; the others with `--search sd`, and `--set chaotic_planner.monitor=true`)\n";
     const std::string first = "plan-csd/seed-" + std::to_string(parse_seed_range(o_.plan_seeds).front());
     if (const ReportStep* s = step(first))
       figure(fs::path(s->dir) / "fig11.png", "fig11_programs.png", "Fig. 11: the programs found for one goal, walked through the true graph");
@@ -552,11 +569,13 @@ std::vector<ReportStep> report_steps(const ReportOptions& o, const std::string& 
   add("recovery", "summary.json",
       with_training({"experiment", "recovery", "--workspace", ws, "--seeds", o.recovery_seeds, "--trials", final_size,
                      "--disturbances", std::to_string(o.disturbances)}));
-  for (const std::string search : {"csd", "sd"})
-    for (uint64_t seed : parse_seed_range(o.plan_seeds))
-      add("plan-" + search + "/seed-" + std::to_string(seed), "planning.json",
-          with_training({"experiment", "plan", "--workspace", ws, "--seed", std::to_string(seed), "--trials", final_size,
-                         "--pairs", std::to_string(o.pairs), "--search", search}));
+  for (const PlannerVariant& planner : kPlanners)
+    for (uint64_t seed : parse_seed_range(o.plan_seeds)) {
+      std::vector<std::string> args{"experiment", "plan", "--workspace", ws, "--seed", std::to_string(seed), "--trials", final_size,
+                                    "--pairs", std::to_string(o.pairs)};
+      args.insert(args.end(), planner.args.begin(), planner.args.end());
+      add(std::string("plan-") + planner.name + "/seed-" + std::to_string(seed), "planning.json", with_training(std::move(args)));
+    }
   return steps;
 }
 
