@@ -116,12 +116,33 @@ std::string verdict(const GraphWalk& w, int goal, double shortest) {
   return w.distance <= shortest * 1.05 + 1e-9 ? "optimal" : "redundant";
 }
 
-// The error no model of this encoding can go below: the graph is deterministic, so the input
-// at an event is fixed by the edge that led to it (the previous node and this one), and what
-// varies between visits of one edge (where along the approach the branch was detected, hence
-// the profile, the Kohonen winner, the distance) is unpredictable from the route. Mean square
-// deviation per unit from the edge's (and, coarser, the node's) mean input over the travel.
-json noise_floor(const std::deque<learn::Input>& inputs, const std::function<std::optional<int>(uint32_t)>& node_of) {
+// How well the first `samples` inputs (the training set) cover the true graph's edges: edges
+// seen at all, once, at most twice, against the graph's edge count.
+json edge_coverage(const std::deque<learn::Input>& inputs, const std::function<std::optional<int>(uint32_t)>& node_of,
+                   size_t samples, size_t graph_edges) {
+  std::map<std::pair<int, int>, int> count;
+  std::optional<int> prev;
+  uint32_t prev_seq = 0;
+  for (size_t k = 0; k < inputs.size() && k < samples; ++k) {
+    const std::optional<int> node = node_of(inputs[k].seq);
+    if (node && prev && inputs[k].seq == prev_seq + 1) ++count[{*prev, *node}];
+    prev = node;
+    prev_seq = inputs[k].seq;
+  }
+  int once = 0, twice = 0;
+  for (const auto& [edge, n] : count) {
+    once += n == 1 ? 1 : 0;
+    twice += n <= 2 ? 1 : 0;
+  }
+  return json{{"samples", samples}, {"graph_edges", graph_edges}, {"edges_seen", count.size()}, {"edges_seen_once", once},
+              {"edges_seen_at_most_twice", twice}};
+}
+
+// How much the input met at the end of one edge varies between visits (where along the approach
+// the branch was detected, hence the profile, the Kohonen winner, the distance): mean square
+// deviation per unit from the edge's (and, coarser, the node's) mean input over the travel. Not
+// a bound on the model's error: part of it is predictable from a longer history than one edge.
+json input_spread(const std::deque<learn::Input>& inputs, const std::function<std::optional<int>(uint32_t)>& node_of) {
   std::map<std::pair<int, int>, std::vector<const learn::Input*>> by_edge;
   std::map<int, std::vector<const learn::Input*>> by_node;
   std::optional<int> prev;
@@ -135,26 +156,34 @@ json noise_floor(const std::deque<learn::Input>& inputs, const std::function<std
     prev = node;
     prev_seq = in.seq;
   }
-  const auto floor = [](const auto& groups) {
+  // The mean over all units, and per unit.
+  const auto spread = [](const auto& groups) {
     double sum = 0.0;
     size_t values = 0;
+    std::vector<double> per_unit;
+    size_t members_seen = 0;
     for (const auto& [key, members] : groups) {
       if (members.empty()) continue;
       const size_t units = members.front()->p.size();
       std::vector<double> mean(units, 0.0);
       for (const learn::Input* m : members)
         for (size_t i = 0; i < units && i < m->p.size(); ++i) mean[i] += m->p[i] / static_cast<double>(members.size());
-      for (const learn::Input* m : members)
+      if (per_unit.size() < units) per_unit.resize(units, 0.0);
+      for (const learn::Input* m : members) {
+        ++members_seen;
         for (size_t i = 0; i < units && i < m->p.size(); ++i) {
           sum += (m->p[i] - mean[i]) * (m->p[i] - mean[i]);
+          per_unit[i] += (m->p[i] - mean[i]) * (m->p[i] - mean[i]);
           ++values;
         }
+      }
     }
-    return values ? sum / static_cast<double>(values) : std::nan("");
+    for (double& u : per_unit) u /= static_cast<double>(std::max<size_t>(members_seen, 1));
+    return json{{"mean", values ? sum / static_cast<double>(values) : std::nan("")}, {"per_unit", per_unit}};
   };
   size_t events = 0;
   for (const auto& [key, members] : by_edge) events += members.size();
-  return json{{"per_edge", floor(by_edge)}, {"per_node", floor(by_node)}, {"edges_seen", by_edge.size()}, {"events", events}};
+  return json{{"per_edge", spread(by_edge)}, {"per_node", spread(by_node)}, {"edges_seen", by_edge.size()}, {"events", events}};
 }
 
 json run_pairs(const PlanOptions& o, const graph::Graph& g, const graph::Reachability& reach, learn::Observer& obs,
@@ -188,9 +217,12 @@ json run_pairs(const PlanOptions& o, const graph::Graph& g, const graph::Reachab
   };
 
 
-  const json floor = noise_floor(obs.inputs, node_of);
-  std::cerr << "  noise floor of the inputs (MSE per unit around each edge's mean): " << floor["per_edge"] << " over "
-            << floor["events"] << " events, " << floor["edges_seen"] << " edges\n";
+  json inputs = input_spread(obs.inputs, node_of);
+  inputs["training_coverage"] =
+      edge_coverage(obs.inputs, node_of, parse_size_list(o.learn.trials, "--trials", 2).back(), g.edges.size());
+  std::cerr << "  training set coverage of the true graph: " << inputs["training_coverage"].dump() << "\n";
+  std::cerr << "  input spread (mean square deviation per unit from each edge's mean input): " << inputs["per_edge"].dump()
+            << " over " << inputs["events"] << " events, " << inputs["edges_seen"] << " edges\n";
   json rows = json::array();
   std::vector<double> ratios, plan_ms;
   int successes = 0, reached_any = 0;
@@ -372,7 +404,7 @@ json run_pairs(const PlanOptions& o, const graph::Graph& g, const graph::Reachab
               {"reached_on_the_way_rate", given > 0 ? static_cast<double>(reached_any) / given : 0.0},
               {"median_optimality_ratio", median(ratios)},
               {"misses", misses},
-              {"noise_floor", floor},
+              {"inputs", inputs},
               {"median_plan_ms", median(plan_ms)}};
 }
 
