@@ -16,6 +16,7 @@
 #include <iostream>
 #include <map>
 #include <memory>
+#include <set>
 
 #include "command.hpp"
 #include "plots.hpp"
@@ -116,10 +117,13 @@ std::string verdict(const GraphWalk& w, int goal, double shortest) {
   return w.distance <= shortest * 1.05 + 1e-9 ? "optimal" : "redundant";
 }
 
-// How well the first `samples` inputs (the training set) cover the true graph's edges: edges
-// seen at all, once, at most twice, against the graph's edge count.
+// How well the first `samples` inputs (the training set) cover the true graph's transitions
+// (distinct from -> to pairs): those seen at all, once, at most twice; and transitions seen that
+// the graph does not have (an event located at an unexpected node).
 json edge_coverage(const std::deque<learn::Input>& inputs, const std::function<std::optional<int>(uint32_t)>& node_of,
-                   size_t samples, size_t graph_edges) {
+                   size_t samples, const graph::Graph& g) {
+  std::set<std::pair<int, int>> transitions;
+  for (const graph::Edge& e : g.edges) transitions.insert({e.from, e.to});
   std::map<std::pair<int, int>, int> count;
   std::optional<int> prev;
   uint32_t prev_seq = 0;
@@ -129,13 +133,19 @@ json edge_coverage(const std::deque<learn::Input>& inputs, const std::function<s
     prev = node;
     prev_seq = inputs[k].seq;
   }
-  int once = 0, twice = 0;
+  int seen = 0, once = 0, twice = 0, foreign = 0;
   for (const auto& [edge, n] : count) {
+    if (!transitions.count(edge)) {
+      ++foreign;
+      continue;
+    }
+    ++seen;
     once += n == 1 ? 1 : 0;
     twice += n <= 2 ? 1 : 0;
   }
-  return json{{"samples", samples}, {"graph_edges", graph_edges}, {"edges_seen", count.size()}, {"edges_seen_once", once},
-              {"edges_seen_at_most_twice", twice}};
+  return json{{"samples", samples}, {"graph_transitions", transitions.size()}, {"transitions_seen", seen},
+              {"transitions_seen_once", once}, {"transitions_seen_at_most_twice", twice},
+              {"transitions_not_in_the_graph", foreign}};
 }
 
 // How much the input met at the end of one edge varies between visits (where along the approach
@@ -219,7 +229,7 @@ json run_pairs(const PlanOptions& o, const graph::Graph& g, const graph::Reachab
 
   json inputs = input_spread(obs.inputs, node_of);
   inputs["training_coverage"] =
-      edge_coverage(obs.inputs, node_of, parse_size_list(o.learn.trials, "--trials", 2).back(), g.edges.size());
+      edge_coverage(obs.inputs, node_of, parse_size_list(o.learn.trials, "--trials", 2).back(), g);
   std::cerr << "  training set coverage of the true graph: " << inputs["training_coverage"].dump() << "\n";
   std::cerr << "  input spread (mean square deviation per unit from each edge's mean input): " << inputs["per_edge"].dump()
             << " over " << inputs["events"] << " events, " << inputs["edges_seen"] << " edges\n";
