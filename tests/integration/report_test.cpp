@@ -26,7 +26,7 @@ std::vector<std::string> report_args(const fs::path& out, std::vector<std::strin
                              "--recovery-seeds", "1..1", "--attractor-seeds", "1..1", "--trials", "49",
                              "--tests", "3", "--iterations", "3000", "--max-runs", "1", "--pairs", "1",
                              "--disturbances", "1", "--d2-iterations", "800", "--attractor-steps", "300",
-                             "--domain", "68"};
+                             "--planners", "csd,sd", "--domain", "68"};
   a.insert(a.end(), extra.begin(), extra.end());
   return a;
 }
@@ -152,7 +152,9 @@ TEST(Report, BadArgumentsAreRefusedBeforeAnythingRuns) {
   for (const std::vector<std::string>& bad :
        {std::vector<std::string>{"report", "--workspace", "no-such-workspace", "--out", (out / "a").string()},
         std::vector<std::string>{"report", "--workspace", "t-maze", "--learn-seeds", "x..y", "--out", (out / "b").string()},
-        std::vector<std::string>{"report", "--workspace", "t-maze", "--trials", "49,1", "--out", (out / "c").string()}}) {
+        std::vector<std::string>{"report", "--workspace", "t-maze", "--trials", "49,1", "--out", (out / "c").string()},
+        std::vector<std::string>{"report", "--workspace", "t-maze", "--planners", "csd,nope", "--out", (out / "d").string()},
+        std::vector<std::string>{"report", "--workspace", "t-maze", "--planners", "sd", "--out", (out / "e").string()}}) {
     auto p = situated::test::start_situated(out, "bad.log", bad);
     const auto rc = p.wait(30s);
     ASSERT_TRUE(rc.has_value());

@@ -10,6 +10,7 @@
 #include <iostream>
 #include <map>
 #include <optional>
+#include <set>
 #include <sstream>
 #include <thread>
 #include <unistd.h>
@@ -93,12 +94,35 @@ const PlannerVariant kPlanners[] = {
     {"sd", "steepest descent with momentum, plan once", {"--search", "sd"}},
     {"csd-monitor", "CSD with plan monitoring (beyond the paper: plan again where the input departs from the prediction)",
      {"--search", "csd", "--set", "chaotic_planner.monitor=true"}},
+    {"random", "random search over binary programs, plan once", {"--search", "random"}},
+    {"annealing", "simulated annealing, plan once", {"--search", "annealing"}},
+    {"exhaustive", "exhaustive search through the model, plan once", {"--search", "exhaustive"}},
 };
 #ifdef NDEBUG
 constexpr const char* kBuild = "optimised";
 #else
 constexpr const char* kBuild = "debug (assertions on)";
 #endif
+
+// The planners of o.planners, in the order of kPlanners; throws std::invalid_argument naming an unknown one.
+std::vector<const PlannerVariant*> chosen_planners(const ReportOptions& o) {
+  std::set<std::string> names;
+  std::stringstream in(o.planners);
+  for (std::string name; std::getline(in, name, ',');) {
+    const bool known = std::any_of(std::begin(kPlanners), std::end(kPlanners), [&](const PlannerVariant& v) { return name == v.name; });
+    if (!known) {
+      std::string all;
+      for (const PlannerVariant& v : kPlanners) all += std::string(all.empty() ? "" : ", ") + v.name;
+      throw std::invalid_argument("--planners: unknown planner '" + name + "' (" + all + ")");
+    }
+    names.insert(name);
+  }
+  std::vector<const PlannerVariant*> r;
+  for (const PlannerVariant& v : kPlanners)
+    if (names.count(v.name)) r.push_back(&v);
+  if (r.empty() || names.count("csd") == 0) throw std::invalid_argument("--planners: csd (the paper's) must be among them");
+  return r;
+}
 
 class Report {
  public:
@@ -362,7 +386,8 @@ class Report {
           << "| search | seeds | success rate | median optimality ratio | median plan ms | programs found per goal | optimal / "
              "redundant / wrong goal | misses: model error / cost |\n|---|---|---|---|---|---|---|---|\n";
     bool any = false;
-    for (const PlannerVariant& planner : kPlanners) {
+    for (const PlannerVariant* variant : chosen_planners(o_)) {
+      const PlannerVariant& planner = *variant;
       const std::string search = planner.name;
       Spread success, ratio, ms, found;
       std::map<std::string, int> verdicts, misses;
@@ -401,14 +426,17 @@ class Report {
       } else if (search == "sd") {
         claim("Planning: goals reached by steepest descent alone (paper: trapped in local minima)", "not measured",
               success.str(2), "measured");
-      } else {
+      } else if (search == "csd-monitor") {
         claim("Planning: goals reached by CSD with plan monitoring (beyond the paper)", "-",
               success.str(2) + ", ratio " + fixed(ratio.med(), 3), success.med() >= 0.9 && ratio.med() <= 1.1 ? "met" : "not met");
+      } else if (search == "exhaustive") {
+        claim("Planning: goals reached by exhaustive search through the same model", "-", success.str(2), "measured");
       }
     }
     if (!any) return missing("plan-csd/seed-" + std::to_string(parse_seed_range(o_.plan_seeds).front()));
     command("plan-csd/seed-" + std::to_string(parse_seed_range(o_.plan_seeds).front()));
-    body_ << "(one run per seed and planner; the others with `--search sd`, and `--set chaotic_planner.monitor=true`)\n";
+    body_ << "(one run per seed and planner; the others with `--search sd|random|annealing|exhaustive`, or `--set "
+             "chaotic_planner.monitor=true`)\n";
     const std::string first = "plan-csd/seed-" + std::to_string(parse_seed_range(o_.plan_seeds).front());
     if (const ReportStep* s = step(first))
       figure(fs::path(s->dir) / "fig11.png", "fig11_programs.png", "Fig. 11: the programs found for one goal, walked through the true graph");
@@ -569,8 +597,9 @@ std::vector<ReportStep> report_steps(const ReportOptions& o, const std::string& 
   add("recovery", "summary.json",
       with_training({"experiment", "recovery", "--workspace", ws, "--seeds", o.recovery_seeds, "--trials", final_size,
                      "--disturbances", std::to_string(o.disturbances)}));
-  for (const PlannerVariant& planner : kPlanners)
+  for (const PlannerVariant* variant : chosen_planners(o))
     for (uint64_t seed : parse_seed_range(o.plan_seeds)) {
+      const PlannerVariant& planner = *variant;
       std::vector<std::string> args{"experiment", "plan", "--workspace", ws, "--seed", std::to_string(seed), "--trials", final_size,
                                     "--pairs", std::to_string(o.pairs)};
       args.insert(args.end(), planner.args.begin(), planner.args.end());
@@ -604,6 +633,7 @@ int run_report(const ReportOptions& options) {
   // Checks the seed lists and the workspace before anything runs.
   for (const std::string* s : {&o.learn_seeds, &o.plan_seeds, &o.recovery_seeds, &o.attractor_seeds}) parse_seed_range(*s);
   parse_size_list(o.trials, "--trials", 2);
+  chosen_planners(o);
   workspace::resolve_workspace(o.workspace, workspace::default_search_dirs());
   dds::ShutdownGuard guard;
   const std::vector<uint64_t> learn_seeds = parse_seed_range(o.learn_seeds);
@@ -669,6 +699,8 @@ void add_report_command(CLI::App& app) {
   c->add_option("--attractor-seeds", o->attractor_seeds, "learning seeds whose models the attractor is measured on")
       ->capture_default_str();
   c->add_option("--trials", o->trials, "dataset sizes of the learning trials")->capture_default_str();
+  c->add_option("--planners", o->planners, "planners of the planning study, comma-separated (csd is required)")
+      ->capture_default_str();
   c->add_option("--tests", o->tests, "test travels per learning trial of the Table 1 sweeps")->capture_default_str()->check(CLI::PositiveNumber);
   c->add_option("--iterations", o->iterations, "BPTT iterations per training run, every learning step (paper: 20000)")
       ->capture_default_str()
