@@ -31,6 +31,18 @@ std::vector<std::string> report_args(const fs::path& out, std::vector<std::strin
   return a;
 }
 
+// Runs `situated report` with report_args(out, extra), its output in out/<log>; the output,
+// after checking that it exited 0 within `timeout`.
+std::string run_report(const fs::path& out, const std::string& log, std::chrono::seconds timeout,
+                       std::vector<std::string> extra = {}) {
+  auto p = situated::test::start_situated(out, log, report_args(out, std::move(extra)));
+  const auto rc = p.wait(timeout);
+  const std::string text = situated::test::read_file(out / log);
+  EXPECT_TRUE(rc.has_value()) << text;
+  EXPECT_EQ(rc.value_or(-1), 0) << text;
+  return text;
+}
+
 json load(const fs::path& p) {
   std::ifstream in(p);
   return json::parse(in);
@@ -40,13 +52,8 @@ json load(const fs::path& p) {
 
 TEST(Report, RunsEveryExperimentCollectsAndResumes) {
   const fs::path out = situated::test::out_dir("report");
-  {
-    auto p = situated::test::start_situated(out, "first.log", report_args(out));
-    const auto rc = p.wait(900s);  // a sanitizer build learns slowly
-    const std::string log = situated::test::read_file(out / "first.log");
-    ASSERT_TRUE(rc.has_value()) << log;
-    ASSERT_EQ(*rc, 0) << log;
-  }
+  run_report(out, "first.log", 900s);  // a sanitizer build learns slowly
+  ASSERT_FALSE(testing::Test::HasFailure());
   const std::string md = situated::test::read_file(out / "report" / "report.md");
   for (const char* section : {"## Fig. 3", "## Table 1", "## Figs. 6 and 7", "## Fig. 8", "## Fig. 10", "## Fig. 11",
                               "## Figs. 12 and 13", "## Fig. 15", "## Summary"})
@@ -111,38 +118,22 @@ TEST(Report, RunsEveryExperimentCollectsAndResumes) {
 
   // A second call collects: nothing runs again.
   const auto recorded = fs::last_write_time(out / "runs" / "wander" / "report-step.json");
-  {
-    auto p = situated::test::start_situated(out, "second.log", report_args(out));
-    const auto rc = p.wait(120s);
-    ASSERT_TRUE(rc.has_value());
-    EXPECT_EQ(*rc, 0) << situated::test::read_file(out / "second.log");
-  }
-  const std::string second = situated::test::read_file(out / "second.log");
+  const std::string second = run_report(out, "second.log", 120s);
   EXPECT_EQ(second.find("situated experiment"), std::string::npos) << second;
   EXPECT_NE(second.find("wander: collected"), std::string::npos) << second;
   EXPECT_EQ(fs::last_write_time(out / "runs" / "wander" / "report-step.json"), recorded);
 
   // Resume: only the step whose result is gone runs again.
   fs::remove(out / "runs" / "plan-sd" / "seed-1" / "planning.json");
-  {
-    auto p = situated::test::start_situated(out, "third.log", report_args(out));
-    const auto rc = p.wait(600s);
-    ASSERT_TRUE(rc.has_value());
-    EXPECT_EQ(*rc, 0) << situated::test::read_file(out / "third.log");
-  }
-  const std::string third = situated::test::read_file(out / "third.log");
+  const std::string third = run_report(out, "third.log", 600s);
   EXPECT_NE(third.find("plan-sd/seed-1: situated experiment plan"), std::string::npos) << third;
   EXPECT_EQ(third.find("plan-csd/seed-1: situated experiment plan"), std::string::npos) << third;
   EXPECT_TRUE(fs::exists(out / "runs" / "plan-sd" / "seed-1" / "planning.json"));
 
   // --collect-only with a step missing: nothing runs, and the report names the step as not run.
   fs::remove_all(out / "runs" / "attractor");
-  {
-    auto p = situated::test::start_situated(out, "fourth.log", report_args(out, {"--collect-only"}));
-    const auto rc = p.wait(120s);
-    ASSERT_TRUE(rc.has_value());
-    EXPECT_EQ(*rc, 0) << situated::test::read_file(out / "fourth.log");
-  }
+  const std::string fourth = run_report(out, "fourth.log", 120s, {"--collect-only"});
+  EXPECT_EQ(fourth.find("situated experiment"), std::string::npos) << fourth;
   const std::string partial = situated::test::read_file(out / "report" / "report.md");
   EXPECT_NE(partial.find("*Not run yet* (step `attractor/seed-1`)"), std::string::npos) << partial;
 }
