@@ -78,7 +78,7 @@ TEST(Report, RunsEveryExperimentCollectsAndResumes) {
     EXPECT_NE(md.find(std::string("(") + recipe + " recipe): MSPE, steps to situate | 0.009, 5.2 | " + mspe), std::string::npos)
         << recipe << " " << mspe << "\n" << md;
   }
-  const json csd = load(out / "runs" / "csd" / "csd.json");
+  const json csd = load(out / "runs" / "csd" / "seed-1" / "csd.json");
   for (const json& r : csd["d2_study"]["runs"]) {
     char row[32];
     std::snprintf(row, sizeof row, "| %.1f | %d |", r["d2"].get<double>(), r["distinct"].get<int>());
@@ -117,11 +117,11 @@ TEST(Report, RunsEveryExperimentCollectsAndResumes) {
   for (const auto& [why, count] : plan["misses"].items()) EXPECT_EQ(count.get<int>(), misses[why]) << why;
 
   // A second call collects: nothing runs again.
-  const auto recorded = fs::last_write_time(out / "runs" / "wander" / "report-step.json");
+  const auto recorded = fs::last_write_time(out / "runs" / "wander" / "seed-1" / "report-step.json");
   const std::string second = run_report(out, "second.log", 120s);
   EXPECT_EQ(second.find("situated experiment"), std::string::npos) << second;
-  EXPECT_NE(second.find("wander: collected"), std::string::npos) << second;
-  EXPECT_EQ(fs::last_write_time(out / "runs" / "wander" / "report-step.json"), recorded);
+  EXPECT_NE(second.find("wander/seed-1: collected"), std::string::npos) << second;
+  EXPECT_EQ(fs::last_write_time(out / "runs" / "wander" / "seed-1" / "report-step.json"), recorded);
 
   // Resume: only the step whose result is gone runs again.
   fs::remove(out / "runs" / "plan-sd" / "seed-1" / "planning.json");

@@ -213,16 +213,37 @@ class Report {
     summary_ << "| result | paper (one run) | ours | |\n|---|---|---|---|\n";
   }
 
+  // The results of the steps <prefix>/seed-S for the seeds of `seeds` that have one.
+  std::vector<std::pair<uint64_t, json>> per_seed(const std::string& prefix, const std::string& seeds) const {
+    std::vector<std::pair<uint64_t, json>> r;
+    for (uint64_t seed : parse_seed_range(seeds))
+      if (std::optional<json> j = result(prefix + "/seed-" + std::to_string(seed))) r.emplace_back(seed, std::move(*j));
+    return r;
+  }
+  std::string seeded(const std::string& prefix, uint64_t seed) const { return prefix + "/seed-" + std::to_string(seed); }
+
   void fig3() {
     body_ << "\n## Fig. 3: a travel and its sensory flow\n\n"
           << "Paper: an example of the robot's travel under random branching, and the sensory flow along it.\n";
-    const std::optional<json> w = result("wander");
-    if (!w) return missing("wander");
-    body_ << "\nOurs: " << (*w)["events"] << " events (" << (*w)["branch_events"] << " branches, " << (*w)["terminal_events"]
-          << " terminal points), " << fixed(num(*w, "path_m"), 1) << " m travelled in " << fixed(num(*w, "sim_seconds"), 0)
-          << " s simulated, " << (*w)["collisions"] << " collisions.\n";
-    command("wander");
-    figure(fs::path(step("wander")->dir) / "trajectory.png", "fig3_trajectory.png", "Fig. 3: travel and sensory flow");
+    const auto runs = per_seed("wander", o_.learn_seeds);
+    const uint64_t first = parse_seed_range(o_.learn_seeds).front();
+    if (runs.empty()) return missing(seeded("wander", first));
+    Spread branches, terminals, path, sim;
+    int collisions = 0;
+    for (const auto& [seed, w] : runs) {
+      branches.add(num(w, "branch_events"));
+      terminals.add(num(w, "terminal_events"));
+      path.add(num(w, "path_m"));
+      sim.add(num(w, "sim_seconds"));
+      collisions += w.value("collisions", 0);
+    }
+    body_ << "\nOurs (" << runs.size() << " seeds, " << runs.front().second["events"] << " events each): " << branches.str(0)
+          << " branches and " << terminals.str(0) << " terminal points, " << path.str(1) << " m travelled in " << sim.str(0)
+          << " s simulated; " << collisions << " collisions in all. The figure: seed " << first << ".\n";
+    claim("Fig. 3: travel under random branching, no collisions", "one travel", std::to_string(runs.size()) + " seeds, " +
+          std::to_string(collisions) + " collisions", collisions == 0 ? "met" : "not met");
+    command(seeded("wander", first));
+    figure(fs::path(step(seeded("wander", first))->dir) / "trajectory.png", "fig3_trajectory.png", "Fig. 3: travel and sensory flow");
   }
 
   void table1() {
@@ -356,19 +377,27 @@ class Report {
     body_ << "\n## Fig. 10: one chaotic search\n\n"
           << "Paper: 2,500 CSD iterations from A to the dead end B; " << kPaperFig10Programs
           << " distinct motor programs at the stable phase (101, 01010, 110, 00).\n";
-    const std::optional<json> c = result("csd");
-    if (!c) return missing("csd");
+    const auto runs = per_seed("csd", o_.learn_seeds);
+    const std::optional<json> c = result(seeded("csd", figure_seed_));
+    if (runs.empty() || !c) return missing(seeded("csd", figure_seed_));
+    Spread distinct, ms;
+    int best_is_optimum = 0;
+    for (const auto& [seed, r] : runs) {
+      distinct.add(static_cast<double>(r["fig10"]["programs"].size()));
+      ms.add(num(r["fig10"], "ms"));
+      best_is_optimum += r["fig10"]["best"] == r["optimum"]["program"] ? 1 : 0;
+    }
     const json& f = (*c)["fig10"];
-    int optimal = 0;
-    for (const json& p : f["programs"]) optimal += p.value("equals_optimum", false) ? 1 : 0;
-    body_ << "\nOurs (model of seed " << figure_seed_ << ", a start and goal " << "from its test travels): " << f["programs"].size()
-          << " distinct programs at the stable phase in " << f["iterations"] << " iterations, " << optimal
-          << " of them the model's optimum (exhaustive search through the model: " << (*c)["optimum"]["program"].get<std::string>()
-          << "); best found " << f["best"].get<std::string>() << "; the run took " << fixed(num(f, "ms"), 1) << " ms.\n";
-    claim("Fig. 10: distinct programs in 2,500 CSD iterations", std::to_string(kPaperFig10Programs), std::to_string(f["programs"].size()) + " (one run)",
-          f["programs"].size() > 1 ? "shown" : "not shown");
-    command("csd");
-    figure(fs::path(step("csd")->dir) / "csd_fig10.png", "fig10_csd.png", "Fig. 10: cost history and motor program raster");
+    body_ << "\nOurs (the learned model of each of " << runs.size() << " seeds, a start and a goal 2-5 events later from its test "
+          << "travels): " << distinct.str(1) << " distinct programs at the stable phase in " << f["iterations"]
+          << " iterations; the best equals the model's optimum (exhaustive search through the model) in " << best_is_optimum << " of "
+          << runs.size() << "; " << ms.str(1) << " ms per run. The figure (seed " << figure_seed_ << "): " << f["programs"].size()
+          << " programs, best " << f["best"].get<std::string>() << ", optimum " << (*c)["optimum"]["program"].get<std::string>() << ".\n";
+    claim("Fig. 10: distinct programs in 2,500 CSD iterations", std::to_string(kPaperFig10Programs), distinct.str(1),
+          distinct.med() > 1 ? "shown" : "not shown");
+    command(seeded("csd", figure_seed_));
+    figure(fs::path(step(seeded("csd", figure_seed_))->dir) / "csd_fig10.png", "fig10_csd.png",
+           "Fig. 10: cost history and motor program raster");
   }
 
   void fig11_planning() {
@@ -447,33 +476,48 @@ class Report {
           << "Paper: d2 from 2.2 to 5.4 in steps of 0.4, 40,000 iterations each, 100 samples at the stable phase: the number of "
              "distinct programs falls as d2 grows (one program at 5.4); small d2 spreads the costs widely and changes program "
              "almost every cycle, large d2 gives near-optimal costs and repeats programs, trapped for long periods.\n";
-    const std::optional<json> c = result("csd");
-    if (!c) return missing("csd");
-    body_ << "\nOurs (the problem of Fig. 10):\n\n| d2 | distinct programs | median sampled cost | largest repeat count | finds the "
-             "model's optimum |\n|---|---|---|---|---|\n";
-    int at_top = -1, at_bottom = -1, rises = 0;
-    const json& runs = (*c)["d2_study"]["runs"];
-    for (const json& r : runs) {
-      std::vector<double> costs;
-      int repeat = 0;
-      for (const json& p : r["programs"]) {
-        for (int i = 0; i < p["count"].get<int>(); ++i) costs.push_back(num(p, "cost"));
-        repeat = std::max(repeat, p["count"].get<int>());
+    const auto runs = per_seed("csd", o_.learn_seeds);
+    if (runs.empty()) return missing(seeded("csd", figure_seed_));
+    // Per d2 (in the order of the study), over the models.
+    std::map<double, Spread> distinct, cost, repeat;
+    std::map<double, int> optimum;
+    Spread seconds;
+    for (const auto& [seed, c] : runs) {
+      seconds.add(num(c["d2_study"], "seconds"));
+      for (const json& r : c["d2_study"]["runs"]) {
+        const double d2 = std::round(num(r, "d2") * 10.0) / 10.0;
+        std::vector<double> costs;
+        int most = 0;
+        for (const json& p : r["programs"]) {
+          for (int i = 0; i < p["count"].get<int>(); ++i) costs.push_back(num(p, "cost"));
+          most = std::max(most, p["count"].get<int>());
+        }
+        distinct[d2].add(num(r, "distinct"));
+        cost[d2].add(median(costs));
+        repeat[d2].add(most);
+        optimum[d2] += r.value("found_optimum", false) ? 1 : 0;
       }
-      body_ << "| " << fixed(num(r, "d2"), 1) << " | " << r["distinct"] << " | " << fixed(median(costs), 4) << " | " << repeat << " | "
-            << (r.value("found_optimum", false) ? "yes" : "no") << " |\n";
-      if (&r == &runs.front()) at_bottom = r["distinct"].get<int>();
-      if (&r != &runs.front() && r["distinct"].get<int>() > at_top) ++rises;
-      at_top = r["distinct"].get<int>();
     }
-    claim("Fig. 12: distinct programs at the smallest and largest d2", "falls with d2; 1 at 5.4",
-          std::to_string(at_bottom) + " -> " + std::to_string(at_top) + " (" + std::to_string(rises) + " rise(s) on the way; one run)",
-          at_top < at_bottom ? (at_top == 1 ? "met" : "trend") : "not met");
-    body_ << "\nThe whole study took " << fixed(num((*c)["d2_study"], "seconds"), 2) << " s (" << (*c)["d2_study"]["iterations"]
-          << " iterations). Fig. 13 shows d2 = " << fixed(kFig13D2[0], 1) << ", " << fixed(kFig13D2[1], 1) << ", " << fixed(kFig13D2[2], 1) << ".\n";
-    command("csd");
-    figure(fs::path(step("csd")->dir) / "fig12_d2.png", "fig12_d2.png", "Fig. 12: distinct programs against d2");
-    figure(fs::path(step("csd")->dir) / "fig13_hist.png", "fig13_hist.png", "Fig. 13: cost and repeat histograms");
+    body_ << "\nOurs (the problem of Fig. 10 on each of " << runs.size() << " learned models):\n\n| d2 | distinct programs | median "
+             "sampled cost | largest repeat count | models whose search finds their optimum |\n|---|---|---|---|---|\n";
+    int rises = 0;
+    double previous = -1.0;
+    for (const auto& [d2, s] : distinct) {
+      body_ << "| " << fixed(d2, 1) << " | " << s.str(0) << " | " << cost[d2].str(4) << " | " << repeat[d2].str(0) << " | " << optimum[d2]
+            << " of " << runs.size() << " |\n";
+      if (previous >= 0.0 && s.med() > previous) ++rises;
+      previous = s.med();
+    }
+    const double bottom = distinct.begin()->second.med(), top = distinct.rbegin()->second.med();
+    claim("Fig. 12: distinct programs at the smallest and largest d2 (medians)", "falls with d2; 1 at 5.4",
+          fixed(bottom, 0) + " -> " + fixed(top, 0) + " (" + std::to_string(rises) + " rise(s) on the way)",
+          top < bottom ? (top <= 1.0 && rises == 0 ? "met" : "trend") : "not met");
+    body_ << "\nThe whole study took " << seconds.str(2) << " s per model (" << runs.front().second["d2_study"]["iterations"]
+          << " iterations). Figs. 12 and 13 (seed " << figure_seed_ << ") show d2 = " << fixed(kFig13D2[0], 1) << ", "
+          << fixed(kFig13D2[1], 1) << ", " << fixed(kFig13D2[2], 1) << " for Fig. 13.\n";
+    command(seeded("csd", figure_seed_));
+    figure(fs::path(step(seeded("csd", figure_seed_))->dir) / "fig12_d2.png", "fig12_d2.png", "Fig. 12: distinct programs against d2");
+    figure(fs::path(step(seeded("csd", figure_seed_))->dir) / "fig13_hist.png", "fig13_hist.png", "Fig. 13: cost and repeat histograms");
   }
 
   void fig15() {
@@ -503,18 +547,35 @@ class Report {
   }
 
   void bakeoff() {
-    const std::optional<json> c = result("csd");
-    if (!c || !c->contains("bakeoff")) return;
-    const json& b = (*c)["bakeoff"];
+    const auto runs = per_seed("csd", o_.learn_seeds);
+    if (runs.empty()) return;
+    // Per method, in the order of the first model's summary.
+    std::vector<std::string> methods;
+    std::map<std::string, int> optimal, problems;
+    std::map<std::string, Spread> excess, worst, ms;
+    for (const auto& [seed, c] : runs) {
+      if (!c.contains("bakeoff")) continue;
+      for (const json& m : c["bakeoff"]["summary"]) {
+        const std::string name = m["method"];
+        if (!problems.count(name)) methods.push_back(name);
+        optimal[name] += m["optimal_cost"].get<int>();
+        problems[name] += m["problems"].get<int>();
+        excess[name].add(num(m, "median_excess_cost"));
+        worst[name].add(num(m, "max_excess_cost"));
+        ms[name].add(num(m, "median_ms"));
+      }
+    }
+    if (methods.empty()) return;
     body_ << "\n## Beyond the paper: planner bake-off through the model\n\n"
-          << "The same " << b["summary"][0]["problems"] << " problems (start and goal from the test travels of seed " << figure_seed_
-          << "), " << b["iterations"] << " iterations or evaluations each; excess cost over the model's optimum (exhaustive search).\n\n"
+          << "On each of " << runs.size() << " learned models, the same problems for every method (start and goal from the "
+          << "model's test travels), " << runs.front().second["bakeoff"]["iterations"]
+          << " iterations or evaluations each; excess cost over the model's optimum (exhaustive search); per-model medians, "
+             "median [min, max] over the models.\n\n"
           << "| method | finds the model's optimum | median excess cost | max excess cost | median ms |\n|---|---|---|---|---|\n";
-    for (const json& m : b["summary"])
-      body_ << "| " << m["method"].get<std::string>() << " | " << m["optimal_cost"] << " of " << m["problems"] << " | "
-            << fixed(num(m, "median_excess_cost"), 4) << " | " << fixed(num(m, "max_excess_cost"), 4) << " | "
-            << fixed(num(m, "median_ms"), 2) << " |\n";
-    command("csd");
+    for (const std::string& m : methods)
+      body_ << "| " << m << " | " << optimal[m] << " of " << problems[m] << " | " << excess[m].str(4) << " | " << worst[m].str(4) << " | "
+            << ms[m].str(2) << " |\n";
+    command(seeded("csd", figure_seed_));
   }
 
   const ReportOptions& o_;
@@ -553,7 +614,7 @@ bool run_step(const ReportStep& s, dds::ShutdownGuard& guard) {
 
 }  // namespace
 
-std::vector<ReportStep> report_steps(const ReportOptions& o, const std::string& runs_dir, uint64_t figure_seed) {
+std::vector<ReportStep> report_steps(const ReportOptions& o, const std::string& runs_dir) {
   const fs::path runs(runs_dir);
   const std::string ws = o.workspace;
   std::vector<ReportStep> steps;
@@ -569,7 +630,6 @@ std::vector<ReportStep> report_steps(const ReportOptions& o, const std::string& 
     }
     steps.push_back({std::move(name), dir, std::move(result), std::move(args), std::move(model)});
   };
-  const std::string first_learn = std::to_string(parse_seed_range(o.learn_seeds).front());
   // Planning and recovery learn their own model on the final trial's dataset size.
   const std::string final_size = std::to_string(parse_size_list(o.trials, "--trials", 2).back());
   const std::vector<std::string> training{"--iterations", std::to_string(o.iterations), "--max-runs", std::to_string(o.max_runs)};
@@ -577,16 +637,19 @@ std::vector<ReportStep> report_steps(const ReportOptions& o, const std::string& 
     args.insert(args.end(), training.begin(), training.end());
     return args;
   };
-  add("wander", "wander.json", {"experiment", "wander", "--workspace", ws, "--seed", first_learn});
+  for (uint64_t seed : parse_seed_range(o.learn_seeds))
+    add("wander/seed-" + std::to_string(seed), "wander.json", {"experiment", "wander", "--workspace", ws, "--seed", std::to_string(seed)});
   for (const std::string recipe : {"paper", "improved"})
     add("learn-" + recipe, "summary.json",
         with_training({"experiment", "learn", "--workspace", ws, "--seeds", o.learn_seeds, "--recipe", recipe, "--trials", o.trials,
                        "--tests", std::to_string(o.tests)}));
-  const fs::path model_run = runs / "learn-improved" / ("seed-" + std::to_string(figure_seed));
-  add("csd", "csd.json",
-      {"experiment", "csd", "--checkpoint", (model_run / kCheckpoint).string(), "--sequence", (model_run / "learning.json").string(),
-       "--seed", std::to_string(figure_seed), "--d2-iterations", std::to_string(o.d2_iterations)},
-      (model_run / kCheckpoint).string(), false);
+  for (uint64_t seed : parse_seed_range(o.learn_seeds)) {
+    const fs::path run = runs / "learn-improved" / ("seed-" + std::to_string(seed));
+    add("csd/seed-" + std::to_string(seed), "csd.json",
+        {"experiment", "csd", "--checkpoint", (run / kCheckpoint).string(), "--sequence", (run / "learning.json").string(), "--seed",
+         std::to_string(seed), "--d2-iterations", std::to_string(o.d2_iterations)},
+        (run / kCheckpoint).string(), false);
+  }
   for (uint64_t seed : parse_seed_range(o.attractor_seeds)) {
     const fs::path run = runs / "learn-improved" / ("seed-" + std::to_string(seed));
     add("attractor/seed-" + std::to_string(seed), "attractor.json",
@@ -639,11 +702,10 @@ int run_report(const ReportOptions& options) {
   const std::vector<uint64_t> learn_seeds = parse_seed_range(o.learn_seeds);
   const fs::path sweep = fs::path(o.runs) / "learn-improved";
 
-  // Two passes: the steps on a learned model need the figure seed, known once the sweep is there.
+  // Two passes: first every step that learns (or needs no model), then those on learned models.
   int failed = 0;
+  const std::vector<ReportStep> steps = report_steps(o, o.runs);
   for (const bool on_model : {false, true}) {
-    const uint64_t figure_seed = median_mspe_seed(sweep.string(), learn_seeds, learn_seeds.front());
-    const std::vector<ReportStep> steps = report_steps(o, o.runs, figure_seed);
     for (size_t i = 0; i < steps.size(); ++i) {
       const ReportStep& s = steps[i];
       if (s.model.empty() == on_model) continue;
@@ -670,7 +732,6 @@ int run_report(const ReportOptions& options) {
     }
   }
   const uint64_t figure_seed = median_mspe_seed(sweep.string(), learn_seeds, learn_seeds.front());
-  const std::vector<ReportStep> steps = report_steps(o, o.runs, figure_seed);
   // The Table 1 figure: both sweeps' summaries beside the paper.
   const fs::path paper_summary = fs::path(o.runs) / "learn-paper" / "summary.json";
   const fs::path improved_summary = sweep / "summary.json";

@@ -46,9 +46,9 @@ struct ReportStep {
   std::string model;              // the checkpoint it runs on ("": it learns its own or needs none)
 };
 
-// The steps in the order they run; those on a learned model take the checkpoint of
-// `figure_seed`'s improved-recipe learning run.
-std::vector<ReportStep> report_steps(const ReportOptions& o, const std::string& runs_dir, uint64_t figure_seed);
+// The steps in the order they run; those on a learned model (csd, attractor) take the checkpoint
+// of the same seed's improved-recipe learning run, and run after the learning steps.
+std::vector<ReportStep> report_steps(const ReportOptions& o, const std::string& runs_dir);
 
 // The seed of the improved-recipe sweep in `sweep_dir` whose final-trial MSPE is the median of
 // the sweep (the lower of the middle two), so that the single-run figures show a typical model;
