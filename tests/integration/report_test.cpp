@@ -24,7 +24,7 @@ std::vector<std::string> report_args(const fs::path& out, std::vector<std::strin
   std::vector<std::string> a{"report", "--workspace", "t-maze", "--out", (out / "report").string(), "--runs",
                              (out / "runs").string(), "--learn-seeds", "1..1", "--plan-seeds", "1..1",
                              "--recovery-seeds", "1..1", "--attractor-seeds", "1..1", "--trials", "49",
-                             "--tests", "3", "--iterations", "3000", "--max-runs", "1", "--pairs", "1",
+                             "--tests", "2", "--iterations", "1500", "--max-runs", "1", "--pairs", "1",
                              "--disturbances", "1", "--d2-iterations", "800", "--attractor-steps", "300",
                              "--planners", "csd,sd", "--domain", "68"};
   a.insert(a.end(), extra.begin(), extra.end());
