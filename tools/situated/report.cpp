@@ -168,9 +168,13 @@ class Report {
     const ReportStep* s = step(name);
     return s ? load_json(fs::path(s->dir) / s->result) : std::nullopt;
   }
+  // The command of step `name`; for a step run once per seed (<prefix>/seed-S), the others differ
+  // only in the seed.
   void command(const std::string& name) {
     const ReportStep* s = step(name);
     if (!s) return;
+    if (name.find("/seed-") != std::string::npos)
+      body_ << "\nOne run per seed; for seed " << name.substr(name.rfind('-') + 1) << ":\n";
     // What ran, when the report ran it; else the command that makes it.
     const std::optional<json> rec = load_json(fs::path(s->dir) / kStepRecord);
     const std::string ran = rec && (*rec)["command"].is_string() ? (*rec)["command"].get<std::string>() : command_line(s->args);
@@ -237,7 +241,7 @@ class Report {
       sim.add(num(w, "sim_seconds"));
       collisions += w.value("collisions", 0);
     }
-    body_ << "\nOurs (" << runs.size() << " seeds, " << runs.front().second["events"] << " events each): " << branches.str(0)
+    body_ << "\nOurs (seeds " << o_.learn_seeds << ", " << runs.size() << " runs of " << runs.front().second["events"] << " events): " << branches.str(0)
           << " branches and " << terminals.str(0) << " terminal points, " << path.str(1) << " m travelled in " << sim.str(0)
           << " s simulated; " << collisions << " collisions in all. The figure: seed " << first << ".\n";
     claim("Fig. 3: travel under random branching, no collisions", "one travel", std::to_string(runs.size()) + " seeds, " +
@@ -328,7 +332,7 @@ class Report {
       if (all > 0) good.add(below / all);
       if (travels > 0) accurate.add(ok / travels);
     }
-    body_ << "\nOurs (improved recipe, final trial, " << trials.size() << " seeds): share of unit errors below 0.1 "
+    body_ << "\nOurs (improved recipe, final trial, seeds " << o_.learn_seeds << ", " << trials.size() << " runs): share of unit errors below 0.1 "
           << good.str(3) << "; share of situated test travels whose 7-step lookahead MSPE is below " << kGoodLookaheadMspe << ": "
           << accurate.str(2) << ".\n";
     claim("Fig. 6: unit lookahead errors below 0.1", "> 0.70", good.str(3), good.med() > kPaperFig6GoodShare ? "met" : "not met");
@@ -388,7 +392,7 @@ class Report {
       best_is_optimum += r["fig10"]["best"] == r["optimum"]["program"] ? 1 : 0;
     }
     const json& f = (*c)["fig10"];
-    body_ << "\nOurs (the learned model of each of " << runs.size() << " seeds, a start and a goal 2-5 events later from its test "
+    body_ << "\nOurs (the learned model of each of seeds " << o_.learn_seeds << ", " << runs.size() << " models; a start and a goal 2-5 events later from its test "
           << "travels): " << distinct.str(1) << " distinct programs at the stable phase in " << f["iterations"]
           << " iterations; the best equals the model's optimum (exhaustive search through the model) in " << best_is_optimum << " of "
           << runs.size() << "; " << ms.str(1) << " ms per run. The figure (seed " << figure_seed_ << "): " << f["programs"].size()
@@ -405,7 +409,7 @@ class Report {
           << "Paper (one goal): of the 4 programs found, 2 nearly optimal, 1 redundant, 1 to a wrong goal whose sensory image "
              "resembled the goal's. No success rate is given; issue 4 sets ours: 90% of goals with median optimality ratio "
              "<= 1.1.\n";
-    body_ << "\nOurs: per seed, learn (improved recipe, " << parse_size_list(o_.trials, "--trials", 2).back() << " samples), then "
+    body_ << "\nOurs: for each of seeds " << o_.plan_seeds << ", learn (improved recipe, " << parse_size_list(o_.trials, "--trials", 2).back() << " samples), then "
           << o_.pairs
           << " goals drawn from the true graph's distinguishable nodes; plan from the situated state, execute, judge by the true "
              "graph. Every distinct program the planner found for a goal is walked through the true graph (optimal / "
@@ -498,7 +502,7 @@ class Report {
         optimum[d2] += r.value("found_optimum", false) ? 1 : 0;
       }
     }
-    body_ << "\nOurs (the problem of Fig. 10 on each of " << runs.size() << " learned models):\n\n| d2 | distinct programs | median "
+    body_ << "\nOurs (the problem of Fig. 10 on the model of each of seeds " << o_.learn_seeds << ", " << runs.size() << " models):\n\n| d2 | distinct programs | median "
              "sampled cost | largest repeat count | models whose search finds their optimum |\n|---|---|---|---|---|\n";
     int rises = 0;
     double previous = -1.0;
@@ -536,7 +540,7 @@ class Report {
       ratio.add(num((*a)["between"], "ratio_to_floor"));
     }
     if (runs == 0) return missing("attractor/seed-" + std::to_string(parse_seed_range(o_.attractor_seeds).front()));
-    body_ << "\nOurs (" << runs << " learned models, 5 initial contexts each, independent random programs; docs/ATTRACTOR.md): one "
+    body_ << "\nOurs (the models of seeds " << o_.attractor_seeds << ", " << runs << " in all, 5 initial contexts each, independent random programs; docs/ATTRACTOR.md): one "
           << "invariant set in " << same << " of " << runs << " (between-orbit distance against a two-halves noise floor, ratio "
           << ratio.str(2) << "); correlation dimension of the pooled orbits " << dim.str(2) << ".\n";
     claim("Fig. 15: orbits from different contexts on one invariant set", "yes (one model)",
