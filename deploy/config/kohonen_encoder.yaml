@@ -20,5 +20,6 @@ train_after: 100  # profiles collected before the map is trained
 encoding.address_lo: 0.1  # sigmoid-range value of lattice coordinate 0
 encoding.address_hi: 0.9  # sigmoid-range value of lattice coordinate m-1
 encoding.distance_scale: 5  # m, travel distance mapped to address_hi
+encoding.soft_address: 0  # m, > 0: p^r is the mean of the node addresses weighted by a Gaussian of this width around the winner's distance (beyond the paper); 0: the winner's address
 encoding.terminal_flag: true  # the fifth sensory unit: a terminal-point flag
 state_dir: /situated/state/kohonen_encoder  # keep profiles.rec and codebook.bin here (empty: memory only)

@@ -34,6 +34,21 @@ Eigen::VectorXd address(const Codebook& codebook, const Eigen::Ref<const Eigen::
   return node_address(codebook.shape, winner(codebook, v), config);
 }
 
+Eigen::VectorXd soft_address(const Codebook& codebook, const Eigen::Ref<const Eigen::VectorXd>& v, double width,
+                             const AddressConfig& config) {
+  if (!(width > 0.0) || !std::isfinite(width)) throw std::invalid_argument("soft address width must be finite and > 0");
+  if (v.size() != codebook.dimension())
+    throw std::invalid_argument("soft address: input of " + std::to_string(v.size()) + " values, the codebook has " +
+                                std::to_string(codebook.dimension()));
+  const Eigen::VectorXd d2 = (codebook.weights.rowwise() - v.transpose()).rowwise().squaredNorm();
+  const double nearest = d2.minCoeff();
+  // Gaussian weights relative to the winner's distance (the winner has weight 1).
+  const Eigen::ArrayXd w = (-(d2.array() - nearest) / (2.0 * width * width)).exp();
+  Eigen::VectorXd a = Eigen::VectorXd::Zero(codebook.shape.dims);
+  for (int j = 0; j < codebook.nodes(); ++j) a += w[j] * node_address(codebook.shape, j, config);
+  return a / w.sum();
+}
+
 int nearest_node(const LatticeShape& shape, const Eigen::Ref<const Eigen::VectorXd>& a,
                  const AddressConfig& config) {
   validate(shape);

@@ -13,6 +13,8 @@ void validate(const EncodingConfig& cfg) {
   som::validate(cfg.address);
   if (!(cfg.distance_scale > 0.0) || !std::isfinite(cfg.distance_scale))
     throw std::invalid_argument("encoding.distance_scale must be a finite number > 0 m");
+  if (!(cfg.soft_address >= 0.0) || !std::isfinite(cfg.soft_address))
+    throw std::invalid_argument("encoding.soft_address must be a finite number >= 0 m");
 }
 
 int sensory_units(const som::Codebook& codebook, const EncodingConfig& cfg) {
@@ -30,9 +32,10 @@ Encoded encode(const som::Codebook& codebook, const Eigen::Ref<const Eigen::Vect
   const double lo = cfg.address.lo, hi = cfg.address.hi;
   Encoded e;
   e.winner = som::winner(codebook, profile);
-  const Eigen::VectorXd pr = som::node_address(codebook.shape, e.winner, cfg.address);
+  const Eigen::VectorXd pr = cfg.soft_address > 0.0 ? som::soft_address(codebook, profile, cfg.soft_address, cfg.address)
+                                                     : som::node_address(codebook.shape, e.winner, cfg.address);
   e.p.resize(sensory_units(codebook, cfg));
-  // p^r: the winner's lattice address.
+  // p^r: the winner's lattice address (or the soft address).
   e.p.head(pr.size()) = pr;
   // p^l: the local travel distance, scaled into [lo, hi].
   e.p[pr.size()] = lo + (hi - lo) * std::min(travel_distance / cfg.distance_scale, 1.0);

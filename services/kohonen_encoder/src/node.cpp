@@ -39,6 +39,9 @@ void declare(service::Params& p, NodeConfig& c) {
   p.add("encoding.address_lo", &c.encoding.address.lo, "sigmoid-range value of lattice coordinate 0");
   p.add("encoding.address_hi", &c.encoding.address.hi, "sigmoid-range value of lattice coordinate m-1");
   p.add("encoding.distance_scale", &c.encoding.distance_scale, "m, travel distance mapped to address_hi");
+  p.add("encoding.soft_address", &c.encoding.soft_address,
+        "m, > 0: p^r is the mean of the node addresses weighted by a Gaussian of this width around the winner's distance "
+        "(beyond the paper); 0: the winner's address");
   p.add("encoding.terminal_flag", &c.encoding.terminal_flag, "the fifth sensory unit: a terminal-point flag");
   p.add("state_dir", &c.state_dir, "keep profiles.rec and codebook.bin here (empty: memory only)");
 }

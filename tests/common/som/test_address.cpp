@@ -63,6 +63,31 @@ TEST(SomAddress, DecodeGivesThePrototype) {
   EXPECT_EQ(proto, cb.weights.row(node).transpose());
 }
 
+TEST(SomAddress, SoftAddressIsTheWinnersWhenNarrowAndMovesSmoothlyBetweenNodes) {
+  const Codebook cb = identity_codebook();  // nodes 1 input unit apart
+  const Eigen::Vector3d on_node(2.0, 3.0, 1.0);
+  // Narrow: the winner's address.
+  EXPECT_TRUE(soft_address(cb, on_node, 0.05).isApprox(address(cb, on_node), 1e-9));
+  // Halfway between two nodes along axis 0: the mean of their addresses, where the winner jumps.
+  const Eigen::Vector3d halfway(2.5, 3.0, 1.0);
+  const Eigen::VectorXd a = soft_address(cb, halfway, 0.3);
+  const Eigen::VectorXd lo = node_address(cb.shape, node_index(cb.shape, Eigen::Vector3i(2, 3, 1)));
+  const Eigen::VectorXd hi = node_address(cb.shape, node_index(cb.shape, Eigen::Vector3i(3, 3, 1)));
+  EXPECT_NEAR(a(0), 0.5 * (lo(0) + hi(0)), 1e-9);
+  EXPECT_NEAR(a(1), lo(1), 1e-9);
+  EXPECT_NEAR(a(2), lo(2), 1e-9);
+  // Moving the input a little moves the soft address a little (no jump across the boundary).
+  const Eigen::VectorXd left = soft_address(cb, Eigen::Vector3d(2.49, 3.0, 1.0), 0.3);
+  const Eigen::VectorXd right = soft_address(cb, Eigen::Vector3d(2.51, 3.0, 1.0), 0.3);
+  EXPECT_LT((right - left).norm(), 0.01);
+  EXPECT_GT((address(cb, Eigen::Vector3d(2.51, 3.0, 1.0)) - address(cb, Eigen::Vector3d(2.49, 3.0, 1.0))).norm(), 0.1);
+  // Stays inside the address range.
+  EXPECT_GE(a.minCoeff(), address_config_defaults().lo);
+  EXPECT_LE(a.maxCoeff(), address_config_defaults().hi);
+  EXPECT_THROW(soft_address(cb, halfway, 0.0), std::invalid_argument);
+  EXPECT_THROW(soft_address(cb, Eigen::Vector2d(1.0, 1.0), 0.3), std::invalid_argument);
+}
+
 TEST(SomAddress, OneDimensionalLattice) {
   const LatticeShape shape{1, 5};
   for (int j = 0; j < 5; ++j) {

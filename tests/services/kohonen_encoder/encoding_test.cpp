@@ -68,3 +68,25 @@ TEST(Encoding, BadInputIsNamed) {
     EXPECT_NE(std::string(ex.what()).find("distance_scale"), std::string::npos);
   }
 }
+
+TEST(Encoding, SoftAddressReplacesOnlyTheLatticeUnits) {
+  const som::Codebook cb = ramp();
+  ke::EncodingConfig cfg = ke::default_encoding_config();
+  cfg.soft_address = 2.0;  // input units: the ramp's nodes are sqrt(24) apart per step
+  const Eigen::VectorXd v = Eigen::VectorXd::Constant(24, 7.5);  // halfway between nodes 7 and 8
+  const ke::Encoded e = ke::encode(cb, v, 2.5, true, cfg);
+  EXPECT_EQ(e.winner, 7);  // the winner is still reported (lower index on a tie)
+  EXPECT_TRUE(e.p.head(3).isApprox(som::soft_address(cb, v, 2.0, cfg.address)));
+  const Eigen::VectorXd a7 = som::node_address(cb.shape, 7, cfg.address), a8 = som::node_address(cb.shape, 8, cfg.address);
+  EXPECT_NEAR(e.p[0], 0.5 * (a7[0] + a8[0]), 0.02);  // between the two winners' coordinates
+  EXPECT_NEAR(e.p[3], 0.5, 1e-12);
+  EXPECT_DOUBLE_EQ(e.p[4], 0.9);
+  ke::EncodingConfig bad = cfg;
+  bad.soft_address = -1.0;
+  try {
+    ke::validate(bad);
+    FAIL();
+  } catch (const std::invalid_argument& ex) {
+    EXPECT_NE(std::string(ex.what()).find("soft_address"), std::string::npos);
+  }
+}

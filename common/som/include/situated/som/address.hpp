@@ -29,6 +29,14 @@ Eigen::VectorXd node_address(const LatticeShape& shape, int node,
 Eigen::VectorXd address(const Codebook& codebook, const Eigen::Ref<const Eigen::VectorXd>& v,
                         const AddressConfig& config = address_config_defaults());
 
+// A soft address (beyond the paper): the mean of the nodes' addresses weighted by
+// exp(-(d_j^2 - d_min^2) / (2 width^2)), d_j the distance from v to node j's reference vector.
+// A profile halfway between two nodes gets an address between theirs instead of jumping from
+// one to the other between visits; width -> 0 gives the winner's address. width in input units
+// (m for range profiles), > 0; throws std::invalid_argument otherwise.
+Eigen::VectorXd soft_address(const Codebook& codebook, const Eigen::Ref<const Eigen::VectorXd>& v, double width,
+                             const AddressConfig& config = address_config_defaults());
+
 // The node whose address is nearest (Euclidean) to a: each axis rounded to the nearest lattice
 // coordinate (halves away from zero), clamped to 0..m-1, so any finite a has an answer (an RNN
 // prediction need not sit on the grid). Throws std::invalid_argument for a size mismatch or a

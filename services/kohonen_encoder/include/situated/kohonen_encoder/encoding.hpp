@@ -17,6 +17,8 @@ struct EncodingConfig {
   som::AddressConfig address;   // lattice coordinate -> [lo, hi]
   double distance_scale = 5.0;  // m: travel distances 0..scale map linearly to [lo, hi], longer ones to hi
   bool terminal_flag = true;    // the fifth unit: lo at a branch, hi at a terminal point
+  double soft_address = 0.0;    // m: > 0 gives p^r as som::soft_address of this width (beyond the
+                                // paper: no jumps between neighbouring winners); 0 the winner's address
 };
 EncodingConfig default_encoding_config();
 void validate(const EncodingConfig& cfg);  // throws std::invalid_argument naming the field
