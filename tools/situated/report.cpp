@@ -205,7 +205,7 @@ class Report {
              "measured over seeds: cells are median [min, max] over the seeds named in each section. "
              "Made by\n\n```\n"
           << "situated report --workspace " << o_.workspace << " --out " << out_.string() << " --runs " << runs_.string()
-          << " --tests " << o_.tests << " --iterations " << o_.iterations << " --max-runs " << o_.max_runs << " --learn-seeds " << o_.learn_seeds << " --plan-seeds " << o_.plan_seeds << " --recovery-seeds "
+          << " --tests " << o_.tests << " --iterations " << o_.iterations << " --max-runs " << o_.max_runs << " --planners " << o_.planners << " --learn-seeds " << o_.learn_seeds << " --plan-seeds " << o_.plan_seeds << " --recovery-seeds "
           << o_.recovery_seeds << " --attractor-seeds " << o_.attractor_seeds << " --trials " << o_.trials << " --pairs "
           << o_.pairs << " --disturbances " << o_.disturbances << " --d2-iterations " << o_.d2_iterations
           << " --attractor-steps " << o_.attractor_steps << "\n```\n\n"
