@@ -35,6 +35,11 @@ constexpr std::chrono::milliseconds kPollInterval{200};
 // A learned model's files inside a learning run's directory.
 const fs::path kCheckpoint = fs::path("state") / "trainer" / "model.ckpt";
 
+// The sub-folder of one seed, as the experiments' --seeds write them, and a step run once per seed.
+std::string seed_dir(uint64_t seed) { return "seed-" + std::to_string(seed); }
+std::string seeded(const std::string& prefix, uint64_t seed) { return prefix + "/" + seed_dir(seed); }
+uint64_t first_seed(const std::string& seeds) { return parse_seed_range(seeds).front(); }
+
 std::optional<json> load_json(const fs::path& file) {
   std::ifstream in(file);
   if (!in) return std::nullopt;
@@ -126,13 +131,10 @@ std::vector<const PlannerVariant*> chosen_planners(const ReportOptions& o) {
 
 class Report {
  public:
-  Report(const ReportOptions& o, fs::path runs, uint64_t figure_seed, const std::vector<ReportStep>& steps, fs::path out)
-      : o_(o), runs_(std::move(runs)), figure_seed_(figure_seed), out_(std::move(out)) {
-    for (const ReportStep& s : steps) {
-      steps_[s.name] = s;
-      order_.push_back(s.name);
-    }
+  Report(const ReportOptions& o, fs::path runs, const std::vector<ReportStep>& steps, fs::path out)
+      : o_(o), runs_(std::move(runs)), out_(std::move(out)), steps_(steps) {
     fs::create_directories(out_ / "figures");
+    load_final_trials();
   }
 
   std::string markdown() {
@@ -149,11 +151,10 @@ class Report {
     std::ostringstream all;
     all << head_.str() << "\n## Summary\n\n" << summary_.str() << "\n" << body_.str();
     all << "\n## Steps\n\n| step | directory | state | wall s |\n|---|---|---|---|\n";
-    for (const std::string& name : order_) {
-      const ReportStep& s = steps_.at(name);
-      const std::optional<json> rec = load_json(fs::path(s.dir) / kStepRecord);
+    for (const ReportStep& s : steps_) {
+      const std::optional<json>& rec = file(fs::path(s.dir) / kStepRecord);
       const bool done = fs::exists(fs::path(s.dir) / s.result);
-      all << "| " << name << " | `" << s.dir << "` | " << (done ? (rec ? "run by the report" : "collected") : "not run") << " | "
+      all << "| " << s.name << " | `" << s.dir << "` | " << (done ? (rec ? "run by the report" : "collected") : "not run") << " | "
           << (rec ? fixed(num(*rec, "seconds"), 0) : "-") << " |\n";
     }
     return all.str();
@@ -161,12 +162,18 @@ class Report {
 
  private:
   const ReportStep* step(const std::string& name) const {
-    const auto it = steps_.find(name);
-    return it == steps_.end() ? nullptr : &it->second;
+    const auto it = std::find_if(steps_.begin(), steps_.end(), [&](const ReportStep& s) { return s.name == name; });
+    return it == steps_.end() ? nullptr : &*it;
   }
-  std::optional<json> result(const std::string& name) const {
+  // A result file, read once however many sections use it.
+  const std::optional<json>& file(const fs::path& path) {
+    const auto it = files_.find(path);
+    return it != files_.end() ? it->second : files_.emplace(path, load_json(path)).first->second;
+  }
+  const std::optional<json>& result(const std::string& name) {
+    static const std::optional<json> kNone;
     const ReportStep* s = step(name);
-    return s ? load_json(fs::path(s->dir) / s->result) : std::nullopt;
+    return s ? file(fs::path(s->dir) / s->result) : kNone;
   }
   // The command of step `name`; for a step run once per seed (<prefix>/seed-S), the others differ
   // only in the seed.
@@ -176,7 +183,7 @@ class Report {
     if (name.find("/seed-") != std::string::npos)
       body_ << "\nOne run per seed; for seed " << name.substr(name.rfind('-') + 1) << ":\n";
     // What ran, when the report ran it; else the command that makes it.
-    const std::optional<json> rec = load_json(fs::path(s->dir) / kStepRecord);
+    const std::optional<json>& rec = file(fs::path(s->dir) / kStepRecord);
     const std::string ran = rec && (*rec)["command"].is_string() ? (*rec)["command"].get<std::string>() : command_line(s->args);
     body_ << "\n```\n" << ran << "\n```\n";
   }
@@ -218,30 +225,30 @@ class Report {
   }
 
   // The results of the steps <prefix>/seed-S for the seeds of `seeds` that have one.
-  std::vector<std::pair<uint64_t, json>> per_seed(const std::string& prefix, const std::string& seeds) const {
-    std::vector<std::pair<uint64_t, json>> r;
+  std::vector<std::pair<uint64_t, const json*>> per_seed(const std::string& prefix, const std::string& seeds) {
+    std::vector<std::pair<uint64_t, const json*>> r;
     for (uint64_t seed : parse_seed_range(seeds))
-      if (std::optional<json> j = result(prefix + "/seed-" + std::to_string(seed))) r.emplace_back(seed, std::move(*j));
+      if (const std::optional<json>& j = result(seeded(prefix, seed))) r.emplace_back(seed, &*j);
     return r;
   }
-  std::string seeded(const std::string& prefix, uint64_t seed) const { return prefix + "/seed-" + std::to_string(seed); }
 
   void fig3() {
     body_ << "\n## Fig. 3: a travel and its sensory flow\n\n"
           << "Paper: an example of the robot's travel under random branching, and the sensory flow along it.\n";
     const auto runs = per_seed("wander", o_.learn_seeds);
-    const uint64_t first = parse_seed_range(o_.learn_seeds).front();
+    const uint64_t first = first_seed(o_.learn_seeds);
     if (runs.empty()) return missing(seeded("wander", first));
     Spread branches, terminals, path, sim;
     int collisions = 0;
-    for (const auto& [seed, w] : runs) {
+    for (const auto& [seed, run] : runs) {
+      const json& w = *run;
       branches.add(num(w, "branch_events"));
       terminals.add(num(w, "terminal_events"));
       path.add(num(w, "path_m"));
       sim.add(num(w, "sim_seconds"));
       collisions += w.value("collisions", 0);
     }
-    body_ << "\nOurs (seeds " << o_.learn_seeds << ", " << runs.size() << " runs of " << runs.front().second["events"] << " events): " << branches.str(0)
+    body_ << "\nOurs (seeds " << o_.learn_seeds << ", " << runs.size() << " runs of " << (*runs.front().second)["events"] << " events): " << branches.str(0)
           << " branches and " << terminals.str(0) << " terminal points, " << path.str(1) << " m travelled in " << sim.str(0)
           << " s simulated; " << collisions << " collisions in all. The figure: seed " << first << ".\n";
     claim("Fig. 3: travel under random branching, no collisions", "one travel", std::to_string(runs.size()) + " seeds, " +
@@ -260,7 +267,7 @@ class Report {
       const std::string name = "learn-" + recipe;
       body_ << "\n### " << (recipe == "paper" ? "The paper's recipe" : "Improved recipe (warm-up closed loop, stride 2, Adam)")
             << "\n";
-      const std::optional<json> s = result(name);
+      const std::optional<json>& s = result(name);
       if (!s) {
         missing(name);
         continue;
@@ -296,23 +303,33 @@ class Report {
     figure(runs_ / "table1.png", "table1.png", "Table 1: MSPE and steps to situate against samples, both recipes, beside the paper");
   }
 
-  // The per-seed learning runs of the improved sweep's final trial.
-  std::vector<std::pair<uint64_t, json>> final_trials(const std::string& sweep) const {
-    std::vector<std::pair<uint64_t, json>> r;
-    const ReportStep* s = step(sweep);
-    if (!s) return r;
+  // The final trial of each seed of the improved sweep, read once: Figs. 6 and 7, and the figure
+  // seed, the seed whose final-trial MSPE is the sweep's median (the lower of the middle two)
+  // among those with a model, so that the single-run figures show a typical model (the first
+  // learning seed while the sweep has not run).
+  void load_final_trials() {
+    figure_seed_ = first_seed(o_.learn_seeds);
+    const ReportStep* sweep = step("learn-improved");
+    if (!sweep) return;
+    std::vector<std::pair<double, uint64_t>> by_mspe;
     for (uint64_t seed : parse_seed_range(o_.learn_seeds)) {
-      const std::optional<json> l = load_json(fs::path(s->dir) / ("seed-" + std::to_string(seed)) / "learning.json");
-      if (l && l->contains("trials") && !(*l)["trials"].empty()) r.emplace_back(seed, (*l)["trials"].back());
+      const fs::path dir = fs::path(sweep->dir) / seed_dir(seed);
+      const std::optional<json> l = load_json(dir / "learning.json");
+      if (!l || !l->contains("trials") || (*l)["trials"].empty()) continue;
+      final_trials_.emplace_back(seed, (*l)["trials"].back());
+      const double mspe = num(final_trials_.back().second, "mspe");
+      if (std::isfinite(mspe) && fs::exists(dir / kCheckpoint)) by_mspe.emplace_back(mspe, seed);
     }
-    return r;
+    if (by_mspe.empty()) return;
+    std::sort(by_mspe.begin(), by_mspe.end());
+    figure_seed_ = by_mspe[(by_mspe.size() - 1) / 2].second;
   }
 
   void fig6_fig7() {
     body_ << "\n## Figs. 6 and 7: prediction error and lookahead\n\n"
           << "Paper (final trial): more than 70% of the unit prediction errors below 0.1 (Fig. 6); a lookahead for the program "
              "1100111 that \"agrees very well\" with the sensory sequence the robot then met (Fig. 7).\n";
-    const auto trials = final_trials("learn-improved");
+    const auto& trials = final_trials_;
     if (trials.empty()) return missing("learn-improved");
     Spread good, accurate;
     for (const auto& [seed, t] : trials) {
@@ -339,9 +356,9 @@ class Report {
     claim("Fig. 7: situated test travels with an accurate 7-step lookahead (MSPE < 0.01)", "\"agrees very well\" (one travel)",
           accurate.str(2), "measured");
     command("learn-improved");
-    const fs::path seed_dir = fs::path(step("learn-improved")->dir) / ("seed-" + std::to_string(figure_seed_));
-    figure(seed_dir / "fig6_error_histogram.png", "fig6_error_histogram.png", "Fig. 6: lookahead error histogram");
-    figure(seed_dir / "fig7b_lookahead.png", "fig7b_lookahead.png", "Fig. 7 b: lookahead against actual");
+    const fs::path run = fs::path(step("learn-improved")->dir) / seed_dir(figure_seed_);
+    figure(run / "fig6_error_histogram.png", "fig6_error_histogram.png", "Fig. 6: lookahead error histogram");
+    figure(run / "fig7b_lookahead.png", "fig7b_lookahead.png", "Fig. 7 b: lookahead against actual");
   }
 
   void fig8() {
@@ -353,7 +370,7 @@ class Report {
     int placed = 0, lost = 0, recovered = 0;
     Spread after, lost_steps;
     for (uint64_t seed : parse_seed_range(o_.recovery_seeds)) {
-      const std::optional<json> r = load_json(fs::path(s->dir) / ("seed-" + std::to_string(seed)) / "recovery.json");
+      const std::optional<json>& r = file(fs::path(s->dir) / seed_dir(seed) / "recovery.json");
       if (!r) continue;
       for (const json& d : (*r)["disturbances"]) {
         if (!d.value("placed", false)) continue;
@@ -373,7 +390,7 @@ class Report {
           std::to_string(recovered) + " of " + std::to_string(lost) + " lost; " + after.str(1) + " events after removal",
           lost > 0 && recovered == lost ? "met" : "partly");
     command("recovery");
-    figure(fs::path(s->dir) / ("seed-" + std::to_string(parse_seed_range(o_.recovery_seeds).front())) / "recovery_fig8.png",
+    figure(fs::path(s->dir) / seed_dir(first_seed(o_.recovery_seeds)) / "recovery_fig8.png",
            "fig8_recovery.png", "Fig. 8 b: actual against predicted per branch step, one seed");
   }
 
@@ -382,11 +399,12 @@ class Report {
           << "Paper: 2,500 CSD iterations from A to the dead end B; " << kPaperFig10Programs
           << " distinct motor programs at the stable phase (101, 01010, 110, 00).\n";
     const auto runs = per_seed("csd", o_.learn_seeds);
-    const std::optional<json> c = result(seeded("csd", figure_seed_));
+    const std::optional<json>& c = result(seeded("csd", figure_seed_));
     if (runs.empty() || !c) return missing(seeded("csd", figure_seed_));
     Spread distinct, ms;
     int best_is_optimum = 0;
-    for (const auto& [seed, r] : runs) {
+    for (const auto& [seed, run] : runs) {
+      const json& r = *run;
       distinct.add(static_cast<double>(r["fig10"]["programs"].size()));
       ms.add(num(r["fig10"], "ms"));
       best_is_optimum += r["fig10"]["best"] == r["optimum"]["program"] ? 1 : 0;
@@ -424,12 +442,10 @@ class Report {
       const std::string search = planner.name;
       Spread success, ratio, ms, found;
       std::map<std::string, int> verdicts, misses;
-      int seeds = 0;
+      const auto runs = per_seed("plan-" + search, o_.plan_seeds);
+      const size_t seeds = runs.size();
       bool judged = false;  // runs older than the miss classification have none
-      for (uint64_t seed : parse_seed_range(o_.plan_seeds)) {
-        const std::optional<json> p = result("plan-" + search + "/seed-" + std::to_string(seed));
-        if (!p) continue;
-        ++seeds;
+      for (const auto& [seed, p] : runs) {
         success.add(num(*p, "success_rate"));
         ratio.add(num(*p, "median_optimality_ratio"));
         ms.add(num(*p, "median_plan_ms"));
@@ -466,11 +482,11 @@ class Report {
         claim("Planning: goals reached by exhaustive search through the same model", "-", success.str(2), "measured");
       }
     }
-    if (!any) return missing("plan-csd/seed-" + std::to_string(parse_seed_range(o_.plan_seeds).front()));
-    command("plan-csd/seed-" + std::to_string(parse_seed_range(o_.plan_seeds).front()));
+    const std::string first = seeded("plan-csd", first_seed(o_.plan_seeds));
+    if (!any) return missing(first);
+    command(first);
     body_ << "(one run per seed and planner; the others with `--search sd|random|annealing|exhaustive`, or `--set "
              "chaotic_planner.monitor=true`)\n";
-    const std::string first = "plan-csd/seed-" + std::to_string(parse_seed_range(o_.plan_seeds).front());
     if (const ReportStep* s = step(first))
       figure(fs::path(s->dir) / "fig11.png", "fig11_programs.png", "Fig. 11: the programs found for one goal, walked through the true graph");
   }
@@ -486,7 +502,8 @@ class Report {
     std::map<double, Spread> distinct, cost, repeat;
     std::map<double, int> optimum;
     Spread seconds;
-    for (const auto& [seed, c] : runs) {
+    for (const auto& [seed, run] : runs) {
+      const json& c = *run;
       seconds.add(num(c["d2_study"], "seconds"));
       for (const json& r : c["d2_study"]["runs"]) {
         const double d2 = std::round(num(r, "d2") * 10.0) / 10.0;
@@ -516,7 +533,7 @@ class Report {
     claim("Fig. 12: distinct programs at the smallest and largest d2 (medians)", "falls with d2; 1 at 5.4",
           fixed(bottom, 0) + " -> " + fixed(top, 0) + " (" + std::to_string(rises) + " rise(s) on the way)",
           top < bottom ? (top <= 1.0 && rises == 0 ? "met" : "trend") : "not met");
-    body_ << "\nThe whole study took " << seconds.str(2) << " s per model (" << runs.front().second["d2_study"]["iterations"]
+    body_ << "\nThe whole study took " << seconds.str(2) << " s per model (" << (*runs.front().second)["d2_study"]["iterations"]
           << " iterations). Figs. 12 and 13 (seed " << figure_seed_ << ") show d2 = " << fixed(kFig13D2[0], 1) << ", "
           << fixed(kFig13D2[1], 1) << ", " << fixed(kFig13D2[2], 1) << " for Fig. 13.\n";
     command(seeded("csd", figure_seed_));
@@ -531,21 +548,19 @@ class Report {
              "one-dimensional structure.\n";
     int runs = 0, same = 0;
     Spread dim, ratio;
-    for (uint64_t seed : parse_seed_range(o_.attractor_seeds)) {
-      const std::optional<json> a = result("attractor/seed-" + std::to_string(seed));
-      if (!a) continue;
+    for (const auto& [seed, a] : per_seed("attractor", o_.attractor_seeds)) {
       ++runs;
       if ((*a)["between"].value("same_invariant_set", false)) ++same;
       dim.add(num((*a)["pooled"]["correlation"], "dimension"));
       ratio.add(num((*a)["between"], "ratio_to_floor"));
     }
-    if (runs == 0) return missing("attractor/seed-" + std::to_string(parse_seed_range(o_.attractor_seeds).front()));
+    const std::string first = seeded("attractor", first_seed(o_.attractor_seeds));
+    if (runs == 0) return missing(first);
     body_ << "\nOurs (the models of seeds " << o_.attractor_seeds << ", " << runs << " in all, 5 initial contexts each, independent random programs; docs/ATTRACTOR.md): one "
           << "invariant set in " << same << " of " << runs << " (between-orbit distance against a two-halves noise floor, ratio "
           << ratio.str(2) << "); correlation dimension of the pooled orbits " << dim.str(2) << ".\n";
     claim("Fig. 15: orbits from different contexts on one invariant set", "yes (one model)",
           std::to_string(same) + " of " + std::to_string(runs) + " models; dimension " + dim.str(2), same == runs ? "met" : "partly");
-    const std::string first = "attractor/seed-" + std::to_string(parse_seed_range(o_.attractor_seeds).front());
     command(first);
     figure(fs::path(step(first)->dir) / "attractor_fig15.png", "fig15_attractor.png", "Fig. 15: context orbits from 5 initial contexts");
   }
@@ -557,7 +572,8 @@ class Report {
     std::vector<std::string> methods;
     std::map<std::string, int> optimal, problems;
     std::map<std::string, Spread> excess, worst, ms;
-    for (const auto& [seed, c] : runs) {
+    for (const auto& [seed, run] : runs) {
+      const json& c = *run;
       if (!c.contains("bakeoff")) continue;
       for (const json& m : c["bakeoff"]["summary"]) {
         const std::string name = m["method"];
@@ -572,7 +588,7 @@ class Report {
     if (methods.empty()) return;
     body_ << "\n## Beyond the paper: planner bake-off through the model\n\n"
           << "On each of " << runs.size() << " learned models, the same problems for every method (start and goal from the "
-          << "model's test travels), " << runs.front().second["bakeoff"]["iterations"]
+          << "model's test travels), " << (*runs.front().second)["bakeoff"]["iterations"]
           << " iterations or evaluations each; excess cost over the model's optimum (exhaustive search); per-model medians, "
              "median [min, max] over the models.\n\n"
           << "| method | finds the model's optimum | median excess cost | max excess cost | median ms |\n|---|---|---|---|---|\n";
@@ -584,10 +600,11 @@ class Report {
 
   const ReportOptions& o_;
   fs::path runs_;
-  uint64_t figure_seed_;
   fs::path out_;
-  std::map<std::string, ReportStep> steps_;
-  std::vector<std::string> order_;  // the steps in the order they run
+  std::vector<ReportStep> steps_;  // in the order they run
+  std::map<fs::path, std::optional<json>> files_;
+  std::vector<std::pair<uint64_t, json>> final_trials_;
+  uint64_t figure_seed_ = 0;
   std::ostringstream head_, summary_, body_;
 };
 
@@ -642,21 +659,21 @@ std::vector<ReportStep> report_steps(const ReportOptions& o, const std::string& 
     return args;
   };
   for (uint64_t seed : parse_seed_range(o.learn_seeds))
-    add("wander/seed-" + std::to_string(seed), "wander.json", {"experiment", "wander", "--workspace", ws, "--seed", std::to_string(seed)});
+    add(seeded("wander", seed), "wander.json", {"experiment", "wander", "--workspace", ws, "--seed", std::to_string(seed)});
   for (const std::string recipe : {"paper", "improved"})
     add("learn-" + recipe, "summary.json",
         with_training({"experiment", "learn", "--workspace", ws, "--seeds", o.learn_seeds, "--recipe", recipe, "--trials", o.trials,
                        "--tests", std::to_string(o.tests)}));
   for (uint64_t seed : parse_seed_range(o.learn_seeds)) {
-    const fs::path run = runs / "learn-improved" / ("seed-" + std::to_string(seed));
-    add("csd/seed-" + std::to_string(seed), "csd.json",
+    const fs::path run = runs / "learn-improved" / seed_dir(seed);
+    add(seeded("csd", seed), "csd.json",
         {"experiment", "csd", "--checkpoint", (run / kCheckpoint).string(), "--sequence", (run / "learning.json").string(), "--seed",
          std::to_string(seed), "--d2-iterations", std::to_string(o.d2_iterations)},
         (run / kCheckpoint).string(), false);
   }
   for (uint64_t seed : parse_seed_range(o.attractor_seeds)) {
-    const fs::path run = runs / "learn-improved" / ("seed-" + std::to_string(seed));
-    add("attractor/seed-" + std::to_string(seed), "attractor.json",
+    const fs::path run = runs / "learn-improved" / seed_dir(seed);
+    add(seeded("attractor", seed), "attractor.json",
         {"experiment", "attractor", "--checkpoint", (run / kCheckpoint).string(), "--sequence", (run / "learning.json").string(),
          "--seed", std::to_string(seed), "--steps", std::to_string(o.attractor_steps)},
         (run / kCheckpoint).string());
@@ -670,28 +687,14 @@ std::vector<ReportStep> report_steps(const ReportOptions& o, const std::string& 
       std::vector<std::string> args{"experiment", "plan", "--workspace", ws, "--seed", std::to_string(seed), "--trials", final_size,
                                     "--pairs", std::to_string(o.pairs)};
       args.insert(args.end(), planner.args.begin(), planner.args.end());
-      add(std::string("plan-") + planner.name + "/seed-" + std::to_string(seed), "planning.json", with_training(std::move(args)));
+      add(seeded(std::string("plan-") + planner.name, seed), "planning.json", with_training(std::move(args)));
     }
   return steps;
 }
 
-uint64_t median_mspe_seed(const std::string& sweep_dir, const std::vector<uint64_t>& seeds, uint64_t fallback) {
-  std::vector<std::pair<double, uint64_t>> v;
-  for (uint64_t seed : seeds) {
-    const std::optional<json> l = load_json(fs::path(sweep_dir) / ("seed-" + std::to_string(seed)) / "learning.json");
-    if (!l || !l->contains("trials") || (*l)["trials"].empty()) continue;
-    const double mspe = num((*l)["trials"].back(), "mspe");
-    if (std::isfinite(mspe) && fs::exists(fs::path(sweep_dir) / ("seed-" + std::to_string(seed)) / kCheckpoint))
-      v.emplace_back(mspe, seed);
-  }
-  if (v.empty()) return fallback;
-  std::sort(v.begin(), v.end());
-  return v[(v.size() - 1) / 2].second;
-}
-
-std::string report_markdown(const ReportOptions& o, const std::string& runs_dir, uint64_t figure_seed,
-                            const std::vector<ReportStep>& steps, const std::string& out_dir) {
-  return Report(o, runs_dir, figure_seed, steps, out_dir).markdown();
+std::string report_markdown(const ReportOptions& o, const std::string& runs_dir, const std::vector<ReportStep>& steps,
+                            const std::string& out_dir) {
+  return Report(o, runs_dir, steps, out_dir).markdown();
 }
 
 int run_report(const ReportOptions& options) {
@@ -703,7 +706,6 @@ int run_report(const ReportOptions& options) {
   chosen_planners(o);
   workspace::resolve_workspace(o.workspace, workspace::default_search_dirs());
   dds::ShutdownGuard guard;
-  const std::vector<uint64_t> learn_seeds = parse_seed_range(o.learn_seeds);
   const fs::path sweep = fs::path(o.runs) / "learn-improved";
 
   // Two passes: first every step that learns (or needs no model), then those on learned models.
@@ -735,7 +737,6 @@ int run_report(const ReportOptions& options) {
       }
     }
   }
-  const uint64_t figure_seed = median_mspe_seed(sweep.string(), learn_seeds, learn_seeds.front());
   // The Table 1 figure: both sweeps' summaries beside the paper.
   const fs::path paper_summary = fs::path(o.runs) / "learn-paper" / "summary.json";
   const fs::path improved_summary = sweep / "summary.json";
@@ -743,7 +744,7 @@ int run_report(const ReportOptions& options) {
     run_plot("report_plot.py", {"table1", (fs::path(o.runs) / "table1.png").string(), paper_summary.string(), improved_summary.string()});
   fs::create_directories(o.out);
   const fs::path md = fs::path(o.out) / "report.md";
-  std::ofstream(md) << report_markdown(o, o.runs, figure_seed, steps, o.out);
+  std::ofstream(md) << report_markdown(o, o.runs, steps, o.out);
   std::cout << "wrote " << md.string() << (failed ? " (" + std::to_string(failed) + " step(s) failed or were skipped)" : "") << "\n";
   return failed ? kExitFailure : 0;
 }

@@ -50,15 +50,11 @@ struct ReportStep {
 // of the same seed's improved-recipe learning run, and run after the learning steps.
 std::vector<ReportStep> report_steps(const ReportOptions& o, const std::string& runs_dir);
 
-// The seed of the improved-recipe sweep in `sweep_dir` whose final-trial MSPE is the median of
-// the sweep (the lower of the middle two), so that the single-run figures show a typical model;
-// `fallback` when no seed has finished.
-uint64_t median_mspe_seed(const std::string& sweep_dir, const std::vector<uint64_t>& seeds, uint64_t fallback);
-
-// The report's markdown from the results under runs_dir (a missing step is named as not run);
-// figures are copied into out_dir/figures.
-std::string report_markdown(const ReportOptions& o, const std::string& runs_dir, uint64_t figure_seed,
-                            const std::vector<ReportStep>& steps, const std::string& out_dir);
+// The report's markdown from the results of `steps` (a missing step is named as not run);
+// figures are copied into out_dir/figures. Single-run figures come from the improved sweep's
+// median-MSPE seed.
+std::string report_markdown(const ReportOptions& o, const std::string& runs_dir, const std::vector<ReportStep>& steps,
+                            const std::string& out_dir);
 
 int run_report(const ReportOptions& o);
 void add_report_command(CLI::App& app);
