@@ -117,22 +117,33 @@ std::string verdict(const GraphWalk& w, int goal, double shortest) {
   return w.distance <= shortest * 1.05 + 1e-9 ? "optimal" : "redundant";
 }
 
+// Each input of the robot's travel with the node it was met at and, when the event before it
+// was located too, the node it came from (the transition that led to it).
+struct LocatedInput {
+  const learn::Input* in;
+  std::optional<int> node, from;
+};
+std::vector<LocatedInput> locate_inputs(const std::deque<learn::Input>& inputs,
+                                        const std::function<std::optional<int>(uint32_t)>& node_of) {
+  std::vector<LocatedInput> r;
+  r.reserve(inputs.size());
+  for (const learn::Input& in : inputs) {
+    const std::optional<int> node = node_of(in.seq);
+    const bool follows = !r.empty() && in.seq == r.back().in->seq + 1;
+    r.push_back({&in, node, node && follows ? r.back().node : std::nullopt});
+  }
+  return r;
+}
+
 // How well the first `samples` inputs (the training set) cover the true graph's transitions
 // (distinct from -> to pairs): those seen at all, once, at most twice; and transitions seen that
 // the graph does not have (an event located at an unexpected node).
-json edge_coverage(const std::deque<learn::Input>& inputs, const std::function<std::optional<int>(uint32_t)>& node_of,
-                   size_t samples, const graph::Graph& g) {
+json edge_coverage(const std::vector<LocatedInput>& located, size_t samples, const graph::Graph& g) {
   std::set<std::pair<int, int>> transitions;
   for (const graph::Edge& e : g.edges) transitions.insert({e.from, e.to});
   std::map<std::pair<int, int>, int> count;
-  std::optional<int> prev;
-  uint32_t prev_seq = 0;
-  for (size_t k = 0; k < inputs.size() && k < samples; ++k) {
-    const std::optional<int> node = node_of(inputs[k].seq);
-    if (node && prev && inputs[k].seq == prev_seq + 1) ++count[{*prev, *node}];
-    prev = node;
-    prev_seq = inputs[k].seq;
-  }
+  for (size_t k = 0; k < located.size() && k < samples; ++k)
+    if (located[k].from) ++count[{*located[k].from, *located[k].node}];
   int seen = 0, once = 0, twice = 0, foreign = 0;
   for (const auto& [edge, n] : count) {
     if (!transitions.count(edge)) {
@@ -152,19 +163,12 @@ json edge_coverage(const std::deque<learn::Input>& inputs, const std::function<s
 // the branch was detected, hence the profile, the Kohonen winner, the distance): mean square
 // deviation per unit from the edge's (and, coarser, the node's) mean input over the travel. Not
 // a bound on the model's error: part of it is predictable from a longer history than one edge.
-json input_spread(const std::deque<learn::Input>& inputs, const std::function<std::optional<int>(uint32_t)>& node_of) {
+json input_spread(const std::vector<LocatedInput>& located) {
   std::map<std::pair<int, int>, std::vector<const learn::Input*>> by_edge;
   std::map<int, std::vector<const learn::Input*>> by_node;
-  std::optional<int> prev;
-  uint32_t prev_seq = 0;
-  for (const learn::Input& in : inputs) {
-    const std::optional<int> node = node_of(in.seq);
-    if (node) {
-      by_node[*node].push_back(&in);
-      if (prev && in.seq == prev_seq + 1) by_edge[{*prev, *node}].push_back(&in);
-    }
-    prev = node;
-    prev_seq = in.seq;
+  for (const LocatedInput& l : located) {
+    if (l.node) by_node[*l.node].push_back(l.in);
+    if (l.from) by_edge[{*l.from, *l.node}].push_back(l.in);
   }
   // The mean over all units, and per unit.
   const auto spread = [](const auto& groups) {
@@ -227,9 +231,9 @@ json run_pairs(const PlanOptions& o, const graph::Graph& g, const graph::Reachab
   };
 
 
-  json inputs = input_spread(obs.inputs, node_of);
-  inputs["training_coverage"] =
-      edge_coverage(obs.inputs, node_of, parse_size_list(o.learn.trials, "--trials", 2).back(), g);
+  const std::vector<LocatedInput> located = locate_inputs(obs.inputs, node_of);
+  json inputs = input_spread(located);
+  inputs["training_coverage"] = edge_coverage(located, parse_size_list(o.learn.trials, "--trials", 2).back(), g);
   std::cerr << "  training set coverage of the true graph: " << inputs["training_coverage"].dump() << "\n";
   std::cerr << "  input spread (mean square deviation per unit from each edge's mean input): " << inputs["per_edge"].dump()
             << " over " << inputs["events"] << " events, " << inputs["edges_seen"] << " edges\n";
