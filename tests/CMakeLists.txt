@@ -1,13 +1,19 @@
 include(GoogleTest)
 
-# situated_add_test(NAME SOURCES ... LIBS ...): one GoogleTest executable registered with CTest.
-function(situated_add_test name)
-  cmake_parse_arguments(T "" "" "SOURCES;LIBS" ${ARGN})
-  add_executable(${name} ${T_SOURCES})
-  target_link_libraries(${name} PRIVATE ${T_LIBS} GTest::gtest GTest::gtest_main situated_warnings)
+# situated_test_executable(NAME SOURCES LIBS): a GoogleTest executable with the source and bin
+# directories compiled in; the two functions below register it.
+function(situated_test_executable name sources libs)
+  add_executable(${name} ${sources})
+  target_link_libraries(${name} PRIVATE ${libs} GTest::gtest GTest::gtest_main situated_warnings)
   target_compile_definitions(${name} PRIVATE
     SITUATED_SOURCE_DIR="${SITUATED_SOURCE_DIR}"
     SITUATED_BIN_DIR="${CMAKE_RUNTIME_OUTPUT_DIRECTORY}")
+endfunction()
+
+# situated_add_test(NAME SOURCES ... LIBS ...): one GoogleTest executable registered with CTest.
+function(situated_add_test name)
+  cmake_parse_arguments(T "" "" "SOURCES;LIBS" ${ARGN})
+  situated_test_executable(${name} "${T_SOURCES}" "${T_LIBS}")
   gtest_discover_tests(${name} DISCOVERY_TIMEOUT 30)
 endfunction()
 
@@ -15,11 +21,7 @@ endfunction()
 # executable over loopback DDS, labelled `integration`, built after the binaries it starts.
 function(situated_add_integration_test name)
   cmake_parse_arguments(T "" "TIMEOUT" "SOURCES;LIBS;DEPENDS" ${ARGN})
-  add_executable(${name} ${T_SOURCES})
-  target_link_libraries(${name} PRIVATE ${T_LIBS} GTest::gtest GTest::gtest_main situated_warnings)
-  target_compile_definitions(${name} PRIVATE
-    SITUATED_SOURCE_DIR="${SITUATED_SOURCE_DIR}"
-    SITUATED_BIN_DIR="${CMAKE_RUNTIME_OUTPUT_DIRECTORY}")
+  situated_test_executable(${name} "${T_SOURCES}" "${T_LIBS}")
   if(T_DEPENDS)
     add_dependencies(${name} ${T_DEPENDS})
   endif()
