@@ -120,3 +120,8 @@ situated_add_integration_test(integration_record_replay_test SOURCES integration
 situated_add_integration_test(integration_report_test SOURCES integration/report_test.cpp TIMEOUT 1500
   LIBS situated_launch nlohmann_json::nlohmann_json
   DEPENDS situated kohonen_encoder model_trainer situator world_simulator sensor_driver branch_detector chaotic_planner)
+situated_add_test(retrain_eval_test SOURCES tools/situated/retrain_eval_test.cpp
+  LIBS situated_retrain_eval model_trainer_kernel)
+# situated experiment retrain on synthetic recorded sequences (no DDS).
+situated_add_integration_test(integration_retrain_test SOURCES integration/retrain_test.cpp TIMEOUT 600
+  LIBS situated_launch situated_core nlohmann_json::nlohmann_json DEPENDS situated)

@@ -8,6 +8,11 @@ add_library(situated_attractor_eval STATIC attractor_eval.cpp)
 target_include_directories(situated_attractor_eval PUBLIC ${CMAKE_CURRENT_SOURCE_DIR})
 target_link_libraries(situated_attractor_eval PUBLIC Eigen3::Eigen PRIVATE situated_warnings)
 
+# The offline replay of the learning test on recorded sequences (no DDS), tested on its own.
+add_library(situated_retrain_eval STATIC retrain_eval.cpp)
+target_include_directories(situated_retrain_eval PUBLIC ${CMAKE_CURRENT_SOURCE_DIR})
+target_link_libraries(situated_retrain_eval PUBLIC situator_kernel PRIVATE situated_learn_eval situated_warnings)
+
 # The `situated` command-line tool: one executable, one subcommand per file.
 add_executable(situated
   main.cpp
@@ -26,6 +31,7 @@ add_executable(situated
   experiment_recovery.cpp
   experiment_csd.cpp
   experiment_attractor.cpp
+  experiment_retrain.cpp
   bench_pipeline.cpp
   bench_train.cpp
   report.cpp
@@ -33,5 +39,5 @@ add_executable(situated
 target_compile_definitions(situated PRIVATE SITUATED_SOURCE_DIR="${SITUATED_SOURCE_DIR}")
 target_link_libraries(situated PRIVATE situated_msgs situated_dds situated_launch situated_workspace
   world_simulator_core sensor_driver_core branch_detector_core situated_graph
-  situated_learn_eval situated_attractor_eval model_trainer_ckpt kohonen_encoder_kernel kohonen_encoder_io situated_plan
+  situated_learn_eval situated_attractor_eval situated_retrain_eval model_trainer_core situator_core model_trainer_ckpt kohonen_encoder_kernel kohonen_encoder_io situated_plan
   situated_mcap nlohmann_json::nlohmann_json CLI11::CLI11 situated_warnings)

@@ -13,6 +13,7 @@
 #include "experiment_learn.hpp"
 #include "experiment_plan.hpp"
 #include "experiment_recovery.hpp"
+#include "experiment_retrain.hpp"
 #include "experiment_wander.hpp"
 #include "map_commands.hpp"
 #include "record.hpp"
@@ -43,6 +44,7 @@ int main(int argc, char** argv) {
   situated::tools::add_experiment_recovery_command(experiment);
   situated::tools::add_experiment_csd_command(experiment);
   situated::tools::add_experiment_attractor_command(experiment);
+  situated::tools::add_experiment_retrain_command(experiment);
   CLI::App& bench = situated::tools::add_group(app, "bench", "Benchmarks (ratios against baselines measured in the same run)");
   situated::tools::add_bench_pipeline_command(bench);
   situated::tools::add_bench_train_command(bench);
