@@ -20,6 +20,8 @@ train.learning_rate: 0.1  # gradient step
 train.momentum: 0.9  # momentum of the gradient descent
 train.clip_norm: 1  # global L2 norm the gradient is clipped to
 train.init_scale: 0.1  # initial weights uniform in +-init_scale
+train.weight_decay: 0  # L2 penalty per weight: weight_decay * theta added to each gradient (0: off, the paper)
+train.input_noise: 0  # std of Gaussian noise on the actual p fed in, fresh every iteration (0: off, the paper)
 train.seed: 1  # seed of the first run (run r uses seed + r)
 target_mse: 0.01  # runs repeat from fresh weights while MSE per output unit exceeds this (paper: 0.01)
 max_runs: 5  # runs at most per training (the best is kept)

@@ -182,7 +182,12 @@ json run_job(const RetrainOptions& o, const Source& s, uint32_t n) {
   tc.lookahead = o.lookahead;
   tc.max_steps = o.max_steps;
   tc.situator = c.situator;
-  const retrain::Evaluation ev = retrain::evaluate(models, s.sequence, n, n, tc);
+  const std::size_t first = o.test_from < 0 ? n : static_cast<std::size_t>(o.test_from);
+  if (first >= s.sequence.size())
+    throw std::invalid_argument("--test-from " + std::to_string(o.test_from) + ": " + s.path + " has only " +
+                                std::to_string(s.sequence.size()) + " events");
+  if (first < n) tc.end = n;  // on the training data: stay within it
+  const retrain::Evaluation ev = retrain::evaluate(models, s.sequence, n, first, tc);
   json travels = json::array();
   for (const retrain::TestTravel& t : ev.travels) travels.push_back(travel_json(t));
   double train_mse = 0.0;
@@ -246,7 +251,8 @@ json summarize(const json& runs, const std::vector<uint32_t>& sizes, const Retra
   for (const std::string& s : o.set) md << ", `" << s << "`";
   md << "; " << o.iterations << " iterations per run, at most " << o.max_runs << " runs";
   if (o.ensemble > 1) md << ", ensembles of " << o.ensemble << " models";
-  md << "; " << o.tests << " test travels of " << o.lookahead << " lookahead steps after the training samples.\n";
+  md << "; " << o.tests << " test travels of " << o.lookahead << " lookahead steps "
+     << (o.test_from < 0 ? std::string("after the training samples") : "from event " + std::to_string(o.test_from)) << ".\n";
   return rows;
 }
 
@@ -309,7 +315,8 @@ int run_retrain(const RetrainOptions& o) {
   std::cout << table.str();
   const json out{{"options", {{"from", o.from}, {"samples", o.samples}, {"recipe", o.recipe}, {"set", o.set},
                               {"iterations", o.iterations}, {"max_runs", o.max_runs}, {"ensemble", o.ensemble},
-                              {"tests", o.tests}, {"lookahead", o.lookahead}, {"max_steps", o.max_steps}}},
+                              {"tests", o.tests}, {"lookahead", o.lookahead}, {"max_steps", o.max_steps},
+                              {"test_from", o.test_from}}},
                  {"runs", runs},
                  {"summary", rows}};
   std::ofstream(fs::path(o.out) / "retrain.json") << out.dump(1) << "\n";
@@ -333,6 +340,8 @@ void add_experiment_retrain_command(CLI::App& experiment) {
   c->add_option("--tests", o->tests, "test travels per size (paper: 10)")->capture_default_str();
   c->add_option("--lookahead", o->lookahead, "steps of each test's motor program (paper: 7)")->capture_default_str();
   c->add_option("--max-steps", o->max_steps, "open-loop steps after which a test counts as not situated")->capture_default_str();
+  c->add_option("--test-from", o->test_from, "first event of the test travels (-1: right after the training samples; "
+                 "0: on the training data itself, the travels then kept within it)")->capture_default_str();
   c->add_option("--jobs", o->jobs, "trainings at once (threads)")->capture_default_str();
   c->add_option("--set", o->set, "model_trainer.param=value or situator.param=value (repeatable)")->take_all();
   set_action(*c, [o] { return run_retrain(*o); });

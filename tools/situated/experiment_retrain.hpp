@@ -26,6 +26,8 @@ struct RetrainOptions {
   int tests = 50;                    // test travels per size (paper: 10)
   int lookahead = 7;                 // steps of each test's motor program (paper: 7)
   int max_steps = 40;                // open-loop steps before a test counts as not situated
+  long test_from = -1;               // first event of the test travels; -1: right after the
+                                     // training samples (0: on the training data, to compare)
   int jobs = 2;                      // trainings run at once (threads)
   std::vector<std::string> set;      // model_trainer.X=V and situator.X=V entries
 };

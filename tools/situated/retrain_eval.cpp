@@ -42,7 +42,9 @@ Evaluation evaluate(const std::vector<rnn::ForwardModel>& models, const std::vec
                                   std::to_string(sequence[i].p.size()) + " sensory units, the model " + std::to_string(P));
   if (train_samples < 2 || train_samples > sequence.size())
     throw std::invalid_argument("retrain::evaluate: train_samples must be 2..the sequence's length");
-  if (first >= sequence.size()) throw std::invalid_argument("retrain::evaluate: first is beyond the sequence");
+  const std::size_t end = cfg.end == 0 ? sequence.size() : cfg.end;
+  if (end > sequence.size()) throw std::invalid_argument("retrain::evaluate: end is beyond the sequence");
+  if (first >= end) throw std::invalid_argument("retrain::evaluate: first is at or beyond the end");
   if (cfg.tests < 1 || cfg.lookahead < 1 || cfg.max_steps < 2)
     throw std::invalid_argument("retrain::evaluate: tests, lookahead >= 1 and max_steps >= 2");
   situator::validate(cfg.situator);
@@ -65,8 +67,8 @@ Evaluation evaluate(const std::vector<rnn::ForwardModel>& models, const std::vec
   Evaluation ev;
   std::size_t cursor = first;
   for (int test = 0; test < cfg.tests; ++test) {
-    // A travel needs room for max_steps open-loop steps and the lookahead after them.
-    if (cursor + static_cast<std::size_t>(cfg.max_steps) + k > sequence.size()) break;
+    // A travel needs room for a few open-loop steps and the lookahead after them.
+    if (cursor + k + 2 > end) break;
     for (situator::Situator& s : members) s.restart();
     TestTravel t;
     t.start = cursor;
@@ -74,7 +76,12 @@ Evaluation evaluate(const std::vector<rnn::ForwardModel>& models, const std::vec
     // ensemble's prediction is the members' mean, judged by the situator's rule.
     int streak = 0;
     std::size_t i = cursor;
+    bool cut_short = false;
     for (int step = 1; step <= cfg.max_steps; ++step, ++i) {
+      if (i + k >= end) {  // no room left for the lookahead after this step
+        cut_short = true;
+        break;
+      }
       Eigen::VectorXd predicted = Eigen::VectorXd::Zero(P);
       bool has_prediction = true;
       for (situator::Situator& s : members) {
@@ -93,6 +100,7 @@ Evaluation evaluate(const std::vector<rnn::ForwardModel>& models, const std::vec
         break;
       }
     }
+    if (cut_short) break;
     std::vector<learn_eval::Step> travel;
     const std::size_t travel_end = t.situated ? t.situated_at + k + 1 : cursor + static_cast<std::size_t>(cfg.max_steps);
     for (std::size_t j = cursor; j < travel_end; ++j) travel.push_back({to_vec(sequence[j].p), sequence[j].x});

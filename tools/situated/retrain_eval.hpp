@@ -29,6 +29,7 @@ struct TestConfig {
   int max_steps = 40;         // open-loop steps before a travel counts as not situated
   situator::SituatorConfig situator = situator::default_situator_config();  // rule and seed
   std::vector<int> key_units{0, 1, 2, 4};  // the memoryless baseline's key (lattice, flag)
+  std::size_t end = 0;        // travels use events before this one only (0: the whole sequence)
 };
 TestConfig test_config_defaults();
 
@@ -57,8 +58,8 @@ struct Evaluation {
 
 // Tests `models` (one, or an ensemble whose lookahead is the mean of its members', each member
 // following the travel with its own context and the travel situated when all members are) on
-// sequence[first..]; the baselines come from sequence[0..train_samples). Stops early when the
-// sequence ends (fewer travels then). Throws std::invalid_argument on empty models, mismatched
+// sequence[first..end); the baselines come from sequence[0..train_samples). Stops early when the
+// events run out (fewer travels then; a travel cut short is dropped). Throws std::invalid_argument on empty models, mismatched
 // sizes, train_samples < 2 or first beyond the sequence.
 Evaluation evaluate(const std::vector<rnn::ForwardModel>& models, const std::vector<Event>& sequence,
                     std::size_t train_samples, std::size_t first, const TestConfig& cfg);

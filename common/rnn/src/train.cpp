@@ -50,6 +50,10 @@ void check_config(const TrainConfig& config) {
   if (!(config.momentum >= 0.0 && config.momentum < 1.0))
     throw std::invalid_argument("rnn::TrainConfig: momentum must be in [0, 1)");
   if (!(config.clip_norm >= 0.0)) throw std::invalid_argument("rnn::TrainConfig: clip_norm < 0");
+  if (!(config.weight_decay >= 0.0) || !std::isfinite(config.weight_decay))
+    throw std::invalid_argument("rnn::TrainConfig: weight_decay must be finite and >= 0");
+  if (!(config.input_noise >= 0.0) || !std::isfinite(config.input_noise))
+    throw std::invalid_argument("rnn::TrainConfig: input_noise must be finite and >= 0");
 }
 
 bool is_paper_size(const Sizes& s) { return s == sizes_defaults(); }
@@ -90,6 +94,8 @@ TrainResult train_impl(const TrainedModel& start, const Dataset& data, const Tra
   settings.adam = config.adam;
   settings.beta1 = config.adam_beta1;
   settings.beta2 = config.adam_beta2;
+  settings.weight_decay = config.weight_decay;
+  settings.input_noise = config.input_noise;
   Rng context_rng(config.seed ^ kContextStream);
 
   const std::chrono::steady_clock::time_point t0 = std::chrono::steady_clock::now();
@@ -100,6 +106,7 @@ TrainResult train_impl(const TrainedModel& start, const Dataset& data, const Tra
   const double seconds =
       std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
 
+  kernel.perturb_inputs(0.0, context_rng);  // the final J on the clean inputs
   // J of the final state (kWarmupClosedLoop: under one more draw of random contexts)
   Eigen::Map<const Vec> theta(z.data(), n_theta);
   Eigen::Map<Eigen::Matrix<S, Eigen::Dynamic, Eigen::Dynamic>> c0(z.data() + n_theta, sizes.c, nb);

@@ -45,6 +45,8 @@ void declare(service::Params& p, NodeConfig& c) {
   p.add("train.momentum", &t.momentum, "momentum of the gradient descent");
   p.add("train.clip_norm", &t.clip_norm, "global L2 norm the gradient is clipped to");
   p.add("train.init_scale", &t.init_scale, "initial weights uniform in +-init_scale");
+  p.add("train.weight_decay", &t.weight_decay, "L2 penalty per weight: weight_decay * theta added to each gradient (0: off, the paper)");
+  p.add("train.input_noise", &t.input_noise, "std of Gaussian noise on the actual p fed in, fresh every iteration (0: off, the paper)");
   p.add("train.seed", &t.seed, "seed of the first run (run r uses seed + r)");
   p.add("target_mse", &c.protocol.target_mse, "runs repeat from fresh weights while MSE per output unit exceeds this (paper: 0.01)");
   p.add("max_runs", &c.protocol.max_runs, "runs at most per training (the best is kept)");

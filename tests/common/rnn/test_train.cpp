@@ -207,6 +207,45 @@ TEST(RnnTrain, ClippingKeepsAHugeLearningRateFinite) {
   }
 }
 
+TEST(RnnTrain, WeightDecayShrinksTheWeights) {
+  const Dataset data = fsm_walk(100, 5);
+  TrainConfig cfg = train_config_defaults();
+  cfg.iterations = 400;
+  const TrainResult plain = train(data, sizes_defaults(), cfg);
+  cfg.weight_decay = 0.05;
+  const TrainResult decayed = train(data, sizes_defaults(), cfg);
+  const TrainResult again = train(data, sizes_defaults(), cfg);
+  EXPECT_LT(decayed.trained.model.params().norm(), 0.9 * plain.trained.model.params().norm());
+  EXPECT_EQ(decayed.trained.model.params(), again.trained.model.params());
+  // J reported is eq. (3) alone, without the penalty.
+  Rng rng(1);
+  EXPECT_NEAR(loss_and_gradient(decayed.trained, data, cfg, rng).loss, decayed.loss, 1e-4 * decayed.loss);
+  cfg.weight_decay = -1.0;
+  EXPECT_THROW(train(data, sizes_defaults(), cfg), std::invalid_argument);
+}
+
+TEST(RnnTrain, InputNoiseIsSeededAndTheFinalLossIsOnCleanInputs) {
+  const Dataset data = fsm_walk(100, 5);
+  TrainConfig cfg = train_config_defaults();
+  cfg.iterations = 300;
+  const TrainResult plain = train(data, sizes_defaults(), cfg);
+  for (const TrainMode mode : {TrainMode::kClosedLoopFreeC0, TrainMode::kTeacherForced}) {
+    cfg.mode = mode;
+    cfg.input_noise = 0.05;
+    const TrainResult a = train(data, sizes_defaults(), cfg);
+    const TrainResult b = train(data, sizes_defaults(), cfg);
+    EXPECT_EQ(a.trained.model.params(), b.trained.model.params());
+    if (mode == TrainMode::kClosedLoopFreeC0) {
+      EXPECT_NE(a.trained.model.params(), plain.trained.model.params());
+    }
+    // The final J is on the data as recorded: what loss_and_gradient() says of the result.
+    Rng rng(1);
+    EXPECT_NEAR(loss_and_gradient(a.trained, data, cfg, rng).loss, a.loss, 1e-4 * a.loss);
+  }
+  cfg.input_noise = NAN;
+  EXPECT_THROW(train(data, sizes_defaults(), cfg), std::invalid_argument);
+}
+
 // 6-state environment, ~200 steps of random walk; held-out walks test lookahead after
 // entrainment (10 samples of open loop, then 7 steps closed loop, as the paper's section 5.1).
 struct LearningCase {

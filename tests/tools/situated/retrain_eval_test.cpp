@@ -72,8 +72,16 @@ TEST(RetrainEval, TravelsFollowOneAnotherAlongTheSequence) {
       EXPECT_EQ(t.steps, c.max_steps);
     }
   }
-  // 300 events after the training samples hold at most 300 / (lookahead + 3) travels.
   EXPECT_LE(ev.travels.size(), static_cast<std::size_t>(c.tests));
+  // With an end, no travel reads an event at or beyond it.
+  TestConfig bounded = c;
+  bounded.end = 160;
+  const Evaluation in = evaluate({m}, seq, 100, 100, bounded);
+  for (const TestTravel& t : in.travels) {
+    const std::size_t last = t.situated ? t.situated_at + static_cast<std::size_t>(c.lookahead)
+                                        : t.start + static_cast<std::size_t>(c.max_steps) - 1;
+    EXPECT_LT(last, 160u);
+  }
 }
 
 TEST(RetrainEval, OneModelIsJudgedByTheSituatorsOwnRuleAndLookahead) {
@@ -164,7 +172,10 @@ TEST(RetrainEval, BadArgumentsAreRefused) {
   zero.tests = 0;
   EXPECT_THROW(evaluate({m}, seq, 50, 50, zero), std::invalid_argument);
   // Too short a sequence for one travel: no travel, not an error.
-  EXPECT_TRUE(evaluate({m}, seq, 50, 90, c).travels.empty());
+  EXPECT_TRUE(evaluate({m}, seq, 50, 95, c).travels.empty());
+  TestConfig beyond = c;
+  beyond.end = 101;
+  EXPECT_THROW(evaluate({m}, seq, 50, 50, beyond), std::invalid_argument);
 }
 
 }  // namespace

@@ -56,6 +56,13 @@ struct TrainConfig {
   bool adam = false;           // Adam instead of momentum (learning_rate is then Adam's step, ~0.01)
   double adam_beta1 = 0.9;
   double adam_beta2 = 0.999;
+  // Beyond the paper, both off at 0 (regularisers for a model trained on few samples):
+  double weight_decay = 0.0;   // per iteration, weight_decay * theta is added to dJ/dtheta (an
+                               // L2 penalty weight_decay / 2 |theta|^2 on weights and biases; not
+                               // part of the J that is reported)
+  double input_noise = 0.0;    // sensory units: every iteration the actual p fed in at the
+                               // open-loop steps gets fresh Gaussian noise of this standard
+                               // deviation (the targets stay clean): robust to input jitter
 };
 
 // Chosen by measurement on 193 samples of synthetic finite-state environments with the 10-12-9

@@ -113,6 +113,19 @@ class Bptt {
         target_.col(j) = data.p.col(w.start + t + 1).cast<S>();
       }
     }
+    clean_p_ = in_.template topRows<P>(p_);
+  }
+
+  // The actual p fed in at the open-loop steps, each unit plus fresh Gaussian noise of standard
+  // deviation sigma (0: the clean inputs again). Closed-loop steps overwrite theirs in forward().
+  void perturb_inputs(double sigma, Rng& rng) {
+    in_.template topRows<P>(p_) = clean_p_;
+    if (sigma <= 0.0) return;
+    for (Eigen::Index b = 0; b < nb_; ++b) {
+      const Eigen::Index open = closed_from_[static_cast<std::size_t>(b)];
+      for (Eigen::Index t = 0; t < std::min(open, steps_of_[static_cast<std::size_t>(b)]); ++t)
+        for (Eigen::Index u = 0; u < p_; ++u) in_(u, t * nb_ + b) += static_cast<S>(sigma * rng.normal());
+    }
   }
 
   Eigen::Index param_count() const { return n1_ + n2_; }
@@ -264,6 +277,7 @@ class Bptt {
   std::vector<Eigen::Index> closed_from_;  // per window: first closed-loop step
   std::vector<Eigen::Index> steps_of_;     // per window: its steps (length - 1)
 
+  PMat clean_p_;   // the sensory rows of in_ as built from the data (no noise)
   W1Mat w1_;
   HVec b1_;
   W2Mat w2_;
@@ -296,6 +310,8 @@ struct DescentSettings {
   bool adam = false;        // Adam (Kingma & Ba 2015) instead of momentum
   double beta1 = 0.9;       // Adam: decay of the first-moment estimate
   double beta2 = 0.999;     // Adam: decay of the second-moment estimate
+  double weight_decay = 0.0;  // weight_decay * theta added to dJ/dtheta every step (L2)
+  double input_noise = 0.0;   // std of the noise on the open-loop sensory inputs, fresh per step
 };
 
 // Descends from z = [theta; vec(c0)] (c0 C x windows, learned unless random_c0) in place.
@@ -329,9 +345,12 @@ int descend(Kernel& kernel, Eigen::Ref<Eigen::Matrix<S, Eigen::Dynamic, 1>> z,
     if (s.random_c0) {
       for (Eigen::Index i = 0; i < c * nb; ++i) c0.data()[i] = static_cast<S>(rng.uniform());
     }
+    if (s.input_noise > 0.0) kernel.perturb_inputs(s.input_noise, rng);
     const S loss = kernel.loss_and_gradient(theta, c0, g_theta, g_c0);
     if (s.report_every > 0 && it % s.report_every == 0) report(it, static_cast<double>(loss));
     if (!std::isfinite(loss)) return it;
+    // L2 penalty: d/dtheta (weight_decay / 2 |theta|^2)
+    if (s.weight_decay > 0.0) g_theta += static_cast<S>(s.weight_decay) * theta;
     // clipping: g = g min(1, clip / |g|)
     const S norm = g.head(n).norm();
     if (clip > S(0) && norm > clip) g.head(n) *= clip / norm;
