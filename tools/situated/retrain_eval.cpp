@@ -142,6 +142,8 @@ Evaluation evaluate(const std::vector<rnn::ForwardModel>& models, const std::vec
     for (std::size_t j = 0; j < k; ++j)
       ml_pred.col(static_cast<Eigen::Index>(j)) = Eigen::Map<const Eigen::VectorXd>(ml[j].data(), P);
     t.mspe = mse(predicted, actual);
+    for (std::size_t j = 0; j < k; ++j)
+      t.step_mse.push_back(mse(predicted.col(static_cast<Eigen::Index>(j)), actual.col(static_cast<Eigen::Index>(j))));
     t.mspe_mean_baseline = mse(mean_p.replicate(1, static_cast<Eigen::Index>(k)), actual);
     t.mspe_memoryless = mse(ml_pred, actual);
     t.one_step_after_situated = mse(one_step, actual);

@@ -109,6 +109,9 @@ TEST(RetrainEval, OneModelIsJudgedByTheSituatorsOwnRuleAndLookahead) {
     }
     const Eigen::MatrixXd predicted = s.lookahead(program).p;
     EXPECT_NEAR(t.mspe, (predicted - actual).squaredNorm() / static_cast<double>(actual.size()), 1e-12);
+    ASSERT_EQ(t.step_mse.size(), static_cast<std::size_t>(c.lookahead));
+    for (int j = 0; j < c.lookahead; ++j)
+      EXPECT_NEAR(t.step_mse[static_cast<std::size_t>(j)], (predicted.col(j) - actual.col(j)).squaredNorm() / 5.0, 1e-12);
     break;
   }
 }
