@@ -10,6 +10,7 @@
 #include <fstream>
 #include <iostream>
 #include <mutex>
+#include <sstream>
 #include <thread>
 
 #include "command.hpp"
@@ -126,6 +127,27 @@ Configs configs_for(const RetrainOptions& o, std::uint64_t seed) {
   return c;
 }
 
+// "6,6,6,0,2" -> levels per unit: 0 (not rounded) or 2..1000.
+std::vector<int> parse_snap(const std::string& text) {
+  std::vector<int> out;
+  if (text.empty()) return out;
+  std::stringstream ss(text);
+  std::string part;
+  while (std::getline(ss, part, ',')) {
+    std::size_t used = 0;
+    int v = -1;
+    try {
+      v = std::stoi(part, &used);
+    } catch (const std::exception&) {
+      used = 0;
+    }
+    if (used != part.size() || v < 0 || v == 1 || v > 1000)
+      throw std::invalid_argument("--snap: '" + part + "' is not 0 (not rounded) or a level count 2..1000");
+    out.push_back(v);
+  }
+  return out;
+}
+
 struct Job {
   size_t source = 0;
   uint32_t samples = 0;
@@ -183,6 +205,7 @@ json run_job(const RetrainOptions& o, const Source& s, uint32_t n) {
   tc.lookahead = o.lookahead;
   tc.max_steps = o.max_steps;
   tc.situator = c.situator;
+  tc.snap_levels = parse_snap(o.snap);
   const std::size_t first = o.test_from < 0 ? n : static_cast<std::size_t>(o.test_from);
   if (first >= s.sequence.size())
     throw std::invalid_argument("--test-from " + std::to_string(o.test_from) + ": " + s.path + " has only " +
@@ -265,6 +288,7 @@ int run_retrain(const RetrainOptions& o) {
   if (o.jobs < 1) throw std::invalid_argument("--jobs must be >= 1");
   if (o.iterations < 1 || o.max_runs < 1) throw std::invalid_argument("--iterations and --max-runs must be >= 1");
   const std::vector<uint32_t> sizes = parse_size_list(o.samples, "--samples", 2);
+  (void)parse_snap(o.snap);
   const std::vector<Source> sources = read_sources(o.from);
   (void)configs_for(o, 1);  // a bad --set or recipe fails here, before any training
   fs::create_directories(o.out);
@@ -341,6 +365,8 @@ void add_experiment_retrain_command(CLI::App& experiment) {
   c->add_option("--tests", o->tests, "test travels per size (paper: 10)")->capture_default_str();
   c->add_option("--lookahead", o->lookahead, "steps of each test's motor program (paper: 7)")->capture_default_str();
   c->add_option("--max-steps", o->max_steps, "open-loop steps after which a test counts as not situated")->capture_default_str();
+  c->add_option("--snap", o->snap, "levels per unit, e.g. 6,6,6,0,2: round each closed-loop input to the lattice "
+                 "values (0: leave the unit; beyond the paper)");
   c->add_option("--test-from", o->test_from, "first event of the test travels (-1: right after the training samples; "
                  "0: on the training data itself, the travels then kept within it)")->capture_default_str();
   c->add_option("--jobs", o->jobs, "trainings at once (threads)")->capture_default_str();

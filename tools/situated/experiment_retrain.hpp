@@ -26,6 +26,8 @@ struct RetrainOptions {
   int tests = 50;                    // test travels per size (paper: 10)
   int lookahead = 7;                 // steps of each test's motor program (paper: 7)
   int max_steps = 40;                // open-loop steps before a test counts as not situated
+  std::string snap;                  // "6,6,6,0,2": closed-loop inputs rounded per unit to that
+                                     // many levels (retrain_eval.hpp; "" = off, the paper)
   long test_from = -1;               // first event of the test travels; -1: right after the
                                      // training samples (0: on the training data, to compare)
   int jobs = 2;                      // trainings run at once (threads)

@@ -1,5 +1,6 @@
 #include "retrain_eval.hpp"
 
+#include <algorithm>
 #include <cmath>
 #include <numeric>
 #include <stdexcept>
@@ -24,6 +25,19 @@ double mean_or_nan(const std::vector<double>& v) {
 // Mean square difference per unit of two P x k matrices.
 double mse(const Eigen::Ref<const Eigen::MatrixXd>& a, const Eigen::Ref<const Eigen::MatrixXd>& b) {
   return (a - b).squaredNorm() / static_cast<double>(a.size());
+}
+
+// Unit u rounded to the nearest of levels[u] values evenly spread over the sigmoid range.
+Eigen::VectorXd snap(const Eigen::Ref<const Eigen::VectorXd>& p, const std::vector<int>& levels) {
+  constexpr double kLo = 0.1, kHi = 0.9;  // the encoder's range of every unit (docs/LEARNING.md)
+  Eigen::VectorXd out = p;
+  for (std::size_t u = 0; u < levels.size() && static_cast<Eigen::Index>(u) < p.size(); ++u) {
+    if (levels[u] < 2) continue;
+    const double step = (kHi - kLo) / (levels[u] - 1);
+    const double k = std::clamp(std::round((p[static_cast<Eigen::Index>(u)] - kLo) / step), 0.0, double(levels[u] - 1));
+    out[static_cast<Eigen::Index>(u)] = kLo + k * step;
+  }
+  return out;
 }
 
 }  // namespace
@@ -123,8 +137,24 @@ Evaluation evaluate(const std::vector<rnn::ForwardModel>& models, const std::vec
       program_i.push_back(sequence[n + j].x);
       actual.col(static_cast<Eigen::Index>(j)) = sequence[n + j + 1].p;
     }
-    Eigen::MatrixXd predicted = Eigen::MatrixXd::Zero(P, static_cast<Eigen::Index>(k));
-    for (const situator::Situator& s : members) predicted += scale * s.lookahead(program).p;
+    // eq. (2) in closed loop from each member's situated state; the mean prediction (rounded,
+    // with snap_levels) is every member's next input.
+    Eigen::MatrixXd predicted(P, static_cast<Eigen::Index>(k));
+    {
+      Eigen::VectorXd p_in = sequence[n].p;
+      std::vector<Eigen::VectorXd> contexts;
+      for (const situator::Situator& s : members) contexts.push_back(s.context());
+      for (std::size_t j = 0; j < k; ++j) {
+        Eigen::VectorXd mean_next = Eigen::VectorXd::Zero(P);
+        for (std::size_t m = 0; m < members.size(); ++m) {
+          rnn::StepOutput out = rnn::step(models[m], p_in, program[j], contexts[m]);
+          mean_next += scale * out.p;
+          contexts[m] = std::move(out.c);
+        }
+        predicted.col(static_cast<Eigen::Index>(j)) = mean_next;
+        p_in = snap(mean_next, cfg.snap_levels);
+      }
+    }
     // The open-loop one-step predictions over the same steps (the members keep following).
     std::vector<situator::Situator> followers = members;
     Eigen::MatrixXd one_step(P, static_cast<Eigen::Index>(k));

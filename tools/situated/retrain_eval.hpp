@@ -30,6 +30,11 @@ struct TestConfig {
   situator::SituatorConfig situator = situator::default_situator_config();  // rule and seed
   std::vector<int> key_units{0, 1, 2, 4};  // the memoryless baseline's key (lattice, flag)
   std::size_t end = 0;        // travels use events before this one only (0: the whole sequence)
+  // Beyond the paper: in the closed loop the prediction fed back as the next input is first
+  // rounded, unit u to the nearest of snap_levels[u] values evenly spread over [0.1, 0.9] (the
+  // lattice coordinates and the terminal flag take only such values); 0 or a missing entry
+  // leaves the unit as predicted. The scored prediction is never rounded.
+  std::vector<int> snap_levels;
 };
 TestConfig test_config_defaults();
 
@@ -57,8 +62,9 @@ struct Evaluation {
   double avg_memoryless_steps = 0.0;  // over the travels where it situated (NaN when none)
 };
 
-// Tests `models` (one, or an ensemble whose lookahead is the mean of its members', each member
-// following the travel with its own context and the travel situated when all members are) on
+// Tests `models` (one, or an ensemble: each member follows the travel with its own context, the
+// ensemble's prediction is the members' mean, judged by the situating rule, and in the closed
+// loop that mean is fed back to every member) on
 // sequence[first..end); the baselines come from sequence[0..train_samples). Stops early when the
 // events run out (fewer travels then; a travel cut short is dropped). Throws std::invalid_argument on empty models, mismatched
 // sizes, train_samples < 2 or first beyond the sequence.

@@ -3,6 +3,7 @@
 
 #include <gtest/gtest.h>
 
+#include <algorithm>
 #include <cmath>
 #include <stdexcept>
 
@@ -147,18 +148,66 @@ TEST(RetrainEval, AnEnsembleLooksAheadWithTheMeanOfItsMembers) {
     program.push_back(seq[t.situated_at + static_cast<std::size_t>(j)].x);
     actual.col(j) = seq[t.situated_at + static_cast<std::size_t>(j) + 1].p;
   }
-  Eigen::MatrixXd mean = Eigen::MatrixXd::Zero(5, c.lookahead);
+  // The joint closed loop: each member's step from its own context, the mean fed back to all.
+  std::vector<situator::Situator> members;
   std::uint64_t seed = c.situator.seed;
   for (const rnn::ForwardModel* m : {&a, &b}) {
     situator::SituatorConfig sc = c.situator;
     sc.seed = seed;
     seed += 1000003;
-    situator::Situator s(*m, sc);
-    s.restart();  // evaluate() restarts every member at the travel's start
-    for (std::size_t i = t.start; i <= t.situated_at; ++i) s.observe(seq[i].p, seq[i].x);
-    mean += 0.5 * s.lookahead(program).p;
+    members.emplace_back(*m, sc);
+    members.back().restart();  // evaluate() restarts every member at the travel's start
+    for (std::size_t i = t.start; i <= t.situated_at; ++i) members.back().observe(seq[i].p, seq[i].x);
+  }
+  Eigen::MatrixXd mean(5, c.lookahead);
+  Eigen::VectorXd p = seq[t.situated_at].p;
+  std::vector<Eigen::VectorXd> ctx{members[0].context(), members[1].context()};
+  for (int j = 0; j < c.lookahead; ++j) {
+    const rnn::StepOutput oa = rnn::step(a, p, program[static_cast<std::size_t>(j)], ctx[0]);
+    const rnn::StepOutput ob = rnn::step(b, p, program[static_cast<std::size_t>(j)], ctx[1]);
+    mean.col(j) = 0.5 * oa.p + 0.5 * ob.p;
+    p = mean.col(j);
+    ctx = {oa.c, ob.c};
   }
   EXPECT_NEAR(t.mspe, (mean - actual).squaredNorm() / static_cast<double>(actual.size()), 1e-12);
+}
+
+TEST(RetrainEval, SnappingRoundsOnlyTheFedBackInputs) {
+  const std::vector<Event> seq = travel(500, 11);
+  const rnn::ForwardModel m = trained_on(seq, 200, 2);
+  TestConfig c = small_config();
+  const Evaluation plain = evaluate({m}, seq, 200, 200, c);
+  c.snap_levels = {6, 6, 6, 0, 2};
+  const Evaluation snapped = evaluate({m}, seq, 200, 200, c);
+  // Situating is open loop: the same travels, the same steps.
+  ASSERT_EQ(plain.travels.size(), snapped.travels.size());
+  for (std::size_t i = 0; i < plain.travels.size(); ++i) EXPECT_EQ(plain.travels[i].steps, snapped.travels[i].steps);
+  // Replay one lookahead with the rounding by hand.
+  const TestTravel* t = nullptr;
+  std::size_t restarts = 0;
+  for (const TestTravel& x : snapped.travels) {
+    ++restarts;
+    if (x.situated) {
+      t = &x;
+      break;
+    }
+  }
+  ASSERT_NE(t, nullptr);
+  situator::Situator s(m, c.situator);
+  for (std::size_t r = 0; r < restarts; ++r) s.restart();
+  for (std::size_t i = t->start; i <= t->situated_at; ++i) s.observe(seq[i].p, seq[i].x);
+  Eigen::VectorXd p = seq[t->situated_at].p, ctx = s.context();
+  double sum = 0.0;
+  for (int j = 0; j < c.lookahead; ++j) {
+    const std::size_t n = t->situated_at + static_cast<std::size_t>(j);
+    const rnn::StepOutput o = rnn::step(m, p, seq[n].x, ctx);
+    sum += (o.p - seq[n + 1].p).squaredNorm();
+    p = o.p;
+    for (int u : {0, 1, 2}) p[u] = 0.1 + 0.16 * std::clamp(std::round((p[u] - 0.1) / 0.16), 0.0, 5.0);
+    p[4] = p[4] < 0.5 ? 0.1 : 0.9;
+    ctx = o.c;
+  }
+  EXPECT_NEAR(t->mspe, sum / (5.0 * c.lookahead), 1e-12);
 }
 
 TEST(RetrainEval, BadArgumentsAreRefused) {
