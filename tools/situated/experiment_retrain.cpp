@@ -160,6 +160,7 @@ json travel_json(const retrain::TestTravel& t) {
     j["situated_at"] = t.situated_at;
     j["mspe"] = t.mspe;
     j["step_mse"] = t.step_mse;
+    j["unit_mse"] = t.unit_mse;
     j["mspe_mean_baseline"] = t.mspe_mean_baseline;
     j["mspe_memoryless"] = t.mspe_memoryless;
     j["one_step_mse_after_situated"] = t.one_step_after_situated;

@@ -172,6 +172,7 @@ Evaluation evaluate(const std::vector<rnn::ForwardModel>& models, const std::vec
     for (std::size_t j = 0; j < k; ++j)
       ml_pred.col(static_cast<Eigen::Index>(j)) = Eigen::Map<const Eigen::VectorXd>(ml[j].data(), P);
     t.mspe = mse(predicted, actual);
+    for (Eigen::Index u = 0; u < P; ++u) t.unit_mse.push_back(mse(predicted.row(u), actual.row(u)));
     for (std::size_t j = 0; j < k; ++j)
       t.step_mse.push_back(mse(predicted.col(static_cast<Eigen::Index>(j)), actual.col(static_cast<Eigen::Index>(j))));
     t.mspe_mean_baseline = mse(mean_p.replicate(1, static_cast<Eigen::Index>(k)), actual);

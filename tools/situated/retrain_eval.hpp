@@ -45,6 +45,7 @@ struct TestTravel {
   std::size_t situated_at = 0;  // index of the event it was situated at (when situated)
   double mspe = 0.0;            // lookahead mean square error per sensory unit (when situated)
   std::vector<double> step_mse; // the same per lookahead step 1..lookahead (when situated)
+  std::vector<double> unit_mse; // the same per sensory unit (when situated)
   double mspe_mean_baseline = 0.0;  // predicting the training set's mean p
   double mspe_memoryless = 0.0;     // the memoryless predictor in closed loop
   double one_step_after_situated = 0.0;  // open-loop one-step error over the lookahead's steps

@@ -113,6 +113,10 @@ TEST(RetrainEval, OneModelIsJudgedByTheSituatorsOwnRuleAndLookahead) {
     ASSERT_EQ(t.step_mse.size(), static_cast<std::size_t>(c.lookahead));
     for (int j = 0; j < c.lookahead; ++j)
       EXPECT_NEAR(t.step_mse[static_cast<std::size_t>(j)], (predicted.col(j) - actual.col(j)).squaredNorm() / 5.0, 1e-12);
+    ASSERT_EQ(t.unit_mse.size(), 5u);
+    for (int u = 0; u < 5; ++u)
+      EXPECT_NEAR(t.unit_mse[static_cast<std::size_t>(u)],
+                  (predicted.row(u) - actual.row(u)).squaredNorm() / static_cast<double>(c.lookahead), 1e-12);
     break;
   }
 }
