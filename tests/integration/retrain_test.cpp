@@ -84,6 +84,7 @@ TEST(Retrain, ReplaysTable1OnRecordedSequencesDeterministically) {
   const std::string md = situated::test::read_file(out / "a" / "summary.md");
   EXPECT_NE(md.find("| 150 |"), std::string::npos) << md;
   EXPECT_NE(md.find("| 60 |"), std::string::npos) << md;
+  EXPECT_GT(fs::file_size(out / "a" / "retrain.png"), 1000u) << text;
   EXPECT_NE(md.find("over 2 recorded sequences"), std::string::npos) << md;
 
   // The same call again gives the same numbers.

@@ -16,6 +16,7 @@
 #include "command.hpp"
 #include "experiment_common.hpp"
 #include "experiment_learn.hpp"
+#include "plots.hpp"
 #include "retrain_eval.hpp"
 #include "situated/model_trainer/node.hpp"
 #include "situated/model_trainer/training.hpp"
@@ -346,7 +347,10 @@ int run_retrain(const RetrainOptions& o) {
                  {"runs", runs},
                  {"summary", rows}};
   std::ofstream(fs::path(o.out) / "retrain.json") << out.dump(1) << "\n";
-  std::cerr << "retrain: wrote " << (fs::path(o.out) / "retrain.json").string() << " and summary.md\n";
+  const fs::path figure = fs::path(o.out) / "retrain.png";
+  const bool drawn = o.plot && run_plot("retrain_plot.py", {figure.string(), (fs::path(o.out) / "retrain.json").string()});
+  std::cerr << "retrain: wrote " << (fs::path(o.out) / "retrain.json").string() << ", summary.md"
+            << (drawn ? ", retrain.png" : "") << "\n";
   return 0;
 }
 
@@ -372,6 +376,7 @@ void add_experiment_retrain_command(CLI::App& experiment) {
                  "0: on the training data itself, the travels then kept within it)")->capture_default_str();
   c->add_option("--jobs", o->jobs, "trainings at once (threads)")->capture_default_str();
   c->add_option("--set", o->set, "model_trainer.param=value or situator.param=value (repeatable)")->take_all();
+  c->add_flag("!--no-plot", o->plot, "skip the figure");
   set_action(*c, [o] { return run_retrain(*o); });
 }
 

@@ -5,7 +5,7 @@
 // parameters (a recipe and --set model_trainer.X=V), then replays the test of section 5.1 on
 // the events after them (retrain_eval.hpp). Deterministic, and 10 seeds take about a minute:
 // the tool to compare training recipes, network sizes or ensembles before a live sweep.
-// Writes DIR/retrain.json and DIR/summary.md.
+// Writes DIR/retrain.json, DIR/summary.md and DIR/retrain.png (error by lookahead step, per-travel MSPE).
 #include <cstdint>
 #include <string>
 #include <vector>
@@ -31,6 +31,7 @@ struct RetrainOptions {
   long test_from = -1;               // first event of the test travels; -1: right after the
                                      // training samples (0: on the training data, to compare)
   int jobs = 2;                      // trainings run at once (threads)
+  bool plot = true;                  // DIR/retrain.png (tools/plots/retrain_plot.py)
   std::vector<std::string> set;      // model_trainer.X=V and situator.X=V entries
 };
 
