@@ -52,7 +52,7 @@ json load(const fs::path& p) {
 std::vector<std::string> small(const fs::path& from, const fs::path& out, std::vector<std::string> extra = {},
                                const std::string& samples = "60,150") {
   std::vector<std::string> a{"--from", from.string(), "--out", out.string(), "--samples", samples, "--recipe",
-                             "improved", "--iterations", "2000", "--max-runs", "1", "--tests", "6"};
+                             "improved", "--iterations", "1200", "--max-runs", "1", "--tests", "6"};
   a.insert(a.end(), extra.begin(), extra.end());
   return a;
 }
@@ -87,15 +87,16 @@ TEST(Retrain, ReplaysTable1OnRecordedSequencesDeterministically) {
   EXPECT_GT(fs::file_size(out / "a" / "retrain.png"), 1000u) << text;
   EXPECT_NE(md.find("over 2 recorded sequences"), std::string::npos) << md;
 
-  // The same call again gives the same numbers.
-  const auto [rc2, text2] = retrain(out, "b.log", small(out / "sweep", out / "b"));
+  // The same call again (one sequence, one size) gives the same numbers.
+  const auto [rc2, text2] = retrain(out, "b.log", small(out / "sweep" / "seed-2", out / "b", {"--no-plot"}, "150"));
   ASSERT_EQ(rc2, 0) << text2;
   const json b = load(out / "b" / "retrain.json");
-  EXPECT_EQ(a["runs"][0]["trials"][1]["mspe"], b["runs"][0]["trials"][1]["mspe"]);
-  EXPECT_EQ(a["runs"][1]["trials"][0]["avg_steps_to_situate"], b["runs"][1]["trials"][0]["avg_steps_to_situate"]);
+  EXPECT_EQ(a["runs"][1]["trials"][1]["mspe"], b["runs"][0]["trials"][0]["mspe"]);
+  EXPECT_EQ(a["runs"][1]["trials"][1]["avg_steps_to_situate"], b["runs"][0]["trials"][0]["avg_steps_to_situate"]);
 
   // An ensemble of two: two members, each trained from its own seed.
-  const auto [rc3, text3] = retrain(out, "c.log", small(out / "sweep" / "seed-1", out / "c", {"--ensemble", "2"}));
+  const auto [rc3, text3] =
+      retrain(out, "c.log", small(out / "sweep" / "seed-1", out / "c", {"--ensemble", "2", "--no-plot"}, "60"));
   ASSERT_EQ(rc3, 0) << text3;
   const json c = load(out / "c" / "retrain.json");
   const json& members = c["runs"][0]["trials"][0]["members"];

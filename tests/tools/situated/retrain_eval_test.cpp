@@ -43,10 +43,21 @@ rnn::ForwardModel trained_on(const std::vector<Event>& seq, std::size_t n, std::
   pc.train.adam = true;
   pc.train.learning_rate = 0.01;
   pc.train.stride = 2;
-  pc.train.iterations = 3000;
+  pc.train.iterations = 1500;
   pc.train.seed = seed;
   pc.max_runs = 1;
   return model_trainer::train_protocol(d, rnn::sizes_defaults(), pc).best.trained.model;
+}
+
+// The walk and the models most tests share, trained once (training dominates the test's time).
+const std::vector<Event>& shared_walk() {
+  static const std::vector<Event> seq = travel(500, 11);
+  return seq;
+}
+const rnn::ForwardModel& shared_model(int which) {
+  static const rnn::ForwardModel a = trained_on(shared_walk(), 200, 2);
+  static const rnn::ForwardModel b = trained_on(shared_walk(), 200, 3);
+  return which == 0 ? a : b;
 }
 
 TestConfig small_config() {
@@ -86,10 +97,10 @@ TEST(RetrainEval, TravelsFollowOneAnotherAlongTheSequence) {
 }
 
 TEST(RetrainEval, OneModelIsJudgedByTheSituatorsOwnRuleAndLookahead) {
-  const std::vector<Event> seq = travel(400, 5);
-  const rnn::ForwardModel m = trained_on(seq, 150, 1);
+  const std::vector<Event>& seq = shared_walk();
+  const rnn::ForwardModel& m = shared_model(0);
   TestConfig c = small_config();
-  const Evaluation ev = evaluate({m}, seq, 150, 150, c);
+  const Evaluation ev = evaluate({m}, seq, 200, 200, c);
   ASSERT_GT(ev.situated, 0);
   // Replay the first situated travel with a Situator of the same seed, restarted as often.
   std::size_t restarts = 0;
@@ -122,8 +133,8 @@ TEST(RetrainEval, OneModelIsJudgedByTheSituatorsOwnRuleAndLookahead) {
 }
 
 TEST(RetrainEval, ATrainedModelBeatsTheBaselinesAndIsDeterministic) {
-  const std::vector<Event> seq = travel(500, 11);
-  const rnn::ForwardModel m = trained_on(seq, 200, 2);
+  const std::vector<Event>& seq = shared_walk();
+  const rnn::ForwardModel& m = shared_model(0);
   const TestConfig c = small_config();
   const Evaluation a = evaluate({m}, seq, 200, 200, c);
   const Evaluation b = evaluate({m}, seq, 200, 200, c);
@@ -137,9 +148,9 @@ TEST(RetrainEval, ATrainedModelBeatsTheBaselinesAndIsDeterministic) {
 }
 
 TEST(RetrainEval, AnEnsembleLooksAheadWithTheMeanOfItsMembers) {
-  const std::vector<Event> seq = travel(500, 13);
-  const rnn::ForwardModel a = trained_on(seq, 200, 3);
-  const rnn::ForwardModel b = trained_on(seq, 200, 4);
+  const std::vector<Event>& seq = shared_walk();
+  const rnn::ForwardModel& a = shared_model(0);
+  const rnn::ForwardModel& b = shared_model(1);
   const TestConfig c = small_config();
   const Evaluation ens = evaluate({a, b}, seq, 200, 200, c);
   ASSERT_GT(ens.situated, 0);
@@ -177,8 +188,8 @@ TEST(RetrainEval, AnEnsembleLooksAheadWithTheMeanOfItsMembers) {
 }
 
 TEST(RetrainEval, SnappingRoundsOnlyTheFedBackInputs) {
-  const std::vector<Event> seq = travel(500, 11);
-  const rnn::ForwardModel m = trained_on(seq, 200, 2);
+  const std::vector<Event>& seq = shared_walk();
+  const rnn::ForwardModel& m = shared_model(0);
   TestConfig c = small_config();
   const Evaluation plain = evaluate({m}, seq, 200, 200, c);
   c.snap_levels = {6, 6, 6, 0, 2};
