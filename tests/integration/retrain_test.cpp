@@ -52,7 +52,9 @@ json load(const fs::path& p) {
 std::vector<std::string> small(const fs::path& from, const fs::path& out, std::vector<std::string> extra = {},
                                const std::string& samples = "60,150") {
   std::vector<std::string> a{"--from", from.string(), "--out", out.string(), "--samples", samples, "--recipe",
-                             "improved", "--iterations", "1200", "--max-runs", "1", "--tests", "6"};
+                             "improved", "--iterations", "1200", "--max-runs", "1", "--tests", "6",
+                             // consecutive windows: a fraction of stride 2's cost (ASan)
+                             "--set", "model_trainer.train.stride=0"};
   a.insert(a.end(), extra.begin(), extra.end());
   return a;
 }

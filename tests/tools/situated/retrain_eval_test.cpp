@@ -42,8 +42,8 @@ rnn::ForwardModel trained_on(const std::vector<Event>& seq, std::size_t n, std::
   pc.train.mode = rnn::TrainMode::kWarmupClosedLoop;
   pc.train.adam = true;
   pc.train.learning_rate = 0.01;
-  pc.train.stride = 2;
-  pc.train.iterations = 1500;
+  pc.train.stride = 0;  // consecutive windows: a fraction of the cost of stride 2 (ASan)
+  pc.train.iterations = 2000;
   pc.train.seed = seed;
   pc.max_runs = 1;
   return model_trainer::train_protocol(d, rnn::sizes_defaults(), pc).best.trained.model;
