@@ -31,7 +31,9 @@ using Clock = std::chrono::steady_clock;
 // every this many messages (or its keep-last depth, if smaller: a latched topic keeps one), so
 // a burst never outruns them.
 constexpr uint64_t kFastAckEvery = 16;
-constexpr auto kAckTimeout = std::chrono::seconds(10);
+// How long a burst waits for them: a reader may be busy for a while before it takes again (the
+// Kohonen encoder training its map on the first profiles takes tens of seconds under a sanitizer).
+constexpr auto kAckTimeout = std::chrono::seconds(60);
 
 const char* const kReplayFooter =
     "Publishes the messages of an MCAP file written by `situated record` (channels with\n"
