@@ -69,6 +69,13 @@ class ServiceSet {
 // simulation down through flow control instead of losing samples).
 dds::QosProfile recorder_qos(std::string_view topic, bool lockstep);
 
+// Table 1 of the paper (one run per trial): samples, iterations, average steps to situate, MSPE.
+struct PaperTrial {
+  int samples, iterations;
+  double steps, mspe;
+};
+inline constexpr PaperTrial kPaperTable1[] = {{49, 20000, 19.4, 0.131}, {102, 20000, 9.6, 0.072}, {193, 40000, 5.2, 0.009}};
+
 // Parses "A..B" or "A" into the seeds A..B; throws std::invalid_argument naming the text.
 std::vector<uint64_t> parse_seed_range(const std::string& text);
 

@@ -45,12 +45,7 @@ constexpr int kSituatedSuccesses = 2;        // in succession (paper)
 // predictor can key on (unit 3, the travel distance, is continuous). See docs/LEARNING.md.
 const std::vector<int> kKeyUnits{0, 1, 2, 4};
 
-// Table 1 of the paper: samples, iterations, average steps to situate, MSPE.
-struct PaperTrial {
-  int samples, iterations;
-  double steps, mspe;
-};
-constexpr PaperTrial kPaper[] = {{49, 20000, 19.4, 0.131}, {102, 20000, 9.6, 0.072}, {193, 40000, 5.2, 0.009}};
+constexpr const PaperTrial (&kPaper)[3] = kPaperTable1;
 
 json vec_json(const Vec& v) {
   json j = json::array();

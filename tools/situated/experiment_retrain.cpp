@@ -235,12 +235,6 @@ json run_job(const RetrainOptions& o, const Source& s, uint32_t n) {
           {"test_travels", travels}};
 }
 
-// Table 1 of the paper, by dataset size.
-struct PaperTrial {
-  uint32_t samples;
-  double steps, mspe;
-};
-constexpr PaperTrial kPaper[] = {{49, 19.4, 0.131}, {102, 9.6, 0.072}, {193, 5.2, 0.009}};
 
 std::string spread_cell(std::vector<double> v, int digits) {
   v.erase(std::remove_if(v.begin(), v.end(), [](double x) { return !std::isfinite(x); }), v.end());
@@ -262,8 +256,8 @@ json summarize(const json& runs, const std::vector<uint32_t>& sizes, const Retra
         if (t[key].is_number()) f[key].push_back(t[key].get<double>());
     }
     std::string paper = "-";
-    for (const PaperTrial& p : kPaper)
-      if (p.samples == sizes[k]) paper = fixed(p.steps, 1) + " / " + fixed(p.mspe, 3);
+    for (const PaperTrial& p : kPaperTable1)
+      if (static_cast<uint32_t>(p.samples) == sizes[k]) paper = fixed(p.steps, 1) + " / " + fixed(p.mspe, 3);
     md << "| " << sizes[k] << " | " << spread_cell(f["mse_per_output_unit"], 4) << " | " << spread_cell(f["restarts"], 0)
        << " | " << spread_cell(f["avg_steps_to_situate"], 1) << " (" << fixed(median(f["avg_steps_memoryless"]), 1)
        << ") | " << spread_cell(f["mspe"], 4) << " | " << spread_cell(f["mspe_mean_baseline"], 4) << " | "

@@ -76,11 +76,7 @@ double num(const json& j, const char* key) {
 }
 
 // The paper's results (sections 5.1-5.3 and 6), one run each.
-struct PaperTrial {
-  int samples, iterations;
-  double steps, mspe;
-};
-constexpr PaperTrial kPaperTable1[] = {{49, 20000, 19.4, 0.131}, {102, 20000, 9.6, 0.072}, {193, 40000, 5.2, 0.009}};
+// Table 1: kPaperTable1 (experiment_common.hpp).
 constexpr double kPaperFig6GoodShare = 0.70;  // "more than 70 percent" of unit errors below 0.1
 constexpr double kFig6GoodError = 0.1;        // the paper's "good" prediction
 constexpr double kGoodLookaheadMspe = 0.01;   // a test travel whose 7-step lookahead we call accurate
