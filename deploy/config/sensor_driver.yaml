@@ -13,3 +13,4 @@ profile.sigma_beams: 1  # beams, std. dev. of the Gaussian filter across beams
 profile.min_prominence: 0.3  # m, least prominence of a local maximum
 profile.tie_margin: 0.2  # m, peaks within this of each other's height are a tie won by the preferred side (0: plain prominence)
 profile.tie_prefers_right: true  # ties go to the right-hand peak (false: left-hand)
+profile.sector_mean: false  # the profile (not the ranges) takes the mean of the scan's readings in a beam's sector (false: the nearest; beyond the paper)

@@ -75,6 +75,9 @@ void expect_well_formed(const json& w, int events) {
     EXPECT_GT(e["stamp"].get<double>(), last_stamp);
     last_stamp = e["stamp"];
     EXPECT_FALSE(e["x"].is_null()) << "no ground truth at the event's time";
+    EXPECT_TRUE(e["yaw"].is_number() && std::abs(e["yaw"].get<double>()) <= 3.1416) << e["yaw"];
+    ASSERT_EQ(e["profile"].size(), 24u) << "the event's range profile (24 beams)";
+    for (const auto& r : e["profile"]) EXPECT_TRUE(r.get<double>() >= 0.2 - 1e-6 && r.get<double>() <= 5.0 + 1e-6) << r;
   }
 }
 }  // namespace

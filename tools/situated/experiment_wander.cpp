@@ -82,9 +82,10 @@ int run_wander(const WanderOptions& o) {
     uint8_t kind, decision, source;
     float distance;
     double stamp;
+    std::vector<float> profile;  // the range profile the event was detected on
   };
   std::vector<Ev> events;
-  std::vector<std::array<double, 3>> traj;  // t, x, y
+  std::vector<std::array<double, 4>> traj;  // t, x, y, yaw
   std::vector<std::vector<float>> flow;     // one profile per scan (downsampled later)
   std::vector<double> flow_t;
   Fnv digest;
@@ -98,7 +99,8 @@ int run_wander(const WanderOptions& o) {
     waitset.wait(200ms);
     gt_in.take_each([&](const msgs::Odometry& m) {
       if (!first_scan) first_scan = std::chrono::steady_clock::now();
-      traj.push_back({msgs::from_stamp(m.header.stamp), m.pose.pose.position.x, m.pose.pose.position.y});
+      traj.push_back({msgs::from_stamp(m.header.stamp), m.pose.pose.position.x, m.pose.pose.position.y,
+                      msgs::yaw_of(m.pose.pose.orientation)});
     });
     prof_in.take_each([&](const msgs::RangeProfile& m) {
       flow.emplace_back(m.profile._buffer, m.profile._buffer + m.profile._length);
@@ -106,7 +108,8 @@ int run_wander(const WanderOptions& o) {
     });
     ev_in.take_each([&](const msgs::BranchEvent& m) {
       if (static_cast<int>(events.size()) >= o.events) return;
-      events.push_back({m.seq, m.kind, m.decision, m.decision_source, m.travel_distance, msgs::from_stamp(m.header.stamp)});
+      events.push_back({m.seq, m.kind, m.decision, m.decision_source, m.travel_distance, msgs::from_stamp(m.header.stamp),
+                        std::vector<float>(m.profile._buffer, m.profile._buffer + m.profile._length)});
       digest.add(m.seq);
       digest.add(m.kind);
       digest.add(m.decision);
@@ -147,15 +150,15 @@ int run_wander(const WanderOptions& o) {
   auto pose_at = [&](double st) {
     // Ground truth at the event's scan time.
     for (const auto& p : traj)
-      if (std::abs(p[0] - st) < 1e-6) return std::array<double, 2>{p[1], p[2]};
-    return std::array<double, 2>{NAN, NAN};
+      if (std::abs(p[0] - st) < 1e-6) return std::array<double, 3>{p[1], p[2], p[3]};
+    return std::array<double, 3>{NAN, NAN, NAN};
   };
   for (const Ev& e : events) {
     (e.kind == msgs::branch_event::kTerminal ? terminals : branches)++;
     const auto xy = pose_at(e.stamp);
     evj.push_back({{"seq", e.seq}, {"kind", e.kind == msgs::branch_event::kTerminal ? "terminal" : "branch"},
                    {"decision", e.decision}, {"source", e.source}, {"travel_distance", e.distance}, {"stamp", e.stamp},
-                   {"x", xy[0]}, {"y", xy[1]}});
+                   {"x", xy[0]}, {"y", xy[1]}, {"yaw", xy[2]}, {"profile", e.profile}});
   }
   char hex[17];
   std::snprintf(hex, sizeof hex, "%016llx", static_cast<unsigned long long>(digest.h));

@@ -11,6 +11,7 @@
 #include <numbers>
 
 #include "command.hpp"
+#include "experiment_common.hpp"
 #include "plots.hpp"
 #include "situated/graph/graph.hpp"
 #include "situated/graph/probe.hpp"
@@ -56,12 +57,19 @@ struct MapGraphOptions {
   int routes_max_nodes = 200;       // larger graphs get no all-pairs arrays (min_steps, routes) in graph.json
   int check_pairs = 200;            // random pairs whose shortest route is executed in the simulator
   bool quiet = false;
+  std::vector<std::string> set;     // service.param=value of the body's services (the run it judges)
 };
 
 int run_map_graph(MapGraphOptions o) {
   const auto path = workspace::resolve_workspace(o.workspace, workspace::default_search_dirs());
   const workspace::Workspace ws = workspace::load_workspace(path.string());
   if (o.tau_max < 1) throw std::invalid_argument("--tau-max must be >= 1");
+  if (!o.set.empty()) {
+    // The robot of the run: its --set entries on the defaults (--tie-margin stays what it says).
+    const double tie = o.probe.chain.profile.tie_margin;
+    o.probe.chain = chain_config_from_sets(o.set);
+    o.probe.chain.profile.tie_margin = tie;
+  }
   o.probe.cluster.heading = o.heading_deg * std::numbers::pi / 180.0;
   o.probe.heading_gap = o.heading_gap_deg * std::numbers::pi / 180.0;
   graph::validate(o.probe);
@@ -195,6 +203,8 @@ void add_map_graph_command(CLI::App& map) {
   c->add_option("--tie-margin", p.chain.profile.tie_margin,
                  "m, the sensor driver's profile.tie_margin the graph is made for (must match the run it judges)")
       ->capture_default_str();
+  c->add_option("--set", o->set,
+                "world_simulator|sensor_driver|branch_detector.param=value: the robot the graph is made for (repeatable)");
   c->add_flag("--quiet", o->quiet, "no progress on stderr");
   set_action(*c, [o] { return run_map_graph(*o); });
 }

@@ -26,6 +26,8 @@ void declare(service::Params& p, NodeConfig& c) {
   p.add("profile.tie_margin", &c.profile.tie_margin,
         "m, peaks within this of each other's height are a tie won by the preferred side (0: plain prominence)");
   p.add("profile.tie_prefers_right", &c.profile.tie_prefers_right, "ties go to the right-hand peak (false: left-hand)");
+  p.add("profile.sector_mean", &c.profile.sector_mean,
+        "the profile (not the ranges) takes the mean of the scan's readings in a beam's sector (false: the nearest; beyond the paper)");
 }
 
 namespace {

@@ -61,10 +61,16 @@ std::vector<float> resample(const ScanView& scan, const ProfileConfig& cfg) {
     const int i1 = std::min(n_in - 1, static_cast<int>(std::floor(std::max(fa, fb) + 1e-9)));
     float best = nan;
     const bool sector_has_beams = i0 <= i1;
+    double sum = 0.0;
+    int valid = 0;
     for (int i = i0; i <= i1; ++i) {
       const float r = clean(scan.ranges[static_cast<size_t>(i)]);
-      if (!std::isnan(r) && (std::isnan(best) || r < best)) best = r;
+      if (std::isnan(r)) continue;
+      sum += r;
+      ++valid;
+      if (std::isnan(best) || r < best) best = r;
     }
+    if (cfg.sector_mean && valid > 0) best = static_cast<float>(sum / valid);
     if (std::isnan(best) && !sector_has_beams) {
       // A sector narrower than the input's spacing: the nearest valid reading within one sector.
       const int ic = static_cast<int>(std::lround((a - scan.angle_min) / scan.angle_increment));
@@ -203,8 +209,12 @@ Profile make_profile(const ScanView& scan, const ProfileConfig& cfg) {
   Profile p;
   p.angle_min = -0.5 * cfg.arc;
   p.angle_increment = cfg.arc / (cfg.beams - 1);
-  p.ranges = resample(scan, cfg);
-  p.profile = gaussian_filter(p.ranges, cfg.sigma_beams);
+  // The ranges (steering, the terminal test) are always the nearest reading of a sector; the
+  // profile (maxima, the branch event's image) is filtered from the sector means if asked.
+  ProfileConfig nearest = cfg;
+  nearest.sector_mean = false;
+  p.ranges = resample(scan, nearest);
+  p.profile = gaussian_filter(cfg.sector_mean ? resample(scan, cfg) : p.ranges, cfg.sigma_beams);
   p.maxima = local_maxima(p.profile, cfg.min_prominence, cfg.tie_margin, cfg.tie_prefers_right);
   return p;
 }

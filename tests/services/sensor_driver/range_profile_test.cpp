@@ -74,6 +74,46 @@ TEST(Resample, DenseScanTakesTheSectorMinimum) {
   EXPECT_FLOAT_EQ(out[0], 4.0f);
 }
 
+TEST(Resample, SectorMeanAveragesTheSectorAndMovesSmoothly) {
+  // 240 beams over the profile's arc (10 per profile beam); a wall at 1 m on the right half of
+  // profile beam 12's sector, open space (4 m) elsewhere.
+  const sd::ProfileConfig nearest;
+  sd::ProfileConfig mean = nearest;
+  mean.sector_mean = true;
+  const double step = nearest.arc / (nearest.beams - 1);
+  const int n = 240;
+  sd::ScanView s;
+  s.angle_increment = (nearest.arc + step) / n;
+  s.angle_min = -0.5 * (nearest.arc + step) + 0.5 * s.angle_increment;
+  s.range_min = 0.1;
+  s.range_max = 12.0;
+  const double centre = -0.5 * nearest.arc + 12 * step;
+  auto scan_with_edge = [&](double edge) {  // rad: beams below `edge` hit the wall
+    std::vector<float> r(n, 4.0f);
+    for (int i = 0; i < n; ++i)
+      if (s.angle_min + i * s.angle_increment < edge) r[static_cast<size_t>(i)] = 1.0f;
+    sd::ScanView v = s;
+    v.ranges = r;
+    return v;
+  };
+  const auto half = scan_with_edge(centre);
+  EXPECT_FLOAT_EQ(sd::resample(half, nearest)[12], 1.0f);                   // the nearest reading
+  EXPECT_NEAR(sd::resample(half, mean)[12], 0.5 * (1.0 + 4.0), 0.35);       // about half and half
+  EXPECT_FLOAT_EQ(sd::resample(half, mean)[20], 4.0f);                      // open space stays
+  // The edge moving across the sector changes the mean a little at a time.
+  double last = sd::resample(scan_with_edge(centre - 0.5 * step), mean)[12];
+  for (int k = 1; k <= 10; ++k) {
+    const double v = sd::resample(scan_with_edge(centre - 0.5 * step + 0.1 * k * step), mean)[12];
+    EXPECT_LE(v, last + 1e-6);
+    EXPECT_LT(last - v, 0.6) << "step " << k;
+    last = v;
+  }
+  // make_profile: the ranges stay the nearest readings, the profile is filtered from the means.
+  const sd::Profile p = sd::make_profile(half, mean);
+  EXPECT_FLOAT_EQ(p.ranges[12], 1.0f);
+  EXPECT_GT(p.profile[12], 1.5f);
+}
+
 TEST(Resample, RejectsEmptyAndZeroIncrement) {
   std::vector<float> none;
   EXPECT_THROW(sd::resample(paper_scan(none), sd::ProfileConfig{}), std::invalid_argument);

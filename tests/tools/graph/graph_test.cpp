@@ -470,5 +470,21 @@ TEST(graph_cli, WritesGraphJsonAndMapShowStillWorks) {
   fs::remove_all(dir);
 }
 
+TEST(graph_cli, SetGivesTheRobotOfTheRunAndBadEntriesAreNamed) {
+  const fs::path dir = fs::temp_directory_path() / ("graph_test_set_" + std::to_string(::getpid()));
+  fs::create_directories(dir);
+  const std::string common = "map graph --workspace t-maze --starts 2 --wander-events 60 --trials 2 --check-pairs 0 --quiet --out " +
+                             (dir / "graph.json").string();
+  const CliRun r = run_cli(common + " --set world_simulator.range_finder.beams=48");
+  ASSERT_EQ(r.status, 0) << r.output;
+  std::ifstream in(dir / "graph.json");
+  const nlohmann::json j = nlohmann::json::parse(in);
+  EXPECT_EQ(j["probe"]["range_finder"]["beams"], 48) << j["probe"].dump();
+  const CliRun bad = run_cli(common + " --set sensor_driver.profile.no_such_parameter=1");
+  EXPECT_NE(bad.status, 0);
+  EXPECT_NE(bad.output.find("no_such_parameter"), std::string::npos) << bad.output;
+  fs::remove_all(dir);
+}
+
 }  // namespace
 }  // namespace situated::graph

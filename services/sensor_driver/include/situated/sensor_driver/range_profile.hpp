@@ -22,6 +22,12 @@ struct ProfileConfig {
   // takes is decided by sub-millimetre differences of its approach. 0: plain prominence.
   double tie_margin = 0.2;  // (measured: true-graph transition agreement 0.95 -> 1.0 on t-maze, 0.95 -> 0.98 on paper-room)
   bool tie_prefers_right = true;  // ties go to the right-hand peak (false: the left-hand one)
+  // How the readings of a scan that fall in one profile beam's sector become the profile
+  // (maxima, the branch event's image): false, the nearest; true, their mean (beyond the paper:
+  // a scan finer than the profile then moves smoothly with the robot, where the nearest reading
+  // jumps when a door frame enters the sector). The ranges (steering, the terminal test) are
+  // always the nearest. Only matters for a scan with more beams than the profile.
+  bool sector_mean = false;
 };
 ProfileConfig default_profile_config();
 
