@@ -27,7 +27,8 @@ using situated::test::out_dir;
 using situated::test::read_file;
 
 // Runs the wander experiment; returns wander.json (or fails the test).
-json wander(const std::string& workspace, int domain, uint64_t seed, int events, const std::string& tag) {
+json wander(const std::string& workspace, int domain, uint64_t seed, int events, const std::string& tag,
+            const std::vector<std::string>& extra = {}) {
   const fs::path out = out_dir(tag);
   launch::ProcessSpec spec;
   spec.name = "situated experiment wander";
@@ -35,6 +36,7 @@ json wander(const std::string& workspace, int domain, uint64_t seed, int events,
   spec.args = {"experiment", "wander", "--workspace", workspace, "--events", std::to_string(events), "--seed",
                std::to_string(seed), "--domain", std::to_string(domain), "--out", out.string(), "--timeout", "240",
                "--no-plot"};
+  spec.args.insert(spec.args.end(), extra.begin(), extra.end());
   spec.log_file = (out / "experiment.log").string();
   launch::Process p(spec);
   const auto rc = p.wait(std::chrono::seconds(300));
@@ -114,6 +116,28 @@ INSTANTIATE_TEST_SUITE_P(Shipped, WanderWorkspaces,
                              if (!std::isalnum(static_cast<unsigned char>(ch))) ch = '_';
                            return n;
                          });
+
+// --set reaches the body's services (a 12-beam profile in every event); a bad entry is refused
+// before any service starts, naming it.
+TEST(WanderSet, ReachesTheServicesAndBadEntriesAreNamed) {
+  const json w = wander("t-maze", 39, 1, 20, "wander-set", {"--set", "sensor_driver.profile.beams=12"});
+  ASSERT_EQ(w["event_list"].size(), 20u);
+  for (const auto& e : w["event_list"]) EXPECT_EQ(e["profile"].size(), 12u);
+  for (const std::string bad : {"sensor_driver.profile.no_such=1", "model_trainer.sizes.hidden=3"}) {
+    const fs::path out = out_dir("wander-set-bad");
+    launch::ProcessSpec spec;
+    spec.name = "situated experiment wander (bad --set)";
+    spec.program = kBin + "/situated";
+    spec.args = {"experiment", "wander", "--workspace", "t-maze", "--events", "5", "--domain", "39", "--out", out.string(),
+                 "--set", bad};
+    spec.log_file = (out / "experiment.log").string();
+    launch::Process p(spec);
+    const auto rc = p.wait(std::chrono::seconds(60));
+    if (!rc) p.stop();
+    EXPECT_NE(rc.value_or(0), 0) << bad;
+    EXPECT_NE(read_file(out / "experiment.log").find(bad), std::string::npos) << read_file(out / "experiment.log");
+  }
+}
 
 TEST(WanderDeterminism, SameSeedSameEventSequence) {
   const json a = wander("paper-room", 35, 7, 60, "det-a");

@@ -178,6 +178,26 @@ SetEntry parse_set_entry(const std::string& entry) {
   return {entry.substr(0, dot), entry.substr(dot + 1, eq - dot - 1), entry.substr(eq + 1)};
 }
 
+std::vector<std::string> service_args(const std::vector<std::string>& sets, const std::string& service,
+                                      const std::vector<std::string>& own) {
+  std::vector<std::pair<std::string, std::string>> flags;
+  for (size_t i = 0; i + 1 < own.size(); i += 2) flags.emplace_back(own[i], own[i + 1]);
+  for (const std::string& s : sets) {
+    const SetEntry e = parse_set_entry(s);
+    if (e.service != service) continue;
+    const std::string name = "--" + e.name;
+    auto it = std::find_if(flags.begin(), flags.end(), [&](const auto& f) { return f.first == name; });
+    if (it != flags.end()) it->second = e.value;
+    else flags.emplace_back(name, e.value);
+  }
+  std::vector<std::string> out;
+  for (const auto& [name, value] : flags) {
+    out.push_back(name);
+    out.push_back(value);
+  }
+  return out;
+}
+
 graph::ChainConfig chain_config_from_sets(const std::vector<std::string>& sets) {
   world_simulator::NodeConfig sim = world_simulator::default_node_config();
   sensor_driver::NodeConfig profile = sensor_driver::default_node_config();

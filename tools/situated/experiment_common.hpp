@@ -90,6 +90,11 @@ struct SetEntry {
 };
 SetEntry parse_set_entry(const std::string& entry);
 
+// A service's flags: the experiment's own ("--name", "value" pairs), each replaced by a --set
+// entry for that service and parameter, then the other --set entries for that service.
+std::vector<std::string> service_args(const std::vector<std::string>& sets, const std::string& service,
+                                      const std::vector<std::string>& own);
+
 // The simulator, profile and detector parameters the services of a run start with: their
 // defaults with the run's --set entries for world_simulator, sensor_driver and branch_detector
 // applied, so that the true graph is probed for the robot the run has. Bad entries throw

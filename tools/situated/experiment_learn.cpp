@@ -181,28 +181,6 @@ json run_test(Observer& obs, ServiceSet& services, dds::Writer<msgs::SituatorCom
   return t;
 }
 
-// A service's flags: the experiment's own ("--name", "value" pairs), each replaced by a --set
-// entry for that service and parameter, then the other --set entries.
-std::vector<std::string> service_args(const LearnOptions& o, const std::string& service,
-                                      const std::vector<std::string>& own) {
-  std::vector<std::pair<std::string, std::string>> flags;
-  for (size_t i = 0; i + 1 < own.size(); i += 2) flags.emplace_back(own[i], own[i + 1]);
-  for (const std::string& s : o.set) {
-    const SetEntry e = parse_set_entry(s);
-    if (e.service != service) continue;
-    const std::string name = "--" + e.name;
-    auto it = std::find_if(flags.begin(), flags.end(), [&](const auto& f) { return f.first == name; });
-    if (it != flags.end()) it->second = e.value;
-    else flags.emplace_back(name, e.value);
-  }
-  std::vector<std::string> out;
-  for (const auto& [name, value] : flags) {
-    out.push_back(name);
-    out.push_back(value);
-  }
-  return out;
-}
-
 }  // namespace
 
 json learn::run_seed(const LearnOptions& o, uint64_t seed, const fs::path& dir, const std::string& ws_path,
@@ -227,21 +205,21 @@ json learn::run_seed(const LearnOptions& o, uint64_t seed, const fs::path& dir, 
 
   ServiceSet services(dir, domain, true);
   if (hooks.on_services) hooks.on_services(services);
-  services.start("model_trainer", service_args(o, "model_trainer", {"--state_dir", (dir / "state" / "trainer").string(), "--train_at", "",
+  services.start("model_trainer", service_args(o.set, "model_trainer", {"--state_dir", (dir / "state" / "trainer").string(), "--train_at", "",
                                    "--train.mode", o.train_mode, "--train.iterations", std::to_string(o.iterations),
                                    "--max_runs", std::to_string(o.max_runs), "--train.seed", s}));
-  services.start("situator", service_args(o, "situator", {"--seed", s}));
-  services.start("kohonen_encoder", service_args(o, "kohonen_encoder", {"--state_dir", (dir / "state" / "encoder").string(), "--train_after",
+  services.start("situator", service_args(o.set, "situator", {"--seed", s}));
+  services.start("kohonen_encoder", service_args(o.set, "kohonen_encoder", {"--state_dir", (dir / "state" / "encoder").string(), "--train_after",
                                      std::to_string(codebook_after), "--train.seed", s}));
   // The learning services listen before the robot moves: nothing it senses is missed.
   if (!train_out.wait_for_matched(1, 20s) || !cmd_out.wait_for_matched(1, 20s) || !look_out.wait_for_matched(1, 20s)) {
     if (const std::string f = services.failure(); !f.empty()) throw std::runtime_error(f);
     throw std::runtime_error("the model trainer or the situator did not come up");
   }
-  for (const auto& [name, args] : hooks.extra_services) services.start(name, service_args(o, name, args));
-  services.start("branch_detector", service_args(o, "branch_detector", {"--seed", s, "--wait_event_subscribers", "1"}));
-  services.start("sensor_driver", service_args(o, "sensor_driver", {}));
-  services.start("world_simulator", service_args(o, "world_simulator", {"--workspace", ws_path, "--seed", s, "--range_finder.noise_sigma",
+  for (const auto& [name, args] : hooks.extra_services) services.start(name, service_args(o.set, name, args));
+  services.start("branch_detector", service_args(o.set, "branch_detector", {"--seed", s, "--wait_event_subscribers", "1"}));
+  services.start("sensor_driver", service_args(o.set, "sensor_driver", {}));
+  services.start("world_simulator", service_args(o.set, "world_simulator", {"--workspace", ws_path, "--seed", s, "--range_finder.noise_sigma",
                                      std::to_string(o.noise_sigma), "--slip_sigma", std::to_string(o.slip_sigma)}));
 
   json trials = json::array();

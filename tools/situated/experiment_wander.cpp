@@ -48,6 +48,12 @@ struct Fnv {
 int run_wander(const WanderOptions& o) {
   const std::string ws_path = workspace::resolve_workspace(o.workspace, workspace::default_search_dirs()).string();
   const workspace::Workspace ws = workspace::load_workspace(ws_path);  // fails early on a bad map
+  for (const std::string& entry : o.set) {
+    const std::string service = parse_set_entry(entry).service;
+    if (service != "world_simulator" && service != "sensor_driver" && service != "branch_detector")
+      throw std::invalid_argument("--set " + entry + ": wander runs only world_simulator, sensor_driver and branch_detector");
+  }
+  (void)chain_config_from_sets(o.set);  // a bad parameter or value fails here, naming the entry
   fs::create_directories(fs::path(o.out) / "logs");
   const int domain = experiment_domain(o.domain);
   const std::string seed = std::to_string(o.seed);
@@ -73,9 +79,9 @@ int run_wander(const WanderOptions& o) {
   std::cerr << "wander: " << ws.name << " (" << ws_path << "), " << o.events << " events, seed " << o.seed
             << ", domain " << domain << (ls ? ", lock-step" : ", real time") << "\n";
   ServiceSet services(o.out, domain, ls);
-  services.start("branch_detector", {"--seed", seed, "--wait_event_subscribers", "1"});
-  services.start("sensor_driver", {});
-  services.start("world_simulator", sim_args);
+  services.start("branch_detector", service_args(o.set, "branch_detector", {"--seed", seed, "--wait_event_subscribers", "1"}));
+  services.start("sensor_driver", service_args(o.set, "sensor_driver", {}));
+  services.start("world_simulator", service_args(o.set, "world_simulator", sim_args));
 
   struct Ev {
     uint32_t seq;
@@ -217,6 +223,7 @@ void add_experiment_wander_command(CLI::App& experiment) {
   c->add_option("--noise", o->noise_sigma, "m, Gaussian range noise of the simulator")->capture_default_str();
   c->add_option("--slip", o->slip_sigma, "wheel slip fraction of the simulator")->capture_default_str();
   c->add_flag("!--no-plot", o->plot, "skip trajectory.png");
+  c->add_option("--set", o->set, "world_simulator|sensor_driver|branch_detector.param=value (repeatable)");
   set_action(*c, [o] { return run_wander(*o); });
 }
 

@@ -2,6 +2,7 @@
 // situated experiment wander: the three body services as processes over loopback DDS, in
 // lock-step, until N branch events; writes DIR/wander.json and DIR/trajectory.png.
 #include <string>
+#include <vector>
 
 namespace CLI { class App; }
 
@@ -19,6 +20,7 @@ struct WanderOptions {
   bool plot = true;               // make trajectory.png
   double noise_sigma = 0.0;       // m, range-finder noise passed to the simulator
   double slip_sigma = 0.0;        // wheel slip passed to the simulator
+  std::vector<std::string> set;   // service.param=value for the body's services
 };
 
 int run_wander(const WanderOptions& o);
