@@ -9,7 +9,13 @@ most, and the RMS distance of the node's mean profile to the nearest other node'
 is the ratio of the within-node spread (norm) to the median nearest-other distance (norm): the
 Kohonen map cannot separate places better than this.
 
-Usage: /usr/bin/python3 tools/analysis/event_profiles.py wander.json graph.json
+Then the same travel with perfect perception: a count model of the true graph from the first
+--samples events ((node, decision) -> most frequent next node) predicts each later event's node
+(one-step accuracy, and the share of (node, decision) pairs never seen) and whole --lookahead-step
+routes from the true node under the decisions taken, travels one after another (the part of
+Table 1's lookahead that the data, not the perception, decide).
+
+Usage: /usr/bin/python3 tools/analysis/event_profiles.py wander.json graph.json [--samples 193] [--lookahead 7]
 """
 import argparse
 import collections
@@ -24,6 +30,8 @@ def main():
     ap = argparse.ArgumentParser(description=__doc__.split("\n\n")[0])
     ap.add_argument("wander")
     ap.add_argument("graph")
+    ap.add_argument("--samples", type=int, default=193)
+    ap.add_argument("--lookahead", type=int, default=7)
     a = ap.parse_args()
     try:
         w, g = json.load(open(a.wander)), json.load(open(a.graph))
@@ -35,6 +43,7 @@ def main():
     if not events or "profile" not in events[0] or "yaw" not in events[0]:
         sys.exit(f"event_profiles: {a.wander}: events carry no profile/yaw (made by an older situated?)")
     by, pose = collections.defaultdict(list), collections.defaultdict(list)
+    located = []
     for e in events:
         best = None
         for i, x, y, h in nodes:
@@ -42,6 +51,7 @@ def main():
             dh = abs((e["yaw"] - h + math.pi) % (2 * math.pi) - math.pi)
             if d < radius and dh < heading and (best is None or d < best[1]):
                 best = (i, d)
+        located.append(best[0] if best else None)
         if best:
             by[best[0]].append(np.array(e["profile"], dtype=float))
             pose[best[0]].append((e["x"], e["y"], e["yaw"]))
@@ -63,6 +73,43 @@ def main():
               f"{np.sqrt(np.mean((v - mean[n]) ** 2)):.3f} | {top} | {near:.3f} |")
     w_norm, n_norm = math.sqrt(within / count), float(np.median(nearest))
     print(f"\nwithin-node spread {w_norm:.3f} m (norm), median nearest-other distance {n_norm:.3f} m: ratio {w_norm / n_norm:.2f}")
+    perfect_perception(located, [int(e["decision"]) for e in events], a.samples, a.lookahead)
+
+
+def perfect_perception(nodes, X, samples, lookahead):
+    if len(nodes) < samples + lookahead + 2:
+        print(f"perfect perception: fewer than {samples + lookahead + 2} events, not judged")
+        return
+    table = collections.defaultdict(collections.Counter)
+    for t in range(samples - 1):
+        if nodes[t] is not None and nodes[t + 1] is not None:
+            table[(nodes[t], X[t])][nodes[t + 1]] += 1
+    right = unseen = judged = 0
+    for t in range(samples, len(nodes) - 1):
+        if nodes[t] is None or nodes[t + 1] is None:
+            continue
+        judged += 1
+        seen = table.get((nodes[t], X[t]))
+        if not seen:
+            unseen += 1
+        elif seen.most_common(1)[0][0] == nodes[t + 1]:
+            right += 1
+    routes = good = 0
+    for t in range(samples, len(nodes) - lookahead - 1, lookahead + 1):
+        cur, ok = nodes[t], nodes[t] is not None
+        for k in range(lookahead):
+            seen = table.get((cur, X[t + k])) if ok else None
+            if not seen:
+                ok = False
+                break
+            cur = seen.most_common(1)[0][0]
+            ok = cur == nodes[t + k + 1]
+            if not ok:
+                break
+        routes += 1
+        good += ok
+    print(f"perfect perception, a count model of the first {samples} events: next node right {right / judged:.3f} "
+          f"({unseen / judged:.3f} never seen), {lookahead}-step routes right {good / routes:.2f} of {routes}")
 
 
 if __name__ == "__main__":
