@@ -10,6 +10,7 @@ lattice.dims: 3  # l, dimensions of the Kohonen lattice (paper: 3)
 lattice.side: 6  # m, nodes per side (paper: 6)
 train.rule: online  # online (Kohonen's rule, decaying rate and neighbourhood) or batch
 train.init: pca  # pca (grid over the first l principal components) or random (samples)
+train.metric: euclidean  # euclidean (the paper) or manhattan (L1, beyond the paper): the distance of the winner search, in training and in encoding (kept with the codebook)
 train.epochs: 100  # passes over the profiles
 train.alpha0: 0.5  # learning rate at the start (online rule)
 train.alpha1: 0.01  # learning rate at the end (online rule)

@@ -194,7 +194,7 @@ void to_json(json& j, const situated_msgs_msg_dds__Codebook_& m) {
   j = json{{"header", m.header},       {"version", m.version},   {"dims", m.dims},
            {"side", m.side},           {"input_dim", m.input_dim},
            {"address_lo", json_number(m.address_lo)}, {"address_hi", json_number(m.address_hi)},
-           {"weights", m.weights}};
+           {"weights", m.weights}, {"manhattan", m.manhattan}};
 }
 
 void to_json(json& j, const situated_msgs_msg_dds__Model_& m) {

@@ -88,8 +88,23 @@ void validate_samples(const Eigen::Ref<const Eigen::MatrixXd>& samples, const ch
   }
 }
 
-int winner(const Codebook& codebook, const Eigen::Ref<const Eigen::VectorXd>& v) {
-  return best_two(codebook, v).first;
+int winner(const Codebook& codebook, const Eigen::Ref<const Eigen::VectorXd>& v, Metric metric) {
+  if (metric == Metric::kEuclidean) return best_two(codebook, v).first;
+  validate(codebook);
+  check_vector(codebook, v);
+  return nearest_row(codebook.weights, v.transpose(), metric);
+}
+
+int nearest_row(const Eigen::Ref<const Eigen::MatrixXd>& weights, const Eigen::Ref<const Eigen::RowVectorXd>& v,
+                Metric metric) {
+  // |w_j - v|^2 (Euclidean, squared) or sum_i |w_ji - v_i| (Manhattan) for every node j.
+  const Eigen::VectorXd d = metric == Metric::kManhattan ? Eigen::VectorXd((weights.rowwise() - v).cwiseAbs().rowwise().sum())
+                                                         : Eigen::VectorXd((weights.rowwise() - v).rowwise().squaredNorm());
+  Eigen::Index best = 0;
+  for (Eigen::Index j = 1; j < d.size(); ++j) {
+    if (d(j) < d(best)) best = j;
+  }
+  return static_cast<int>(best);
 }
 
 BestTwo best_two(const Codebook& codebook, const Eigen::Ref<const Eigen::VectorXd>& v) {

@@ -36,18 +36,6 @@ std::vector<Eigen::Index> identity_order(Eigen::Index n) {
   return order;
 }
 
-// Index of the nearest reference vector to v (squared Euclidean), ties to the lower index.
-int nearest(const Eigen::Ref<const Eigen::MatrixXd>& weights,
-            const Eigen::Ref<const Eigen::RowVectorXd>& v) {
-  // |w_j - v|^2 for every node j.
-  const Eigen::VectorXd d2 = (weights.rowwise() - v).rowwise().squaredNorm();
-  Eigen::Index best = 0;
-  for (Eigen::Index j = 1; j < d2.size(); ++j) {
-    if (d2(j) < d2(best)) best = j;
-  }
-  return static_cast<int>(best);
-}
-
 Codebook linear_pca_init(const Eigen::Ref<const Eigen::MatrixXd>& samples,
                          const LatticeShape& shape) {
   const Eigen::Index n = samples.rows();
@@ -147,7 +135,7 @@ void train_online(Codebook& cb, const Eigen::Ref<const Eigen::MatrixXd>& samples
       alpha = decay(config.alpha0, config.alpha1, t, steps);
       sigma = decay(config.sigma0, config.sigma1, t, steps);
       v = samples.row(i);
-      const int c = nearest(cb.weights, v);
+      const int c = nearest_row(cb.weights, v, config.metric);
       // Gaussian neighbourhood times rate: g_j = alpha(t) exp(-|r_j - r_c|^2 / (2 sigma(t)^2)).
       const double inv_two_s2 = 1.0 / (2.0 * sigma * sigma);
       gain = (state.coords.rowwise() - state.coords.row(c)).rowwise().squaredNorm();
@@ -172,7 +160,7 @@ void train_batch(Codebook& cb, const Eigen::Ref<const Eigen::MatrixXd>& samples,
     counts.setZero();
     sums.setZero();
     for (Eigen::Index i = 0; i < n; ++i) {
-      const int c = nearest(cb.weights, samples.row(i));
+      const int c = nearest_row(cb.weights, samples.row(i), config.metric);
       counts(c) += 1.0;
       sums.row(c) += samples.row(i);
     }

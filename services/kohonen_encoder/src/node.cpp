@@ -29,6 +29,9 @@ void declare(service::Params& p, NodeConfig& c) {
   p.add("lattice.side", &c.lattice.side, "m, nodes per side (paper: 6)");
   p.add("train.rule", &c.rule, "online (Kohonen's rule, decaying rate and neighbourhood) or batch");
   p.add("train.init", &c.init, "pca (grid over the first l principal components) or random (samples)");
+  p.add("train.metric", &c.metric,
+        "euclidean (the paper) or manhattan (L1, beyond the paper): the distance of the winner search, in training and "
+        "in encoding (kept with the codebook)");
   p.add("train.epochs", &c.train.epochs, "passes over the profiles");
   p.add("train.alpha0", &c.train.alpha0, "learning rate at the start (online rule)");
   p.add("train.alpha1", &c.train.alpha1, "learning rate at the end (online rule)");
@@ -54,6 +57,10 @@ void validate(NodeConfig& c) {
   if (c.init == "pca") c.train.init = som::InitMethod::kLinearPca;
   else if (c.init == "random") c.train.init = som::InitMethod::kRandomSamples;
   else throw std::invalid_argument("train.init must be pca or random, got '" + c.init + "'");
+  if (c.metric == "euclidean") c.train.metric = som::Metric::kEuclidean;
+  else if (c.metric == "manhattan") c.train.metric = som::Metric::kManhattan;
+  else throw std::invalid_argument("train.metric must be euclidean or manhattan, got '" + c.metric + "'");
+  c.encoding.metric = c.train.metric;
   som::validate(c.train);
   validate(c.encoding);
   if (c.train_after < 1) throw std::invalid_argument("train_after must be >= 1");
@@ -111,6 +118,7 @@ int run(service::Context& ctx, const NodeConfig& cfg) {
     m.input_dim = static_cast<uint32_t>(c.codebook.dimension());
     m.address_lo = c.address.lo;
     m.address_hi = c.address.hi;
+    m.manhattan = c.metric == som::Metric::kManhattan;
     // Node-major, as the protobuf file holds it.
     std::vector<double> w(static_cast<size_t>(c.codebook.weights.size()));
     Eigen::Map<Eigen::Matrix<double, Eigen::Dynamic, Eigen::Dynamic, Eigen::RowMajor>>(
@@ -121,6 +129,7 @@ int run(service::Context& ctx, const NodeConfig& cfg) {
   auto encode_pending = [&] {
     EncodingConfig ec = cfg.encoding;
     ec.address = codebook->address;
+    ec.metric = codebook->metric;
     for (; encoded < profiles.size(); ++encoded) {
       const proto::ProfileRecord& r = profiles[encoded];
       Eigen::VectorXd v(r.profile_size());
@@ -154,6 +163,7 @@ int run(service::Context& ctx, const NodeConfig& cfg) {
     c.codebook = som::train(samples, cfg.lattice, cfg.train);
     const som::Quality q = som::quality(c.codebook, samples);
     c.address = cfg.encoding.address;
+    c.metric = cfg.train.metric;
     c.quantization_error = q.quantisation_error;
     c.topographic_error = q.topographic_error;
     c.samples = static_cast<uint32_t>(profiles.size());

@@ -3,6 +3,8 @@
 
 #include <gtest/gtest.h>
 
+#include <limits>
+
 namespace situated::som {
 namespace {
 
@@ -39,6 +41,33 @@ TEST(SomAddress, AddressOfTheWinner) {
   EXPECT_NEAR(a(2), 0.1 + 0.8 * 3.0 / 5.0, 1e-15);
   EXPECT_EQ(winner(cb, Eigen::Vector3d(4.2, 0.1, 2.8)),
             node_index(cb.shape, Eigen::Vector3i(4, 0, 3)));
+}
+
+TEST(SomAddress, ManhattanWinnerDiscountsOneJumpingBeam) {
+  // Two reference profiles of 24 beams: A (1 m) and B = A + 0.3 m on every beam. A visit of
+  // A's place whose first beam returns the room behind a door frame (+4 m) is nearer to B in the
+  // Euclidean distance and to A in the Manhattan one; with a smaller jump (+3 m) both say A.
+  Codebook cb;
+  cb.shape = LatticeShape{1, 2};
+  cb.weights.resize(2, 24);
+  cb.weights.row(0).setConstant(1.0);
+  cb.weights.row(1).setConstant(1.3);
+  Eigen::VectorXd v = Eigen::VectorXd::Constant(24, 1.0);
+  v(0) = 4.0;  // |v - A|^2 = 9, |v - B|^2 = 23 * 0.09 + 2.7^2 = 9.36; |v - A|_1 = 3, |v - B|_1 = 23 * 0.3 + 2.7 = 9.6
+  EXPECT_EQ(winner(cb, v), 0);
+  v(0) = 5.0;  // |v - A|^2 = 16 > |v - B|^2 = 2.07 + 13.69 = 15.76; |v - A|_1 = 4 < 6.9 + 3.7 = 10.6
+  EXPECT_EQ(winner(cb, v), 1);
+  EXPECT_EQ(winner(cb, v, Metric::kEuclidean), 1);
+  EXPECT_EQ(winner(cb, v, Metric::kManhattan), 0);
+  EXPECT_EQ(nearest_row(cb.weights, v.transpose(), Metric::kManhattan), 0);
+  // A tie goes to the lower index under both metrics.
+  const Eigen::VectorXd mid = Eigen::VectorXd::Constant(24, 1.15);
+  EXPECT_EQ(winner(cb, mid, Metric::kManhattan), 0);
+  // The checks are the same as the Euclidean winner's.
+  EXPECT_THROW(winner(cb, Eigen::VectorXd::Constant(23, 1.0), Metric::kManhattan), std::invalid_argument);
+  Eigen::VectorXd nan = v;
+  nan(3) = std::numeric_limits<double>::quiet_NaN();
+  EXPECT_THROW(winner(cb, nan, Metric::kManhattan), std::invalid_argument);
 }
 
 TEST(SomAddress, InverseRoundTripAndNearest) {

@@ -49,6 +49,20 @@ TEST_P(SomDeterminism, DifferentSeedDiffersWithRandomInit) {
 INSTANTIATE_TEST_SUITE_P(Rules, SomDeterminism,
                          ::testing::Values(TrainRule::kOnline, TrainRule::kBatch));
 
+// The Manhattan winner search trains a map of its own, the same one every time (both rules).
+TEST_P(SomDeterminism, ManhattanMetricIsDeterministicAndDiffers) {
+  const LatticeShape shape{3, 6};
+  TrainConfig cfg = train_config_defaults(shape);
+  cfg.rule = GetParam();
+  cfg.epochs = 10;
+  cfg.metric = Metric::kManhattan;
+  const Codebook a = train(data(), shape, cfg);
+  const Codebook b = train(data(), shape, cfg);
+  EXPECT_TRUE(bitwise_equal(a.weights, b.weights));
+  cfg.metric = Metric::kEuclidean;
+  EXPECT_FALSE(bitwise_equal(a.weights, train(data(), shape, cfg).weights));
+}
+
 // The seed also drives the online rule's per-epoch shuffle; the batch rule from the PCA grid
 // uses no random numbers at all.
 TEST(SomDeterminism, SeedRoleWithPcaInit) {

@@ -90,3 +90,17 @@ TEST(Encoding, SoftAddressReplacesOnlyTheLatticeUnits) {
     EXPECT_NE(std::string(ex.what()).find("soft_address"), std::string::npos);
   }
 }
+
+TEST(Encoding, TheMetricDecidesTheWinner) {
+  // Node 2 (profile 2) against node 3 (profile 3): a profile of 2 with one beam at 20 is nearer
+  // to node 3 in the Euclidean distance (324 + 0 > 289 + 23), to node 2 in the Manhattan one.
+  const som::Codebook cb = ramp();
+  Eigen::VectorXd v = Eigen::VectorXd::Constant(24, 2.0);
+  v(0) = 20.0;
+  ke::EncodingConfig cfg;
+  const int euclid = ke::encode(cb, v, 1.0, false, cfg).winner;
+  cfg.metric = som::Metric::kManhattan;
+  const int manhattan = ke::encode(cb, v, 1.0, false, cfg).winner;
+  EXPECT_EQ(manhattan, 2);
+  EXPECT_GT(euclid, 2);
+}

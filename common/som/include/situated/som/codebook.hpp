@@ -28,9 +28,20 @@ void validate(const Codebook& codebook);
 void validate_samples(const Eigen::Ref<const Eigen::MatrixXd>& samples, const char* what,
                       Eigen::Index dimension = -1);
 
-// The winner: the node whose reference vector is nearest to v (Euclidean); ties go to the lower
-// index. Throws std::invalid_argument for a size mismatch or a NaN/infinite entry in v.
-int winner(const Codebook& codebook, const Eigen::Ref<const Eigen::VectorXd>& v);
+// The distance of the winner search. Euclidean is Kohonen's and the paper's. Manhattan (L1,
+// beyond the paper) lets one beam that jumps between visits of a place (a door frame at the end
+// of the arc returns the frame or the room behind it) weigh less against differences spread
+// over many beams (docs/LEARNING.md, session 6).
+enum class Metric { kEuclidean, kManhattan };
+
+// The winner: the node whose reference vector is nearest to v (Euclidean unless told); ties go
+// to the lower index. Throws std::invalid_argument for a size mismatch or a NaN/infinite entry in v.
+int winner(const Codebook& codebook, const Eigen::Ref<const Eigen::VectorXd>& v, Metric metric = Metric::kEuclidean);
+
+// Index of the row of weights nearest to v under metric, ties to the lower index; no checks
+// (the inner loop of training).
+int nearest_row(const Eigen::Ref<const Eigen::MatrixXd>& weights, const Eigen::Ref<const Eigen::RowVectorXd>& v,
+                Metric metric);
 
 // The best and second-best matching units and their Euclidean distances (input units).
 struct BestTwo {

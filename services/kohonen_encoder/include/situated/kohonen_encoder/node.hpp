@@ -17,13 +17,14 @@ struct NodeConfig {
   som::TrainConfig train = som::train_config_defaults();
   std::string rule = "online";        // online or batch
   std::string init = "pca";           // pca or random
+  std::string metric = "euclidean";   // euclidean or manhattan: the winner search in training and encoding
   EncodingConfig encoding;
   uint32_t train_after = 100;         // profiles collected before the map is trained
   std::string state_dir;              // keeps profiles.rec and codebook.bin here ("" : memory only)
 };
 NodeConfig default_node_config();
 void declare(service::Params& p, NodeConfig& cfg);
-void validate(NodeConfig& cfg);  // also turns rule/init text into the enums
+void validate(NodeConfig& cfg);  // also turns rule/init/metric text into the enums
 int run(service::Context& ctx, const NodeConfig& cfg);
 
 }  // namespace situated::kohonen_encoder
