@@ -9,6 +9,11 @@ most, and the RMS distance of the node's mean profile to the nearest other node'
 is the ratio of the within-node spread (norm) to the median nearest-other distance (norm): the
 Kohonen map cannot separate places better than this.
 
+How well the profile alone could tell the places apart, given the true nodes: nodes whose mean
+profiles are closer than --alias RMS are merged (the models must tell those apart by history),
+the class means are taken over the first --samples events, and each later event is given the
+nearest class mean, with the Euclidean and with the Manhattan distance.
+
 Then the same travel with perfect perception: a count model of the true graph from the first
 --samples events ((node, decision) -> most frequent next node) predicts each later event's node
 (one-step accuracy, and the share of (node, decision) pairs never seen) and whole --lookahead-step
@@ -16,6 +21,7 @@ routes from the true node under the decisions taken, travels one after another (
 Table 1's lookahead that the data, not the perception, decide).
 
 Usage: /usr/bin/python3 tools/analysis/event_profiles.py wander.json graph.json [--samples 193] [--lookahead 7]
+       [--alias 0.1]
 """
 import argparse
 import collections
@@ -32,6 +38,7 @@ def main():
     ap.add_argument("graph")
     ap.add_argument("--samples", type=int, default=193)
     ap.add_argument("--lookahead", type=int, default=7)
+    ap.add_argument("--alias", type=float, default=0.1, help="m RMS: nodes with closer mean profiles are one class")
     a = ap.parse_args()
     try:
         w, g = json.load(open(a.wander)), json.load(open(a.graph))
@@ -73,7 +80,31 @@ def main():
               f"{np.sqrt(np.mean((v - mean[n]) ** 2)):.3f} | {top} | {near:.3f} |")
     w_norm, n_norm = math.sqrt(within / count), float(np.median(nearest))
     print(f"\nwithin-node spread {w_norm:.3f} m (norm), median nearest-other distance {n_norm:.3f} m: ratio {w_norm / n_norm:.2f}")
+    nearest_class(located, [np.array(e["profile"], dtype=float) for e in events], mean, a.samples, a.alias)
     perfect_perception(located, [int(e["decision"]) for e in events], a.samples, a.lookahead)
+
+
+def nearest_class(nodes, profiles, mean, samples, alias):
+    label = {n: n for n in mean}
+    for x in sorted(mean):
+        for y in sorted(mean):
+            if x < y and np.sqrt(np.mean((mean[x] - mean[y]) ** 2)) < alias:
+                label[y] = label[x]
+    train = collections.defaultdict(list)
+    for t in range(min(samples, len(nodes))):
+        if nodes[t] is not None:
+            train[label[nodes[t]]].append(profiles[t])
+    centre = {c: np.mean(v, axis=0) for c, v in train.items()}
+    test = [t for t in range(samples, len(nodes)) if nodes[t] is not None]
+    if not centre or not test:
+        print("nearest class mean: too few events, not judged")
+        return
+    result = []
+    for name, dist in (("Euclidean", lambda d: float(np.sum(d * d))), ("Manhattan", lambda d: float(np.sum(np.abs(d))))):
+        right = sum(min(centre, key=lambda c: dist(profiles[t] - centre[c])) == label[nodes[t]] for t in test)
+        result.append(f"{name} {right / len(test):.3f}")
+    print(f"nearest class mean ({len(set(label.values()))} classes of {len(mean)} nodes, aliases within {alias} m merged; "
+          f"means of the first {samples} events, {len(test)} later events): " + ", ".join(result))
 
 
 def perfect_perception(nodes, X, samples, lookahead):
