@@ -88,22 +88,28 @@ TEST(Resample, SectorMeanAveragesTheSectorAndMovesSmoothly) {
   s.range_min = 0.1;
   s.range_max = 12.0;
   const double centre = -0.5 * nearest.arc + 12 * step;
-  auto scan_with_edge = [&](double edge) {  // rad: beams below `edge` hit the wall
+  auto ranges_with_edge = [&](double edge) {  // rad: beams below `edge` hit the wall
     std::vector<float> r(n, 4.0f);
     for (int i = 0; i < n; ++i)
       if (s.angle_min + i * s.angle_increment < edge) r[static_cast<size_t>(i)] = 1.0f;
+    return r;
+  };
+  auto view = [&](const std::vector<float>& r) {  // a view: r must outlive it
     sd::ScanView v = s;
     v.ranges = r;
     return v;
   };
-  const auto half = scan_with_edge(centre);
+  const std::vector<float> half_ranges = ranges_with_edge(centre);
+  const sd::ScanView half = view(half_ranges);
   EXPECT_FLOAT_EQ(sd::resample(half, nearest)[12], 1.0f);                   // the nearest reading
   EXPECT_NEAR(sd::resample(half, mean)[12], 0.5 * (1.0 + 4.0), 0.35);       // about half and half
   EXPECT_FLOAT_EQ(sd::resample(half, mean)[20], 4.0f);                      // open space stays
   // The edge moving across the sector changes the mean a little at a time.
-  double last = sd::resample(scan_with_edge(centre - 0.5 * step), mean)[12];
+  const std::vector<float> first = ranges_with_edge(centre - 0.5 * step);
+  double last = sd::resample(view(first), mean)[12];
   for (int k = 1; k <= 10; ++k) {
-    const double v = sd::resample(scan_with_edge(centre - 0.5 * step + 0.1 * k * step), mean)[12];
+    const std::vector<float> r = ranges_with_edge(centre - 0.5 * step + 0.1 * k * step);
+    const double v = sd::resample(view(r), mean)[12];
     EXPECT_LE(v, last + 1e-6);
     EXPECT_LT(last - v, 0.6) << "step " << k;
     last = v;
