@@ -101,13 +101,16 @@ int run_wander(const WanderOptions& o) {
   int last_report = 0;
   std::string failure;
 
-  while (static_cast<int>(events.size()) < o.events) {
-    waitset.wait(200ms);
+  auto take_ground_truth = [&] {
     gt_in.take_each([&](const msgs::Odometry& m) {
       if (!first_scan) first_scan = std::chrono::steady_clock::now();
       traj.push_back({msgs::from_stamp(m.header.stamp), m.pose.pose.position.x, m.pose.pose.position.y,
                       msgs::yaw_of(m.pose.pose.orientation)});
     });
+  };
+  while (static_cast<int>(events.size()) < o.events) {
+    waitset.wait(200ms);
+    take_ground_truth();
     prof_in.take_each([&](const msgs::RangeProfile& m) {
       flow.emplace_back(m.profile._buffer, m.profile._buffer + m.profile._length);
       flow_t.push_back(msgs::from_stamp(m.header.stamp));
@@ -137,6 +140,14 @@ int run_wander(const WanderOptions& o) {
       failure = "timeout after " + std::to_string(o.timeout) + " s with " + std::to_string(events.size()) + " events";
       break;
     }
+  }
+  // The last pass took events whose ground truth may have arrived after that pass took
+  // /ground_truth (a slow pass, a backlog): take it until it reaches the last event's time.
+  const auto drain_until = std::chrono::steady_clock::now() + 5s;
+  while (failure.empty() && !events.empty() && (traj.empty() || traj.back()[0] < events.back().stamp - 1e-9) &&
+         std::chrono::steady_clock::now() < drain_until) {
+    waitset.wait(50ms);
+    take_ground_truth();
   }
   const double wall = std::chrono::duration<double>(last_event_wall - first_scan.value_or(wall0)).count();
   // The simulator writes its summary when it stops.
