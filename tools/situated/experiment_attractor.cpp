@@ -215,7 +215,6 @@ json analyse(const AttractorOptions& o, const Inputs& in, uint64_t seed) {
   const kohonen_encoder::StoredCodebook cb = kohonen_encoder::load_codebook(in.codebook);
   kohonen_encoder::EncodingConfig ec = kohonen_encoder::default_encoding_config();
   ec.address = cb.address;
-  ec.metric = cb.metric;
   const int P = ckpt.sizes.p, C = ckpt.sizes.c;
   if (kohonen_encoder::sensory_units(cb.codebook, ec) != P)
     throw std::runtime_error(in.codebook + ": a codebook for " + std::to_string(kohonen_encoder::sensory_units(cb.codebook, ec)) +

@@ -88,11 +88,11 @@ void validate_samples(const Eigen::Ref<const Eigen::MatrixXd>& samples, const ch
   }
 }
 
-int winner(const Codebook& codebook, const Eigen::Ref<const Eigen::VectorXd>& v, Metric metric) {
-  if (metric == Metric::kEuclidean) return best_two(codebook, v).first;
+int winner(const Codebook& codebook, const Eigen::Ref<const Eigen::VectorXd>& v) {
+  if (codebook.metric == Metric::kEuclidean) return best_two(codebook, v).first;
   validate(codebook);
   check_vector(codebook, v);
-  return nearest_row(codebook.weights, v.transpose(), metric);
+  return nearest_row(codebook.weights, v.transpose(), codebook.metric);
 }
 
 int nearest_row(const Eigen::Ref<const Eigen::MatrixXd>& weights, const Eigen::Ref<const Eigen::RowVectorXd>& v,

@@ -135,7 +135,7 @@ void train_online(Codebook& cb, const Eigen::Ref<const Eigen::MatrixXd>& samples
       alpha = decay(config.alpha0, config.alpha1, t, steps);
       sigma = decay(config.sigma0, config.sigma1, t, steps);
       v = samples.row(i);
-      const int c = nearest_row(cb.weights, v, config.metric);
+      const int c = nearest_row(cb.weights, v, cb.metric);
       // Gaussian neighbourhood times rate: g_j = alpha(t) exp(-|r_j - r_c|^2 / (2 sigma(t)^2)).
       const double inv_two_s2 = 1.0 / (2.0 * sigma * sigma);
       gain = (state.coords.rowwise() - state.coords.row(c)).rowwise().squaredNorm();
@@ -160,7 +160,7 @@ void train_batch(Codebook& cb, const Eigen::Ref<const Eigen::MatrixXd>& samples,
     counts.setZero();
     sums.setZero();
     for (Eigen::Index i = 0; i < n; ++i) {
-      const int c = nearest_row(cb.weights, samples.row(i), config.metric);
+      const int c = nearest_row(cb.weights, samples.row(i), cb.metric);
       counts(c) += 1.0;
       sums.row(c) += samples.row(i);
     }
@@ -240,6 +240,7 @@ Codebook train(const Eigen::Ref<const Eigen::MatrixXd>& samples, const LatticeSh
   validate_samples(samples, "samples");
   TrainState state{Rng(config.seed), identity_order(samples.rows()), coordinate_table(shape)};
   Codebook cb = initialise(samples, shape, config.init, state.rng);
+  cb.metric = config.metric;
   switch (config.rule) {
     case TrainRule::kOnline:
       train_online(cb, samples, config, state, progress);

@@ -18,7 +18,7 @@ void save_codebook(const std::string& path, const StoredCodebook& c) {
     for (Eigen::Index k = 0; k < c.codebook.weights.cols(); ++k) m.add_weights(c.codebook.weights(j, k));
   m.set_address_lo(c.address.lo);
   m.set_address_hi(c.address.hi);
-  m.set_manhattan(c.metric == som::Metric::kManhattan);
+  m.set_manhattan(c.codebook.metric == som::Metric::kManhattan);
   m.set_quantization_error(c.quantization_error);
   m.set_topographic_error(c.topographic_error);
   m.set_samples(c.samples);
@@ -66,7 +66,7 @@ StoredCodebook load_codebook(const std::string& path) {
     fail("address_lo/address_hi", "must be finite with lo < hi");
   c.address.lo = m.address_lo();
   c.address.hi = m.address_hi();
-  c.metric = m.manhattan() ? som::Metric::kManhattan : som::Metric::kEuclidean;
+  c.codebook.metric = m.manhattan() ? som::Metric::kManhattan : som::Metric::kEuclidean;
   c.quantization_error = m.quantization_error();
   c.topographic_error = m.topographic_error();
   c.samples = m.samples();

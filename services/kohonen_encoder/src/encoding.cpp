@@ -31,7 +31,7 @@ Encoded encode(const som::Codebook& codebook, const Eigen::Ref<const Eigen::Vect
     throw std::invalid_argument("travel_distance must be finite and >= 0, got " + std::to_string(travel_distance));
   const double lo = cfg.address.lo, hi = cfg.address.hi;
   Encoded e;
-  e.winner = som::winner(codebook, profile, cfg.metric);
+  e.winner = som::winner(codebook, profile);
   const Eigen::VectorXd pr = cfg.soft_address > 0.0 ? som::soft_address(codebook, profile, cfg.soft_address, cfg.address)
                                                      : som::node_address(codebook.shape, e.winner, cfg.address);
   e.p.resize(sensory_units(codebook, cfg));

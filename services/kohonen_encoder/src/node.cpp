@@ -60,7 +60,6 @@ void validate(NodeConfig& c) {
   if (c.metric == "euclidean") c.train.metric = som::Metric::kEuclidean;
   else if (c.metric == "manhattan") c.train.metric = som::Metric::kManhattan;
   else throw std::invalid_argument("train.metric must be euclidean or manhattan, got '" + c.metric + "'");
-  c.encoding.metric = c.train.metric;
   som::validate(c.train);
   validate(c.encoding);
   if (c.train_after < 1) throw std::invalid_argument("train_after must be >= 1");
@@ -118,7 +117,7 @@ int run(service::Context& ctx, const NodeConfig& cfg) {
     m.input_dim = static_cast<uint32_t>(c.codebook.dimension());
     m.address_lo = c.address.lo;
     m.address_hi = c.address.hi;
-    m.manhattan = c.metric == som::Metric::kManhattan;
+    m.manhattan = c.codebook.metric == som::Metric::kManhattan;
     // Node-major, as the protobuf file holds it.
     std::vector<double> w(static_cast<size_t>(c.codebook.weights.size()));
     Eigen::Map<Eigen::Matrix<double, Eigen::Dynamic, Eigen::Dynamic, Eigen::RowMajor>>(
@@ -129,7 +128,6 @@ int run(service::Context& ctx, const NodeConfig& cfg) {
   auto encode_pending = [&] {
     EncodingConfig ec = cfg.encoding;
     ec.address = codebook->address;
-    ec.metric = codebook->metric;
     for (; encoded < profiles.size(); ++encoded) {
       const proto::ProfileRecord& r = profiles[encoded];
       Eigen::VectorXd v(r.profile_size());
@@ -163,7 +161,6 @@ int run(service::Context& ctx, const NodeConfig& cfg) {
     c.codebook = som::train(samples, cfg.lattice, cfg.train);
     const som::Quality q = som::quality(c.codebook, samples);
     c.address = cfg.encoding.address;
-    c.metric = cfg.train.metric;
     c.quantization_error = q.quantisation_error;
     c.topographic_error = q.topographic_error;
     c.samples = static_cast<uint32_t>(profiles.size());

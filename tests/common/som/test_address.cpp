@@ -56,18 +56,19 @@ TEST(SomAddress, ManhattanWinnerDiscountsOneJumpingBeam) {
   v(0) = 4.0;  // |v - A|^2 = 9, |v - B|^2 = 23 * 0.09 + 2.7^2 = 9.36; |v - A|_1 = 3, |v - B|_1 = 23 * 0.3 + 2.7 = 9.6
   EXPECT_EQ(winner(cb, v), 0);
   v(0) = 5.0;  // |v - A|^2 = 16 > |v - B|^2 = 2.07 + 13.69 = 15.76; |v - A|_1 = 4 < 6.9 + 3.7 = 10.6
-  EXPECT_EQ(winner(cb, v), 1);
-  EXPECT_EQ(winner(cb, v, Metric::kEuclidean), 1);
-  EXPECT_EQ(winner(cb, v, Metric::kManhattan), 0);
+  EXPECT_EQ(winner(cb, v), 1);  // the Euclidean winner (the default metric)
+  Codebook l1 = cb;
+  l1.metric = Metric::kManhattan;
+  EXPECT_EQ(winner(l1, v), 0);
   EXPECT_EQ(nearest_row(cb.weights, v.transpose(), Metric::kManhattan), 0);
   // A tie goes to the lower index under both metrics.
   const Eigen::VectorXd mid = Eigen::VectorXd::Constant(24, 1.15);
-  EXPECT_EQ(winner(cb, mid, Metric::kManhattan), 0);
+  EXPECT_EQ(winner(l1, mid), 0);
   // The checks are the same as the Euclidean winner's.
-  EXPECT_THROW(winner(cb, Eigen::VectorXd::Constant(23, 1.0), Metric::kManhattan), std::invalid_argument);
+  EXPECT_THROW(winner(l1, Eigen::VectorXd::Constant(23, 1.0)), std::invalid_argument);
   Eigen::VectorXd nan = v;
   nan(3) = std::numeric_limits<double>::quiet_NaN();
-  EXPECT_THROW(winner(cb, nan, Metric::kManhattan), std::invalid_argument);
+  EXPECT_THROW(winner(l1, nan), std::invalid_argument);
 }
 
 TEST(SomAddress, InverseRoundTripAndNearest) {

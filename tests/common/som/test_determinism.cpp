@@ -59,6 +59,7 @@ TEST_P(SomDeterminism, ManhattanMetricIsDeterministicAndDiffers) {
   const Codebook a = train(data(), shape, cfg);
   const Codebook b = train(data(), shape, cfg);
   EXPECT_TRUE(bitwise_equal(a.weights, b.weights));
+  EXPECT_EQ(a.metric, Metric::kManhattan);  // the map keeps the metric it was trained with
   cfg.metric = Metric::kEuclidean;
   EXPECT_FALSE(bitwise_equal(a.weights, train(data(), shape, cfg).weights));
 }

@@ -57,11 +57,11 @@ TEST(CodebookIo, RoundTrip) {
   EXPECT_EQ(b.version, 4u);
   EXPECT_EQ(b.samples, 193u);
   EXPECT_DOUBLE_EQ(b.address.lo, 0.1);
-  EXPECT_EQ(b.metric, situated::som::Metric::kEuclidean);
+  EXPECT_EQ(b.codebook.metric, situated::som::Metric::kEuclidean);
   ke::StoredCodebook m = a;
-  m.metric = situated::som::Metric::kManhattan;  // kept with the codebook
+  m.codebook.metric = situated::som::Metric::kManhattan;  // kept with the codebook
   ke::save_codebook(p.string(), m);
-  EXPECT_EQ(ke::load_codebook(p.string()).metric, situated::som::Metric::kManhattan);
+  EXPECT_EQ(ke::load_codebook(p.string()).codebook.metric, situated::som::Metric::kManhattan);
 }
 
 TEST(CodebookIo, TruncatedCorruptAndInconsistentFilesAreNamed) {

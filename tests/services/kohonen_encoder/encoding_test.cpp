@@ -94,12 +94,12 @@ TEST(Encoding, SoftAddressReplacesOnlyTheLatticeUnits) {
 TEST(Encoding, TheMetricDecidesTheWinner) {
   // Node 2 (profile 2) against node 3 (profile 3): a profile of 2 with one beam at 20 is nearer
   // to node 3 in the Euclidean distance (324 + 0 > 289 + 23), to node 2 in the Manhattan one.
-  const som::Codebook cb = ramp();
+  som::Codebook cb = ramp();
   Eigen::VectorXd v = Eigen::VectorXd::Constant(24, 2.0);
   v(0) = 20.0;
-  ke::EncodingConfig cfg;
+  const ke::EncodingConfig cfg;
   const int euclid = ke::encode(cb, v, 1.0, false, cfg).winner;
-  cfg.metric = som::Metric::kManhattan;
+  cb.metric = som::Metric::kManhattan;  // the codebook's own metric decides
   const int manhattan = ke::encode(cb, v, 1.0, false, cfg).winner;
   EXPECT_EQ(manhattan, 2);
   EXPECT_GT(euclid, 2);

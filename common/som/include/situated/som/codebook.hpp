@@ -10,10 +10,17 @@ namespace situated::som {
 
 // Samples are passed as an N x D matrix, one sample (e.g. a 24-value range profile, m) per row.
 
+// The distance of the winner search. Euclidean is Kohonen's and the paper's. Manhattan (L1,
+// beyond the paper) lets one beam that jumps between visits of a place (a door frame at the end
+// of the arc returns the frame or the room behind it) weigh less against differences spread
+// over many beams (docs/LEARNING.md, session 6).
+enum class Metric { kEuclidean, kManhattan };
+
 // The model. Training state (rates, neighbourhood width, generator) lives in train() only.
 struct Codebook {
   LatticeShape shape;       // the lattice the nodes sit on
   Eigen::MatrixXd weights;  // node_count(shape) x D, row j = reference vector w_j, input units
+  Metric metric = Metric::kEuclidean;  // of the winner search: the one the map was trained with
 
   int nodes() const { return static_cast<int>(weights.rows()); }
   Eigen::Index dimension() const { return weights.cols(); }  // D
@@ -28,15 +35,10 @@ void validate(const Codebook& codebook);
 void validate_samples(const Eigen::Ref<const Eigen::MatrixXd>& samples, const char* what,
                       Eigen::Index dimension = -1);
 
-// The distance of the winner search. Euclidean is Kohonen's and the paper's. Manhattan (L1,
-// beyond the paper) lets one beam that jumps between visits of a place (a door frame at the end
-// of the arc returns the frame or the room behind it) weigh less against differences spread
-// over many beams (docs/LEARNING.md, session 6).
-enum class Metric { kEuclidean, kManhattan };
-
-// The winner: the node whose reference vector is nearest to v (Euclidean unless told); ties go
-// to the lower index. Throws std::invalid_argument for a size mismatch or a NaN/infinite entry in v.
-int winner(const Codebook& codebook, const Eigen::Ref<const Eigen::VectorXd>& v, Metric metric = Metric::kEuclidean);
+// The winner: the node whose reference vector is nearest to v under the codebook's metric; ties
+// go to the lower index. Throws std::invalid_argument for a size mismatch or a NaN/infinite entry
+// in v. (best_two and the quality measures below are Euclidean whatever the metric.)
+int winner(const Codebook& codebook, const Eigen::Ref<const Eigen::VectorXd>& v);
 
 // Index of the row of weights nearest to v under metric, ties to the lower index; no checks
 // (the inner loop of training).

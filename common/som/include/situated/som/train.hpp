@@ -33,8 +33,8 @@ struct TrainConfig {
   double sigma1 = 0.5;           // lattice units, neighbourhood width at the end, > 0
   InitMethod init = InitMethod::kLinearPca;
   std::uint64_t seed = 1;        // drives the random initialisation and the per-epoch shuffle
-  Metric metric = Metric::kEuclidean;  // distance of the winner search (paper: Euclidean); the
-                                       // update moves w_j towards v either way
+  Metric metric = Metric::kEuclidean;  // distance of the winner search (paper: Euclidean), kept in
+                                       // the codebook; the update moves w_j towards v either way
 };
 
 // Defaults for a lattice: online rule, 100 epochs, alpha 0.5 -> 0.01, sigma m/2 -> 0.5, linear

@@ -19,7 +19,6 @@ class CodebookError : public std::runtime_error {
 struct StoredCodebook {
   som::Codebook codebook;
   som::AddressConfig address;
-  som::Metric metric = som::Metric::kEuclidean;  // of the winner search it was trained with
   double quantization_error = 0.0;  // m
   double topographic_error = 0.0;   // fraction
   uint32_t samples = 0;

@@ -19,7 +19,6 @@ struct EncodingConfig {
   bool terminal_flag = true;    // the fifth unit: lo at a branch, hi at a terminal point
   double soft_address = 0.0;    // m: > 0 gives p^r as som::soft_address of this width (beyond the
                                 // paper: no jumps between neighbouring winners); 0 the winner's address
-  som::Metric metric = som::Metric::kEuclidean;  // of the winner search (the codebook's own)
 };
 EncodingConfig default_encoding_config();
 void validate(const EncodingConfig& cfg);  // throws std::invalid_argument naming the field
