@@ -66,7 +66,10 @@ TEST(Up, ScenarioServeRestartAndCleanStop) {
   auto up = start_situated(out, "up.log",
                            {"up", "--workspace", "t-maze", "--trials", "49", "--tests", "1", "--goals", "1", "--serve",
                             "-1", "--domain", std::to_string(kDomain), "--run-dir", run.string(), "--restart-backoff",
-                            "0.2", "--status-every", "0"});
+                            "0.2", "--status-every", "0",
+                            // supervision is under test, not the model: a short run keeps the ASan
+                            // build, loaded by parallel tests, well inside the wait below
+                            "--set", "model_trainer.train.iterations=3000"});
   const auto log = [&] { return read_file(out / "up.log"); };
   ASSERT_TRUE(wait_for([&] { return log().find("up: serving goals") != std::string::npos || !up.running(); }, 300s))
       << log();
