@@ -125,3 +125,5 @@ situated_add_test(retrain_eval_test SOURCES tools/situated/retrain_eval_test.cpp
 # situated experiment retrain on synthetic recorded sequences (no DDS).
 situated_add_integration_test(integration_retrain_test SOURCES integration/retrain_test.cpp TIMEOUT 600
   LIBS situated_launch situated_core nlohmann_json::nlohmann_json DEPENDS situated)
+# tools/analysis/oracle_mspe.py on synthetic travels with known answers (Debian's python3 + numpy).
+add_test(NAME analysis.OracleMspe COMMAND /usr/bin/python3 ${CMAKE_CURRENT_SOURCE_DIR}/tools/analysis/oracle_mspe_test.py)
