@@ -1,4 +1,4 @@
-// Tests of situated_dds over the loopback configuration. DDS domain 10.
+// Tests of situated_dds over the loopback configuration. DDS domain 10 (and 231, the highest).
 #include "situated/dds/dds.hpp"
 #include "situated/msgs/borrow.hpp"
 #include "situated/msgs/types.hpp"
@@ -8,6 +8,7 @@
 
 #include <array>
 #include <cmath>
+#include <cstdlib>
 #include <fstream>
 #include <future>
 #include <limits>
@@ -192,6 +193,20 @@ TEST(DdsParticipant, MoveTransfersOwnership) {
   EXPECT_EQ(a.handle(), 0);  // NOLINT(bugprone-use-after-move): moved-from state is specified
   dds_domainid_t id = 0;
   EXPECT_EQ(dds_get_domainid(b.handle(), &id), DDS_RETCODE_OK);
+}
+
+TEST(DdsParticipant, ADomainWhosePortsDoNotFitIsRefusedNamingIt) {
+  const char* uri = std::getenv("CYCLONEDDS_URI");
+  if (uri != nullptr && *uri != '\0') GTEST_SKIP() << "the range is the loopback config's";
+  try {
+    dds::Participant p(232);
+    FAIL() << "domain 232 was accepted";
+  } catch (const dds::DdsError& e) {
+    EXPECT_NE(std::string(e.what()).find("DDS domain 232 is out of range"), std::string::npos) << e.what();
+    EXPECT_NE(std::string(e.what()).find("0..231"), std::string::npos) << e.what();
+  }
+  dds::Participant last(231);  // the highest domain that fits (no other test uses it)
+  EXPECT_GT(last.handle(), 0);
 }
 
 // ---- writer/reader
