@@ -31,6 +31,8 @@ import sys
 
 import numpy as np
 
+from graph_locate import locate
+
 
 def main():
     ap = argparse.ArgumentParser(description=__doc__.split("\n\n")[0])
@@ -42,26 +44,17 @@ def main():
     a = ap.parse_args()
     try:
         w, g = json.load(open(a.wander)), json.load(open(a.graph))
-        nodes = [(n["id"], n["x"], n["y"], n["heading"]) for n in g["nodes"]]
-        radius, heading = g["locate"]["radius_m"], g["locate"]["heading_rad"]
         events = w["event_list"]
+        located = locate(events, g) if events and "yaw" in events[0] else []
     except (OSError, ValueError, KeyError, TypeError) as e:
         sys.exit(f"event_profiles: {a.wander} / {a.graph}: {e}")
     if not events or "profile" not in events[0] or "yaw" not in events[0]:
         sys.exit(f"event_profiles: {a.wander}: events carry no profile/yaw (made by an older situated?)")
     by, pose = collections.defaultdict(list), collections.defaultdict(list)
-    located = []
-    for e in events:
-        best = None
-        for i, x, y, h in nodes:
-            d = math.hypot(e["x"] - x, e["y"] - y)
-            dh = abs((e["yaw"] - h + math.pi) % (2 * math.pi) - math.pi)
-            if d < radius and dh < heading and (best is None or d < best[1]):
-                best = (i, d)
-        located.append(best[0] if best else None)
-        if best:
-            by[best[0]].append(np.array(e["profile"], dtype=float))
-            pose[best[0]].append((e["x"], e["y"], e["yaw"]))
+    for e, node in zip(events, located):
+        if node is not None:
+            by[node].append(np.array(e["profile"], dtype=float))
+            pose[node].append((e["x"], e["y"], e["yaw"]))
     if len(by) < 2:
         sys.exit("event_profiles: fewer than two nodes visited")
     mean = {n: np.mean(v, axis=0) for n, v in by.items()}

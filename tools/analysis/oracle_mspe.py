@@ -32,25 +32,11 @@ Usage: /usr/bin/python3 tools/analysis/oracle_mspe.py learning.json wander.json 
 import argparse
 import collections
 import json
-import math
 import sys
 
 import numpy as np
 
-
-def locate(events, graph):
-    nodes = [(n["id"], n["x"], n["y"], n["heading"]) for n in graph["nodes"]]
-    radius, heading = graph["locate"]["radius_m"], graph["locate"]["heading_rad"]
-    out = []
-    for e in events:
-        best = None
-        for i, x, y, h in nodes:
-            d = math.hypot(e["x"] - x, e["y"] - y)
-            dh = abs((e["yaw"] - h + math.pi) % (2 * math.pi) - math.pi)
-            if d < radius and dh < heading and (best is None or d < best[1]):
-                best = (i, d)
-        out.append(best[0] if best else None)
-    return out
+from graph_locate import locate
 
 
 def main():
