@@ -8,6 +8,8 @@
 
 #include <dds/dds.h>
 
+#include "situated/dds/config.hpp"
+
 #include <functional>
 #include <string>
 #include <utility>
@@ -34,7 +36,7 @@ inline CLI::Option* add_domain_option(CLI::App& subcommand, dds_domainid_t& doma
   return subcommand
       .add_option("--domain", domain, "DDS domain id (default 0, or $SITUATED_DOMAIN)")
       ->envname("SITUATED_DOMAIN")
-      ->check(CLI::Range(0u, 232u));
+      ->check(CLI::Range(0u, dds::kMaxLoopbackDomain));
 }
 
 // Exit statuses shared by the subcommands.

@@ -778,7 +778,7 @@ void add_report_command(CLI::App& app) {
       ->capture_default_str()
       ->check(CLI::Range(200, 1000000));
   c->add_option("--domain", o->domain, "DDS domain of every experiment (default: each picks a free one of its own)")
-      ->check(CLI::Range(0, 232));
+      ->check(CLI::Range(0u, dds::kMaxLoopbackDomain));
   c->add_flag("--rerun", o->rerun, "run every step, even those whose result is already in --runs");
   c->add_flag("--collect-only", o->collect_only, "run nothing: write the report from what is in --runs");
   set_action(*c, [o] { return run_report(*o); });

@@ -33,12 +33,8 @@ bool use_loopback_config() {
   return uri == nullptr || *uri == '\0';
 }
 
-// The loopback config's highest port, RTPS default mapping with its MaxAutoParticipantIndex 100:
-// 7400 + 250 d + 10 + 2 * 100 + 1 <= 65535, so domains 0..231 (Cyclone itself fails later, with
-// "resulting port numbers ... are out of range").
-constexpr dds_domainid_t kMaxLoopbackDomain = 231;
-
 void acquire_domain(dds_domainid_t domain) {
+  // Cyclone itself would fail later, with "resulting port numbers ... are out of range".
   if (domain > kMaxLoopbackDomain)
     throw DdsError("DDS domain " + std::to_string(domain) + " is out of range: the loopback config's ports fit domains 0.." +
                        std::to_string(kMaxLoopbackDomain),

@@ -10,6 +10,10 @@ namespace situated::dds {
 // whenever the environment variable CYCLONEDDS_URI is unset or empty.
 std::string loopback_config_xml();
 
+// The highest DDS domain whose ports fit the loopback config: the RTPS default mapping with its
+// MaxAutoParticipantIndex 100 gives 7400 + 250 d + 10 + 2 * 100 + 1 <= 65535.
+inline constexpr unsigned kMaxLoopbackDomain = 231;
+
 // The DDS topic name rmw_cyclonedds uses for a ROS 2 topic: "rt/" + namespace + "/" + name,
 // with empty segments dropped, so leading, trailing and doubled slashes don't matter:
 //   ("", "/scan") -> "rt/scan"   ("/robot1", "/scan") -> "rt/robot1/scan"
