@@ -7,9 +7,11 @@
 #include <sys/types.h>
 
 #include <chrono>
+#include <cmath>
 #include <filesystem>
 #include <fstream>
 #include <functional>
+#include <sstream>
 #include <string>
 #include <thread>
 #include <vector>
@@ -98,6 +100,36 @@ TEST(Up, ScenarioServeRestartAndCleanStop) {
                                                "--sequence", (run / "sequence.json").string()});
   EXPECT_EQ(goal.wait(60s).value_or(-1), 0) << read_file(out / "goal.log");
   EXPECT_TRUE(wait_for([&] { return log().find("up: plan ") != std::string::npos; }, 120s)) << log();
+
+  // The sequence records each event's true pose, so a place the robot met is a goal as a point
+  // of the workspace: p_d is the mean input at that node, which the event's own input is within
+  // the spread of.
+  int posed = 0;
+  const json* chosen = nullptr;
+  for (const json& e : seq["sequence"])
+    if (!e["pose"].is_null()) {
+      ++posed;
+      if (chosen == nullptr && e["seq"].get<size_t>() >= seq["sequence"].size() / 2) chosen = &e;
+    }
+  EXPECT_GE(posed, static_cast<int>(seq["sequence"].size() * 9 / 10));
+  ASSERT_NE(chosen, nullptr);
+  const json& pose = (*chosen)["pose"];
+  const std::string point = std::to_string(pose["x"].get<double>()) + "," + std::to_string(pose["y"].get<double>()) + "," +
+                            std::to_string(pose["yaw"].get<double>());
+  auto at_point = start_situated(out, "goal_point.log", {"goal", "--point", point, "--sequence",
+                                                        (run / "sequence.json").string(), "--dry-run"});
+  ASSERT_EQ(at_point.wait(60s).value_or(-1), 0) << read_file(out / "goal_point.log");
+  const std::string said = read_file(out / "goal_point.log");
+  const size_t spread_at = said.find("spread ");
+  const size_t p_at = said.find("p_d ");
+  ASSERT_NE(spread_at, std::string::npos) << said;
+  ASSERT_NE(p_at, std::string::npos) << said;
+  const double spread = std::stod(said.substr(spread_at + 7));
+  std::stringstream values(said.substr(p_at + 4));
+  std::vector<double> pd;
+  for (std::string v; std::getline(values, v, ',');) pd.push_back(std::stod(v));
+  ASSERT_EQ(pd.size(), (*chosen)["p"].size()) << said;
+  for (size_t i = 0; i < pd.size(); ++i) EXPECT_LE(std::abs(pd[i] - (*chosen)["p"][i].get<double>()), spread + 1e-3) << said;
 
   // SIGTERM: everything stops, in order, and nothing it started is left.
   const int launcher = up.pid();

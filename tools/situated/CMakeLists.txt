@@ -13,6 +13,11 @@ add_library(situated_retrain_eval STATIC retrain_eval.cpp)
 target_include_directories(situated_retrain_eval PUBLIC ${CMAKE_CURRENT_SOURCE_DIR})
 target_link_libraries(situated_retrain_eval PUBLIC situator_kernel PRIVATE situated_learn_eval situated_warnings)
 
+# `situated goal --point`: a point of the workspace as a node of the true graph and its image (no DDS).
+add_library(situated_goal_point STATIC goal_point.cpp)
+target_include_directories(situated_goal_point PUBLIC ${CMAKE_CURRENT_SOURCE_DIR})
+target_link_libraries(situated_goal_point PUBLIC situated_graph PRIVATE nlohmann_json::nlohmann_json situated_warnings)
+
 # The `situated` command-line tool: one executable, one subcommand per file.
 add_executable(situated
   main.cpp
@@ -39,5 +44,5 @@ add_executable(situated
 target_compile_definitions(situated PRIVATE SITUATED_SOURCE_DIR="${SITUATED_SOURCE_DIR}")
 target_link_libraries(situated PRIVATE situated_msgs situated_dds situated_launch situated_workspace
   world_simulator_core sensor_driver_core branch_detector_core situated_graph
-  situated_learn_eval situated_attractor_eval situated_retrain_eval model_trainer_core situator_core model_trainer_ckpt kohonen_encoder_kernel kohonen_encoder_io situated_plan
+  situated_learn_eval situated_attractor_eval situated_retrain_eval situated_goal_point model_trainer_core situator_core model_trainer_ckpt kohonen_encoder_kernel kohonen_encoder_io situated_plan
   situated_mcap nlohmann_json::nlohmann_json CLI11::CLI11 situated_warnings)

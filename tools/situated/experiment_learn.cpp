@@ -20,6 +20,7 @@
 #include "experiment_common.hpp"
 #include "learn_eval.hpp"
 #include "learn_session.hpp"
+#include "true_poses.hpp"
 #include "plots.hpp"
 #include "situated/dds/dds.hpp"
 #include "situated/msgs/borrow.hpp"
@@ -183,6 +184,20 @@ json run_test(Observer& obs, ServiceSet& services, dds::Writer<msgs::SituatorCom
 
 }  // namespace
 
+json learn::sequence_json(const Observer& obs) {
+  json sequence = json::array();
+  for (const Input& in : obs.inputs) {
+    const auto pose = obs.poses.find(in.seq);
+    sequence.push_back({{"seq", in.seq},
+                        {"x", in.x},
+                        {"p", vec_json(in.p)},
+                        {"pose", pose == obs.poses.end()
+                                     ? json(nullptr)
+                                     : json{{"x", pose->second.x}, {"y", pose->second.y}, {"yaw", pose->second.yaw}}}});
+  }
+  return sequence;
+}
+
 json learn::run_seed(const LearnOptions& o, uint64_t seed, const fs::path& dir, const std::string& ws_path,
                      dds::Participant& participant, int domain, const Hooks& hooks) {
   const std::vector<uint32_t> sizes = parse_size_list(o.trials, "--trials", 2);
@@ -201,7 +216,12 @@ json learn::run_seed(const LearnOptions& o, uint64_t seed, const fs::path& dir, 
   dds::Writer<msgs::LookaheadRequest> look_out(participant, dds::ros_topic_name("", t::kLookaheadRequest),
                                                t::qos(t::kLookaheadRequest, true));
   Observer obs(participant, o.timeout);
-  obs.on_pump = hooks.on_pump;
+  TruePoses truth(participant);  // each event's true pose, for the recorded sequence only
+  obs.on_pump = [&] {
+    truth.pump();
+    for (const auto& [seq, pose] : truth.take_resolved()) obs.poses[seq] = pose;
+    if (hooks.on_pump) hooks.on_pump();
+  };
 
   ServiceSet services(dir, domain, true);
   if (hooks.on_services) hooks.on_services(services);
@@ -285,11 +305,8 @@ json learn::run_seed(const LearnOptions& o, uint64_t seed, const fs::path& dir, 
   json after;
   if (hooks.after_trials) after = hooks.after_trials(obs, services);
   const bool clean = services.stop();
-  // The sensory-motor sequence the robot lived (the first samples are the training sets).
-  json sequence = json::array();
-  for (const Input& in : obs.inputs) sequence.push_back({{"seq", in.seq}, {"x", in.x}, {"p", vec_json(in.p)}});
   return json{{"seed", seed},
-              {"sequence", sequence},
+              {"sequence", sequence_json(obs)},  // the first samples are the training sets
               {"domain", domain},
               {"codebook_after", codebook_after},
               {"events", obs.inputs.size()},

@@ -20,6 +20,7 @@
 #include "experiment_learn.hpp"
 #include "learn_eval.hpp"
 #include "situated/dds/dds.hpp"
+#include "situated/graph/graph.hpp"
 #include "situated/msgs/topics.hpp"
 #include "situated/msgs/types.hpp"
 
@@ -109,6 +110,7 @@ class Observer {
   std::deque<Sit> sits;
   std::map<uint32_t, ModelInfo> models;  // by request id
   std::map<uint32_t, Reply> replies;     // by request id
+  std::map<uint32_t, graph::Pose> poses;  // true pose at each event, by seq, when known (evaluation only)
   std::function<void()> on_pump;         // called after every pump (other experiments' readers)
 
  private:
@@ -129,6 +131,10 @@ struct Hooks {
   std::function<void()> on_pump;                                     // after every Observer::pump
   std::function<nlohmann::json(Observer&, ServiceSet&)> after_trials;  // its result goes to "after"
 };
+
+// The sensory-motor sequence the robot lived, [{seq, x, p, pose}] (pose: the true {x, y, yaw} of
+// the event, null when unknown; `situated goal --point` reads it).
+nlohmann::json sequence_json(const Observer& obs);
 
 // One seed of the protocol on `participant` (domain `domain`): services started, trials run,
 // hooks called, services stopped. Throws std::runtime_error on timeout or a dead service.

@@ -6,6 +6,7 @@
 #include <cstdint>
 #include <deque>
 #include <map>
+#include <algorithm>
 #include <optional>
 #include <string>
 #include <utility>
@@ -35,15 +36,21 @@ class TruePoses {
       while (recent_.size() > kKeep) recent_.pop_front();
     });
     ev_->take_each([&](const msgs::BranchEvent& m) {
-      const double st = msgs::from_stamp(m.header.stamp);
-      Event e{m.seq, m.kind, m.decision, m.decision_source, m.travel_distance, std::nullopt, m.awaiting_plan};
-      for (auto it = recent_.rbegin(); it != recent_.rend(); ++it)
-        if (std::abs(it->first - st) < 1e-6) {
-          e.pose = it->second;
-          break;
-        }
-      events[m.seq] = e;
+      events[m.seq] = Event{m.seq, m.kind, m.decision, m.decision_source, m.travel_distance, std::nullopt, m.awaiting_plan};
+      pending_.push_back({m.seq, msgs::from_stamp(m.header.stamp)});
     });
+    // An event's pose is the ground truth of its scan, which may arrive after the event: events
+    // wait for it while that scan could still come (the oldest are given up beyond kKeep).
+    std::erase_if(pending_, [&](const std::pair<uint32_t, double>& ev) {
+      for (auto it = recent_.rbegin(); it != recent_.rend() && it->first > ev.second - kSameStamp; ++it)  // newest first
+        if (std::abs(it->first - ev.second) < kSameStamp) {
+          events[ev.first].pose = it->second;
+          resolved_.push_back({ev.first, it->second});
+          return true;
+        }
+      return false;
+    });
+    while (pending_.size() > kKeepPending) pending_.erase(pending_.begin());
     plans_->take_each([&](const msgs::Plan& m) {
       PlanMsg p{m.id, m.status, m.goal_id, m.situation_seq, std::string(m.program._buffer, m.program._buffer + m.program._length),
                 m.plan_ms, m.cost, m.cost_goal, std::vector<float>(m.predicted._buffer, m.predicted._buffer + m.predicted._length),
@@ -81,6 +88,8 @@ class TruePoses {
     std::vector<std::string> alternatives;  // other distinct programs found, least cost first
     std::vector<double> alternative_costs;
   };
+  // The events whose true pose became known since the last call, in that order.
+  std::vector<std::pair<uint32_t, graph::Pose>> take_resolved() { return std::exchange(resolved_, {}); }
   // The latest true pose (none before the first /ground_truth).
   std::optional<graph::Pose> latest() const {
     return recent_.empty() ? std::nullopt : std::optional<graph::Pose>(recent_.back().second);
@@ -90,10 +99,14 @@ class TruePoses {
 
  private:
   static constexpr size_t kKeep = 20000;  // scans of ground truth kept to match events with
+  static constexpr size_t kKeepPending = 64;  // events waiting for their scan's ground truth
+  static constexpr double kSameStamp = 1e-6;  // s: an event carries its scan's stamp exactly
   std::optional<dds::Reader<msgs::Odometry>> gt_;
   std::optional<dds::Reader<msgs::BranchEvent>> ev_;
   std::optional<dds::Reader<msgs::Plan>> plans_;
   std::deque<std::pair<double, graph::Pose>> recent_;
+  std::vector<std::pair<uint32_t, double>> pending_;  // (seq, stamp) of events without a pose yet
+  std::vector<std::pair<uint32_t, graph::Pose>> resolved_;
 };
 
 }  // namespace situated::tools

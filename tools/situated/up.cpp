@@ -16,6 +16,7 @@
 #include <unistd.h>
 
 #include "command.hpp"
+#include "situated/workspace/workspace.hpp"
 #include "experiment_common.hpp"
 #include "experiment_plan.hpp"
 #include "health_board.hpp"
@@ -128,12 +129,16 @@ int run_up(UpOptions o) {
     plans->take_each([](const msgs::Plan&) {});  // the scenario's own plans were reported already
     // The robot's own sequence so far: any of its events can be a goal (`situated goal --event`).
     const fs::path sequence_file = fs::path(lo.out) / "sequence.json";
-    json seq = json::array();
-    for (const learn::Input& in : obs.inputs) seq.push_back({{"seq", in.seq}, {"x", in.x}, {"p", in.p}});
-    std::ofstream(sequence_file) << json{{"sequence", seq}}.dump() << "\n";
+    // With the workspace and the robot's --set entries, `situated goal --point X,Y` can probe the
+    // true graph the poses are read on.
+    std::ofstream(sequence_file) << json{{"sequence", learn::sequence_json(obs)},
+                                         {"workspace_path", workspace::resolve_workspace(lo.workspace, workspace::default_search_dirs()).string()},
+                                         {"set", lo.set}}.dump()
+                                 << "\n";
     std::cout << "up: serving goals on domain " << lo.domain << (o.serve < 0 ? " until Ctrl-C" : "")
               << ", e.g. `situated goal --domain " << lo.domain << " --event SEQ --sequence "
-              << sequence_file.string() << "` (any event the robot met), "
+              << sequence_file.string() << "` (any event the robot met) or `--point X,Y[,YAW] --sequence "
+              << sequence_file.string() << "` (a place it met), "
               << "`situated status --domain " << lo.domain << "`" << std::endl;
     const auto until = std::chrono::steady_clock::now() + std::chrono::duration<double>(o.serve < 0 ? 1e9 : o.serve);
     while (!launch::stop_requested() && std::chrono::steady_clock::now() < until) {
