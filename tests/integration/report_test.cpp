@@ -115,6 +115,23 @@ TEST(Report, RunsEveryExperimentCollectsAndResumes) {
     }
   }
   for (const auto& [why, count] : plan["misses"].items()) EXPECT_EQ(count.get<int>(), misses[why]) << why;
+  // Goals are nodes no other node looks like (no --ambiguous-goals): no miss ends at a lookalike.
+  int lookalikes = 0, successes = 0;
+  for (const json& p : plan["pairs"]) {
+    lookalikes += p.value("arrived_lookalike", false) ? 1 : 0;
+    successes += p["success"].get<bool>() ? 1 : 0;
+  }
+  EXPECT_EQ(plan["arrived_lookalike"].get<int>(), lookalikes);
+  EXPECT_EQ(lookalikes, 0);
+  EXPECT_DOUBLE_EQ(plan["success_or_lookalike_rate"].get<double>(),
+                   static_cast<double>(successes) / plan["goals"].get<double>());
+  // The run's travel with the true pose of its events (for `situated goal --point`).
+  const json travel = load(out / "runs" / "plan-csd" / "seed-1" / "sequence.json");
+  ASSERT_FALSE(travel["sequence"].empty());
+  size_t posed = 0;
+  for (const json& e : travel["sequence"]) posed += e["pose"].is_null() ? 0 : 1;
+  EXPECT_GE(posed * 10, travel["sequence"].size() * 9) << posed << " of " << travel["sequence"].size();
+  EXPECT_TRUE(travel.contains("workspace_path"));
 
   // A second call collects: nothing runs again.
   const auto recorded = fs::last_write_time(out / "runs" / "wander" / "seed-1" / "report-step.json");

@@ -198,6 +198,10 @@ json learn::sequence_json(const Observer& obs) {
   return sequence;
 }
 
+json learn::sequence_document(json sequence, const std::string& ws_path, const std::vector<std::string>& sets) {
+  return json{{"sequence", std::move(sequence)}, {"workspace_path", ws_path}, {"set", sets}};
+}
+
 json learn::run_seed(const LearnOptions& o, uint64_t seed, const fs::path& dir, const std::string& ws_path,
                      dds::Participant& participant, int domain, const Hooks& hooks) {
   const std::vector<uint32_t> sizes = parse_size_list(o.trials, "--trials", 2);

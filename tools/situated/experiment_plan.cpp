@@ -239,7 +239,7 @@ json run_pairs(const PlanOptions& o, const graph::Graph& g, const graph::Reachab
             << " over " << inputs["events"] << " events, " << inputs["edges_seen"] << " edges\n";
   json rows = json::array();
   std::vector<double> ratios, plan_ms;
-  int successes = 0, reached_any = 0;
+  int successes = 0, reached_any = 0, lookalikes = 0;
   std::map<std::string, int> misses{{"model error", 0}, {"cost", 0}, {"unjudged", 0}};
   int redraws = 0, empty_draws = 0, distinguishable = -1;
   constexpr int kMaxRedraws = 3;  // per goal asked for, at most
@@ -256,14 +256,17 @@ json run_pairs(const PlanOptions& o, const graph::Graph& g, const graph::Reachab
     // in every unit (two nodes that look alike are one goal to the robot; --ambiguous-goals
     // allows them, judged by the node).
     const std::vector<std::optional<learn_eval::Vec>> images = goal_images();
+    // Nodes b and c look alike: both have an image and they are within goal_distinct in every unit.
+    auto alike = [&](int b, int c) {
+      if (!images[static_cast<size_t>(b)] || !images[static_cast<size_t>(c)]) return false;
+      double worst = 0.0;
+      for (size_t i = 0; i < images[static_cast<size_t>(b)]->size(); ++i)
+        worst = std::max(worst, std::abs((*images[static_cast<size_t>(b)])[i] - (*images[static_cast<size_t>(c)])[i]));
+      return worst <= o.goal_distinct;
+    };
     auto distinct = [&](int b) {
-      for (int c = 0; c < g.size(); ++c) {
-        if (c == b || !images[static_cast<size_t>(c)]) continue;
-        double worst = 0.0;
-        for (size_t i = 0; i < images[static_cast<size_t>(b)]->size(); ++i)
-          worst = std::max(worst, std::abs((*images[static_cast<size_t>(b)])[i] - (*images[static_cast<size_t>(c)])[i]));
-        if (worst <= o.goal_distinct) return false;
-      }
+      for (int c = 0; c < g.size(); ++c)
+        if (c != b && alike(b, c)) return false;
       return true;
     };
     std::vector<int> candidates;
@@ -343,6 +346,9 @@ json run_pairs(const PlanOptions& o, const graph::Graph& g, const graph::Reachab
       if (s > n + 1 && truth.events.count(s)) length += truth.events.at(s).distance;
     }
     const bool success = arrived && *arrived == goal;
+    // A miss at a node the robot cannot tell from the goal (only possible with --ambiguous-goals):
+    // it went where p_d is seen.
+    const bool lookalike = !success && arrived && alike(*arrived, goal);
     const bool reached = std::find(visited.begin(), visited.end(), goal) != visited.end();
     row["program"] = made_v->program;
     row["planned_at_seq"] = n;
@@ -352,6 +358,7 @@ json run_pairs(const PlanOptions& o, const graph::Graph& g, const graph::Reachab
     row["arrived_node"] = arrived ? json(*arrived) : json(nullptr);
     row["visited"] = visited;
     row["success"] = success;
+    row["arrived_lookalike"] = lookalike;
     row["reached_on_the_way"] = reached;
     row["route_length_m"] = length;
     row["cost_goal"] = made_v->cost_goal;
@@ -398,6 +405,7 @@ json run_pairs(const PlanOptions& o, const graph::Graph& g, const graph::Reachab
       }
     }
     successes += success ? 1 : 0;
+    lookalikes += lookalike ? 1 : 0;
     reached_any += reached ? 1 : 0;
     std::cerr << "  goal " << goal_id << ": node " << goal << ", plan " << made_v->program << " from event " << n
               << (success ? ": arrived" : ": missed (" + row["miss"].get<std::string>() + ")") << (row.contains("optimality_ratio") ? ", ratio " + std::to_string(row["optimality_ratio"].get<double>()) : "")
@@ -415,6 +423,8 @@ json run_pairs(const PlanOptions& o, const graph::Graph& g, const graph::Reachab
               {"goal_distinct_threshold", o.goal_distinct},
               {"ambiguous_goals", o.ambiguous_goals},
               {"success_rate", given > 0 ? static_cast<double>(successes) / given : 0.0},
+              {"arrived_lookalike", lookalikes},
+              {"success_or_lookalike_rate", given > 0 ? static_cast<double>(successes + lookalikes) / given : 0.0},
               {"reached_on_the_way_rate", given > 0 ? static_cast<double>(reached_any) / given : 0.0},
               {"median_optimality_ratio", median(ratios)},
               {"misses", misses},
@@ -499,10 +509,12 @@ int run_plan(const PlanOptions& o, const PlanExtras& extras) {
     learned.push_back({{"samples", t["samples"]}, {"mspe", t["mspe"]}, {"avg_steps_to_situate", t["avg_steps_to_situate"]}});
   result["learning"] = learned;
   std::ofstream(out / "planning.json") << result.dump(1) << "\n";
+  // The robot's whole travel, for `situated goal --point` and the analysis scripts.
+  std::ofstream(out / "sequence.json") << learn::sequence_document(run["sequence"], ws_path, lo.set).dump() << "\n";
   if (o.figures) plot_fig11(result, probe.graph, ws, out);
   std::cout << "goals " << result["goals"] << ", success rate " << result["success_rate"] << ", median optimality ratio "
             << result["median_optimality_ratio"] << ", median plan " << result["median_plan_ms"] << " ms\n"
-            << "wrote " << (out / "planning.json").string() << "\n";
+            << "wrote " << (out / "planning.json").string() << " and " << (out / "sequence.json").string() << "\n";
   return 0;
 }
 

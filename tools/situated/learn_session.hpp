@@ -135,6 +135,9 @@ struct Hooks {
 // The sensory-motor sequence the robot lived, [{seq, x, p, pose}] (pose: the true {x, y, yaw} of
 // the event, null when unknown; `situated goal --point` reads it).
 nlohmann::json sequence_json(const Observer& obs);
+// sequence.json: that sequence with what `situated goal --point` probes the true graph with (the
+// workspace and the run's --set entries).
+nlohmann::json sequence_document(nlohmann::json sequence, const std::string& ws_path, const std::vector<std::string>& sets);
 
 // One seed of the protocol on `participant` (domain `domain`): services started, trials run,
 // hooks called, services stopped. Throws std::runtime_error on timeout or a dead service.

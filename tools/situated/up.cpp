@@ -131,10 +131,8 @@ int run_up(UpOptions o) {
     const fs::path sequence_file = fs::path(lo.out) / "sequence.json";
     // With the workspace and the robot's --set entries, `situated goal --point X,Y` can probe the
     // true graph the poses are read on.
-    std::ofstream(sequence_file) << json{{"sequence", learn::sequence_json(obs)},
-                                         {"workspace_path", workspace::resolve_workspace(lo.workspace, workspace::default_search_dirs()).string()},
-                                         {"set", lo.set}}.dump()
-                                 << "\n";
+    const std::string ws_path = workspace::resolve_workspace(lo.workspace, workspace::default_search_dirs()).string();
+    std::ofstream(sequence_file) << learn::sequence_document(learn::sequence_json(obs), ws_path, lo.set).dump() << "\n";
     std::cout << "up: serving goals on domain " << lo.domain << (o.serve < 0 ? " until Ctrl-C" : "")
               << ", e.g. `situated goal --domain " << lo.domain << " --event SEQ --sequence "
               << sequence_file.string() << "` (any event the robot met) or `--point X,Y[,YAW] --sequence "
