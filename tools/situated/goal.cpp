@@ -40,22 +40,11 @@ struct GoalOptions {
 };
 
 std::vector<float> parse_p(const std::string& text) {
-  std::vector<float> out;
-  std::stringstream ss(text);
-  std::string part;
-  while (std::getline(ss, part, ',')) {
-    size_t used = 0;
-    float v = NAN;
-    try {
-      v = std::stof(part, &used);
-    } catch (const std::exception&) {
-      used = 0;
-    }
-    if (used != part.size() || !std::isfinite(v)) throw std::invalid_argument("--p: '" + part + "' is not a number");
-    out.push_back(v);
-  }
-  if (out.empty()) throw std::invalid_argument("--p: no values");
-  return out;
+  const std::vector<double> v = parse_numbers(text, "--p");
+  if (v.empty()) throw std::invalid_argument("--p: no values");
+  for (double x : v)
+    if (!std::isfinite(static_cast<float>(x))) throw std::invalid_argument("--p: " + std::to_string(x) + " is out of range");
+  return {v.begin(), v.end()};
 }
 
 nlohmann::json read_sequence_file(const std::string& path) {

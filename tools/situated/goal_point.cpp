@@ -59,7 +59,7 @@ std::vector<RecordedEvent> recorded_events(const json& doc, const std::string& w
   return out;
 }
 
-PointQuery parse_point(const std::string& text) {
+std::vector<double> parse_numbers(const std::string& text, const std::string& option) {
   std::vector<double> v;
   std::stringstream ss(text);
   std::string part;
@@ -72,9 +72,14 @@ PointQuery parse_point(const std::string& text) {
       used = 0;
     }
     if (part.empty() || used != part.size() || !std::isfinite(d))
-      throw std::invalid_argument("--point: '" + part + "' is not a number (give X,Y or X,Y,YAW in m, m, rad)");
+      throw std::invalid_argument(option + ": '" + part + "' is not a number");
     v.push_back(d);
   }
+  return v;
+}
+
+PointQuery parse_point(const std::string& text) {
+  const std::vector<double> v = parse_numbers(text, "--point");
   if (v.size() != 2 && v.size() != 3)
     throw std::invalid_argument("--point: '" + text + "' has " + std::to_string(v.size()) + " values (give X,Y or X,Y,YAW in m, m, rad)");
   PointQuery q{v[0], v[1], std::nullopt};

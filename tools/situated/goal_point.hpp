@@ -28,6 +28,10 @@ struct RecordedEvent {
 // a pose without finite x, y, yaw).
 std::vector<RecordedEvent> recorded_events(const nlohmann::json& doc, const std::string& where);
 
+// "v1,v2,..." as finite numbers; throws std::invalid_argument naming `option` and the bad value
+// (an empty text gives no values).
+std::vector<double> parse_numbers(const std::string& text, const std::string& option);
+
 struct PointQuery {
   double x = 0.0, y = 0.0;    // m, world frame
   std::optional<double> yaw;  // rad, the heading of arrival; needed where a place has several

@@ -132,6 +132,9 @@ TEST(GoalPoint, PointsAreXYOrXYYawAndAnythingElseIsRefused) {
   EXPECT_DOUBLE_EQ(*three.yaw, 0.25);
   for (const char* text : {"1", "1,x", "1,2,3,4", "1,,2", "", "1,inf"})
     EXPECT_NE(error_of([&] { parse_point(text); }).find("--point"), std::string::npos) << text;
+  EXPECT_EQ(parse_numbers("0.5,-1e-3,2", "--p"), (std::vector<double>{0.5, -1e-3, 2.0}));
+  EXPECT_TRUE(parse_numbers("", "--p").empty());
+  EXPECT_NE(error_of([] { parse_numbers("0.5,nan", "--p"); }).find("--p: 'nan' is not a number"), std::string::npos);
 }
 
 }  // namespace
