@@ -16,6 +16,7 @@ max_alternatives: 8  # distinct programs reported beside the chosen one
 cost.tau_max: 15  # steps of the cascade, the longest program (paper: 15)
 cost.distance_unit: 3  # index of the travel distance p^l in p
 cost.goal_distance_weight: 1  # weight of p^l in E_g (1: eq. (4) as written; 0: the goal recognised by what is seen there)
+cost.goal_context_weight: 0  # weight of the squared distance of c_tau from c_d in E_g when the goal carries a context (beyond the paper; 0: p_d alone)
 cost.eps: 1  # epsilon of eq. (4), weight of E_g (paper: 1.0)
 cost.gamma: 0.05  # gamma of eq. (4), weight of E_c (paper: 0.05)
 cost.mu: 20  # mu of eq. (4), weight of E_m (paper: 20.0)

@@ -127,7 +127,7 @@ Drawn draw(const Source& s, Rng& rng, int lead_min, int lead_max) {
     const size_t i = it->second, g = i + static_cast<size_t>(lead);
     if (g >= s.events.size() || s.events[g].seq != tr.situated_seq + lead) continue;
     Drawn d;
-    d.problem = {tr.p0, tr.c0, s.events[g].p};
+    d.problem = {tr.p0, tr.c0, s.events[g].p, Eigen::VectorXd()};
     d.travel = t;
     d.episode = tr.episode;
     d.start_seq = tr.situated_seq;

@@ -208,26 +208,41 @@ json run_pairs(const PlanOptions& o, const graph::Graph& g, const graph::Reachab
     if (it == truth.events.end() || !it->second.pose) return std::nullopt;
     return g.locate(*it->second.pose);
   };
-  // The goal images: the mean sensory input the robot met at each node, from its own travel
-  // (one pass over the inputs, each event located once).
-  auto goal_images = [&] {
+  // The mean of a vector of each event (its seq, the vector) over the events located at each node.
+  auto node_means = [&](const std::vector<std::pair<uint32_t, const learn_eval::Vec*>>& items) {
     std::vector<learn_eval::Vec> sum(static_cast<size_t>(g.size()));
     std::vector<int> count(static_cast<size_t>(g.size()), 0);
-    for (const learn::Input& in : obs.inputs) {
-      const std::optional<int> node = node_of(in.seq);
+    for (const auto& [seq, v] : items) {
+      const std::optional<int> node = node_of(seq);
       if (!node) continue;
       learn_eval::Vec& s = sum[static_cast<size_t>(*node)];
-      if (s.empty()) s.assign(in.p.size(), 0.0);
-      for (size_t i = 0; i < s.size(); ++i) s[i] += in.p[i];
+      if (s.empty()) s.assign(v->size(), 0.0);
+      for (size_t i = 0; i < s.size(); ++i) s[i] += (*v)[i];
       ++count[static_cast<size_t>(*node)];
     }
-    std::vector<std::optional<learn_eval::Vec>> images(static_cast<size_t>(g.size()));
-    for (size_t b = 0; b < images.size(); ++b) {
+    std::vector<std::optional<learn_eval::Vec>> means(static_cast<size_t>(g.size()));
+    for (size_t b = 0; b < means.size(); ++b) {
       if (count[b] == 0) continue;
       for (double& v : sum[b]) v /= count[b];
-      images[b] = std::move(sum[b]);
+      means[b] = std::move(sum[b]);
     }
-    return images;
+    return means;
+  };
+  // The goal images: the mean sensory input the robot met at each node, from its own travel.
+  auto goal_images = [&] {
+    std::vector<std::pair<uint32_t, const learn_eval::Vec*>> items;
+    for (const learn::Input& in : obs.inputs) items.emplace_back(in.seq, &in.p);
+    return node_means(items);
+  };
+  // The goal contexts (beyond the paper): the mean context the situator had at each node's
+  // situated events under the newest model (a context of an older model means nothing to it).
+  auto goal_contexts = [&] {
+    uint32_t newest = 0;
+    for (const auto& [request, m] : obs.models) newest = std::max(newest, m.version);
+    std::vector<std::pair<uint32_t, const learn_eval::Vec*>> items;
+    for (const learn::Sit& s : obs.sits)
+      if (s.situated && s.model_version == newest) items.emplace_back(s.seq, &s.context);
+    return node_means(items);
   };
 
 
@@ -295,6 +310,9 @@ json run_pairs(const PlanOptions& o, const graph::Graph& g, const graph::Reachab
     m.active = true;
     std::vector<float> pf(image.begin(), image.end());
     msgs::borrow(m.p, pf);
+    const std::optional<learn_eval::Vec> context = goal_contexts()[static_cast<size_t>(goal)];
+    std::vector<float> cf = context ? std::vector<float>(context->begin(), context->end()) : std::vector<float>();
+    msgs::borrow(m.context, cf);
     std::string src = "node " + std::to_string(goal);
     m.source = src.data();
     goal_out.write(m);

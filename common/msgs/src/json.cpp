@@ -255,7 +255,8 @@ void to_json(json& j, const situated_msgs_msg_dds__Health_& m) {
 }
 
 void to_json(json& j, const situated_msgs_msg_dds__Goal_& m) {
-  j = json{{"header", m.header}, {"id", m.id}, {"active", m.active}, {"p", m.p}, {"source", str(m.source)}};
+  j = json{{"header", m.header}, {"id", m.id},         {"active", m.active},
+           {"p", m.p},           {"source", str(m.source)}, {"context", m.context}};
 }
 
 namespace situated::msgs::health {

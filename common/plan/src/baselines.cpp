@@ -134,7 +134,10 @@ ProgramResult exhaustive_search(CostFunction& cost, const ExhaustiveConfig& cfg)
       dist_out(j) = dist_in(j) + (cc.distance == DistanceCost::kSquared ? 0.5 * d * d : d);
       // E_g with the distance unit weighted by goal_distance_weight (CostConfig)
       const double dl = pout(l, j) - problem.goal(l);
-      const double eg = 0.5 * ((pout.col(j) - problem.goal).squaredNorm() - (1.0 - cc.goal_distance_weight) * dl * dl);
+      double eg = 0.5 * ((pout.col(j) - problem.goal).squaredNorm() - (1.0 - cc.goal_distance_weight) * dl * dl);
+      // and the goal context's term, as CostFunction has it
+      if (problem.goal_context.size() != 0 && cc.goal_context_weight > 0.0)
+        eg += 0.5 * cc.goal_context_weight * (cout.col(j) - problem.goal_context).squaredNorm();
       const double e = cc.eps * eg + cc.gamma * dist_out(j);
       if (e < best_cost) {
         best_cost = e;

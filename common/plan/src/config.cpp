@@ -144,6 +144,7 @@ void validate(const CostConfig& c) {
   require_non_negative("CostConfig.mu", c.mu);
   require_positive("CostConfig.temperature", c.temperature);
   require_non_negative("CostConfig.goal_distance_weight", c.goal_distance_weight);
+  require_non_negative("CostConfig.goal_context_weight", c.goal_context_weight);
   if (c.motor_input == MotorInput::kSquash) require_positive("CostConfig.squash_gain", c.squash_gain);
 }
 

@@ -26,6 +26,7 @@ void validate(const Problem& problem, const rnn::Sizes& sizes) {
   check_vector("p0", problem.p0, sizes.p, "P");
   check_vector("c0", problem.c0, sizes.c, "C");
   check_vector("goal", problem.goal, sizes.p, "P");
+  if (problem.goal_context.size() != 0) check_vector("goal_context", problem.goal_context, sizes.c, "C");
 }
 
 CostFunction::CostFunction(const rnn::ForwardModel& model, const Problem& problem,
@@ -40,7 +41,7 @@ CostFunction::CostFunction(const rnn::ForwardModel& model, const Problem& proble
   core_ = std::make_unique<detail::CostCore>(
       detail::make_cascade(s.p, s.c, s.hidden, model_.w1(), model_.b1(), model_.w2(), model_.b2(),
                            problem_.p0, problem_.c0, config_.tau_max),
-      config_, problem_.goal);
+      config_, problem_.goal, problem_.goal_context);
 }
 
 CostFunction::~CostFunction() = default;

@@ -29,6 +29,8 @@ void declare(service::Params& p, NodeConfig& c) {
   p.add("cost.distance_unit", &k.cost.distance_unit, "index of the travel distance p^l in p");
   p.add("cost.goal_distance_weight", &k.cost.goal_distance_weight,
         "weight of p^l in E_g (1: eq. (4) as written; 0: the goal recognised by what is seen there)");
+  p.add("cost.goal_context_weight", &k.cost.goal_context_weight,
+        "weight of the squared distance of c_tau from c_d in E_g when the goal carries a context (beyond the paper; 0: p_d alone)");
   p.add("cost.eps", &k.cost.eps, "epsilon of eq. (4), weight of E_g (paper: 1.0)");
   p.add("cost.gamma", &k.cost.gamma, "gamma of eq. (4), weight of E_c (paper: 0.05)");
   p.add("cost.mu", &k.cost.mu, "mu of eq. (4), weight of E_m (paper: 20.0)");
@@ -168,7 +170,7 @@ int run(service::Context& ctx, const NodeConfig& cfg) {
           ctx.log->info("goal {} cancelled", m.id);
           return;
         }
-        planner.set_goal(to_vector(m.p));
+        planner.set_goal(to_vector(m.p), to_vector(m.context));
         goal_id = m.id;
         ctx.log->info("goal {} ({}): planning at the next situated event", m.id, m.source ? m.source : "");
       } catch (const std::exception& e) {

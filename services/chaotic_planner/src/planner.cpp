@@ -53,12 +53,17 @@ void Planner::set_model(const rnn::ForwardModel& model) {
   remaining_ = 0;
 }
 
-void Planner::set_goal(const Eigen::VectorXd& goal) {
+void Planner::set_goal(const Eigen::VectorXd& goal, const Eigen::VectorXd& context) {
   if (model_ && goal.size() != model_->sizes().p)
     throw std::invalid_argument("goal: " + std::to_string(goal.size()) + " units, the model has " +
                                 std::to_string(model_->sizes().p));
   if (goal.size() == 0 || !goal.allFinite()) throw std::invalid_argument("goal: empty, NaN or infinite");
+  if (model_ && context.size() != 0 && context.size() != model_->sizes().c)
+    throw std::invalid_argument("goal context: " + std::to_string(context.size()) + " units, the model has " +
+                                std::to_string(model_->sizes().c));
+  if (!context.allFinite()) throw std::invalid_argument("goal context: NaN or infinite");
   goal_ = goal;
+  goal_context_ = context;
   done_ = false;
   planned_ = false;
   remaining_ = 0;
@@ -67,6 +72,7 @@ void Planner::set_goal(const Eigen::VectorXd& goal) {
 
 void Planner::cancel_goal() {
   goal_.resize(0);
+  goal_context_.resize(0);
   done_ = false;
   planned_ = false;
   remaining_ = 0;
@@ -132,7 +138,9 @@ Decision Planner::plan_from(const Observation& o) {
     throw std::invalid_argument("planner: observation sizes do not fit the model");
   // eq. (2): the state at the next event, where the program's first decision is taken.
   const rnn::StepOutput next = rnn::step(model, o.p, o.x, o.c);
-  plan::Problem problem{next.p, next.c, goal_};
+  // A goal context of another model's size (a model of other sizes came after the goal) is left out.
+  const bool context_fits = goal_context_.size() == model.sizes().c;
+  plan::Problem problem{next.p, next.c, goal_, context_fits ? goal_context_ : Eigen::VectorXd()};
   plan::CostFunction cost(model, problem, cfg_.cost);
   const auto t0 = std::chrono::steady_clock::now();
   Decision d;

@@ -23,7 +23,7 @@ inline int scaled(int iterations) { return kOptimisedBuild ? iterations : iterat
 
 // p0, c0 and the goal uniform in [0.1, 0.9] (the range of the project's sensory units).
 inline Problem random_problem(const rnn::Sizes& sizes, Rng& rng) {
-  Problem p{Eigen::VectorXd(sizes.p), Eigen::VectorXd(sizes.c), Eigen::VectorXd(sizes.p)};
+  Problem p{Eigen::VectorXd(sizes.p), Eigen::VectorXd(sizes.c), Eigen::VectorXd(sizes.p), Eigen::VectorXd()};
   for (Eigen::Index i = 0; i < sizes.p; ++i) p.p0(i) = rng.uniform(0.1, 0.9);
   for (Eigen::Index i = 0; i < sizes.c; ++i) p.c0(i) = rng.uniform(0.1, 0.9);
   for (Eigen::Index i = 0; i < sizes.p; ++i) p.goal(i) = rng.uniform(0.1, 0.9);

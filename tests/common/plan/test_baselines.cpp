@@ -43,10 +43,14 @@ TEST(planBaselines, ExhaustiveMatchesBruteForce) {
     for (const DistanceCost dc : {DistanceCost::kSquared, DistanceCost::kLinear}) {
       Rng rng(seed);
       const rnn::ForwardModel model = rnn::ForwardModel::random(rnn::sizes_defaults(), 2.0, rng);
-      const Problem problem = random_problem(rnn::sizes_defaults(), rng);
+      Problem problem = random_problem(rnn::sizes_defaults(), rng);
       CostConfig cfg = cost_config_defaults();
       cfg.tau_max = 8;
       cfg.distance = dc;
+      if (dc == DistanceCost::kLinear) {  // and a goal context, weighed as CostFunction weighs it
+        problem.goal_context = Eigen::VectorXd::Constant(rnn::sizes_defaults().c, 0.4);
+        cfg.goal_context_weight = 1.5;
+      }
       CostFunction cost(model, problem, cfg);
       ExhaustiveConfig ex;
       ex.max_length = 8;

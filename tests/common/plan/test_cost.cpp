@@ -32,6 +32,7 @@ struct GradCase {
   double x_lo;  // motor units drawn uniform in [x_lo, x_hi]
   double x_hi;
   double goal_distance_weight = 1.0;
+  double goal_context_weight = 0.0;  // > 0: the problem has a goal context
 };
 
 void PrintTo(const GradCase& c, std::ostream* os) { *os << c.name; }
@@ -44,8 +45,13 @@ TEST_P(GradientTest, EveryTermMatchesCentralDifferences) {
   const GradCase& tc = GetParam();
   Rng rng(11);
   const rnn::ForwardModel model = rnn::ForwardModel::random(tc.sizes, 1.5, rng);
-  const Problem problem = random_problem(tc.sizes, rng);
+  Problem problem = random_problem(tc.sizes, rng);
+  if (tc.goal_context_weight > 0.0) {
+    problem.goal_context.resize(tc.sizes.c);
+    for (Eigen::Index i = 0; i < tc.sizes.c; ++i) problem.goal_context(i) = rng.uniform(0.1, 0.9);
+  }
   CostConfig cfg = cost_config_defaults();
+  cfg.goal_context_weight = tc.goal_context_weight;
   cfg.tau_max = 9;
   cfg.distance_unit = tc.sizes.p - 1;
   cfg.motor_input = tc.input;
@@ -107,7 +113,9 @@ INSTANTIATE_TEST_SUITE_P(
                       GradCase{"generic_raw_squared", {3, 2, 5}, MotorInput::kRaw, DistanceCost::kSquared, -0.4, 1.4},
                       GradCase{"generic_clip_linear", {3, 2, 5}, MotorInput::kClip, DistanceCost::kLinear, 0.05, 0.95},
                       GradCase{"paper_net_goal_ignores_distance", {5, 4, 12}, MotorInput::kClip, DistanceCost::kSquared, 0.05, 0.95, 0.0},
-                      GradCase{"paper_net_goal_half_distance", {5, 4, 12}, MotorInput::kClip, DistanceCost::kLinear, 0.05, 0.95, 0.5}),
+                      GradCase{"paper_net_goal_half_distance", {5, 4, 12}, MotorInput::kClip, DistanceCost::kLinear, 0.05, 0.95, 0.5},
+                      GradCase{"paper_net_goal_context", {5, 4, 12}, MotorInput::kClip, DistanceCost::kSquared, 0.05, 0.95, 1.0, 1.0},
+                      GradCase{"generic_goal_context", {3, 2, 5}, MotorInput::kRaw, DistanceCost::kLinear, -0.4, 1.4, 0.5, 2.0}),
     [](const ::testing::TestParamInfo<GradCase>& p) { return std::string(p.param.name); });
 
 // The cascade is rnn::lookahead: the same predictions for a binary and for a continuous program.
@@ -131,6 +139,41 @@ TEST(planCost, GoalDistanceWeightScalesOnlyThatUnit) {
   EXPECT_NEAR(t1.goal - t0.goal, 0.5 * dl * dl, 1e-12);
   EXPECT_GT(std::abs(dl), 1e-6);  // the check above is not vacuous
   EXPECT_DOUBLE_EQ(t1.distance, t0.distance);
+}
+
+// Beyond eq. (4): a goal context adds w_c / 2 |c_d - c_tau|^2 to E_g, with c_tau the cascade's
+// own context after tau steps; without a weight (or a context) E_g is the paper's.
+TEST(planCost, GoalContextAddsItsTermAtTau) {
+  Rng rng(8);
+  const rnn::Sizes sizes{5, 4, 12};
+  const rnn::ForwardModel model = rnn::ForwardModel::random(sizes, 1.5, rng);
+  Problem problem = random_problem(sizes, rng);
+  problem.goal_context = Eigen::VectorXd::Constant(sizes.c, 0.3);
+  CostConfig cfg = cost_config_defaults();
+  cfg.tau_max = 4;
+  Eigen::VectorXd x(cfg.tau_max);
+  x << 1.0, 0.0, 1.0, 1.0;
+  CostFunction paper(model, problem, cfg);  // weight 0: the context is carried, not used
+  const CostTerms t0 = paper.cost(x, 3);
+  cfg.goal_context_weight = 2.0;
+  CostFunction with(model, problem, cfg);
+  const CostTerms t1 = with.cost(x, 3);
+  Eigen::VectorXd p = problem.p0;
+  Eigen::VectorXd c = problem.c0;
+  for (int n = 0; n < 3; ++n) {
+    const rnn::StepOutput s = rnn::step(model, p, x(n), c);
+    p = s.p;
+    c = s.c;
+  }
+  const double term = 0.5 * 2.0 * (c - problem.goal_context).squaredNorm();
+  EXPECT_GT(term, 1e-6);  // the check below is not vacuous
+  EXPECT_NEAR(t1.goal - t0.goal, term, 1e-12);
+  EXPECT_DOUBLE_EQ(t1.distance, t0.distance);
+  // a context of the wrong size is refused, naming the field
+  problem.goal_context = Eigen::VectorXd::Constant(sizes.c + 1, 0.3);
+  expect_throw_naming([&] { CostFunction bad(model, problem, cfg); }, "goal_context");
+  cfg.goal_context_weight = -1.0;
+  expect_throw_naming([&] { validate(cfg); }, "goal_context_weight");
 }
 
 TEST(planCost, CascadeMatchesLookahead) {
@@ -226,7 +269,8 @@ TEST(planCost, TauTiesGoToTheShortest) {
   const rnn::Sizes sizes{3, 2, 4};
   // all weights 0: every prediction is sigma(0) = 0.5, so E_g is the same at every step
   const rnn::ForwardModel model(sizes, Eigen::VectorXd::Zero(rnn::param_layout(sizes).size));
-  Problem problem{Eigen::VectorXd::Constant(3, 0.2), Eigen::VectorXd::Constant(2, 0.5), Eigen::VectorXd::Constant(3, 0.1)};
+  Problem problem{Eigen::VectorXd::Constant(3, 0.2), Eigen::VectorXd::Constant(2, 0.5), Eigen::VectorXd::Constant(3, 0.1),
+                  Eigen::VectorXd()};
   CostConfig cfg = cost_config_defaults();
   cfg.distance_unit = 2;
   cfg.gamma = 0.0;

@@ -2,7 +2,11 @@
 // situated event, then continue until the program is executed) and receding horizon.
 #include <gtest/gtest.h>
 
+#include <cmath>
+#include <string>
+
 #include "situated/chaotic_planner/planner.hpp"
+#include "situated/rnn/model.hpp"
 
 namespace cp = situated::chaotic_planner;
 namespace rnn = situated::rnn;
@@ -182,4 +186,47 @@ TEST(ChaoticPlannerPolicy, BadInputIsRefusedWithItsName) {
   cp::PlannerConfig c = cp::default_planner_config();
   c.goal_tolerance = 0.0;
   EXPECT_THROW(cp::Planner{c}, std::invalid_argument);
+}
+
+// Beyond the paper: a goal may carry the context c_d the model is in there. Its size is checked,
+// and with a large cost.goal_context_weight the plan ends where the model's context is c_d
+// rather than where p-hat is p_d.
+TEST(ChaoticPlannerPolicy, AGoalContextIsCheckedAndSteersThePlan) {
+  const rnn::ForwardModel model = rnn::ForwardModel::random(rnn::sizes_defaults(), 2.0, 9);
+  const cp::Observation o = obs(0, true);
+  // (p-hat, c) at the end of a program, as the planner's cascade runs it from o
+  auto end_of = [&](const std::string& program) {
+    rnn::StepOutput s = rnn::step(model, o.p, o.x, o.c);
+    for (char ch : program) s = rnn::step(model, s.p, ch == '1' ? 1.0 : 0.0, s.c);
+    return s;
+  };
+  const rnn::StepOutput a = end_of("1011");
+  const rnn::StepOutput b = end_of("0110");
+  ASSERT_GT((a.c - b.c).squaredNorm(), 0.01);  // the contexts differ: the test can tell them apart
+
+  cp::PlannerConfig c = fast(cp::Search::kExhaustive);
+  c.cost.gamma = 0.0;
+  cp::Planner by_image(c);
+  by_image.set_model(model);
+  by_image.set_goal(a.p, b.c);  // weight 0 (the paper): the context is carried, not used
+  const cp::Decision da = by_image.on_event(o);
+  ASSERT_EQ(da.status, cp::Status::kNew);
+  EXPECT_LT(da.best.terms.goal, 1e-9) << da.best.program;  // p-hat = p_d exactly (program 1011)
+
+  c.cost.goal_context_weight = 1000.0;
+  cp::Planner by_context(c);
+  by_context.set_model(model);
+  by_context.set_goal(a.p, b.c);
+  const cp::Decision db = by_context.on_event(o);
+  ASSERT_EQ(db.status, cp::Status::kNew);
+  const rnn::StepOutput chosen = end_of(db.best.program);
+  // E_g of 0110 is 1/2 |p_b - p_a|^2 <= 2.5, so the chosen program's context is within
+  // sqrt(2.5 / 500) of c_d; 1011's is not.
+  EXPECT_LE((chosen.c - b.c).squaredNorm(), 2.5 / 500.0 + 1e-12) << db.best.program;
+  EXPECT_NE(db.best.program, "1011");
+
+  EXPECT_THROW(by_context.set_goal(a.p, Eigen::VectorXd::Constant(3, 0.5)), std::invalid_argument);
+  Eigen::VectorXd bad = b.c;
+  bad[0] = std::nan("");
+  EXPECT_THROW(by_context.set_goal(a.p, bad), std::invalid_argument);
 }

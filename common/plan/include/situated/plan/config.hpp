@@ -63,6 +63,10 @@ struct CostConfig {
   // the arrivals by other edges badly in that unit: 1 is eq. (4) as written, 0 recognises the
   // goal by what the robot sees there alone.
   double goal_distance_weight = 1.0;
+  // Beyond the paper: weight w_c of the goal's context in E_g, + w_c / 2 |c_d - c_tau|^2, when
+  // the goal carries one (Problem.goal_context). Two places that look alike (one p_d) differ in
+  // the context the model is in there. 0: the paper, the goal by p_d alone.
+  double goal_context_weight = 0.0;
 };
 
 // The paper's values (section 4.2 and 5.2): tau_max 15, eps 1.0, gamma 0.05, mu 20.0, T 0.05,

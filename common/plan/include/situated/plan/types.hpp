@@ -16,6 +16,8 @@ struct Problem {
   Eigen::VectorXd p0;    // P: sensory input p_0 at the situated branch point (open-loop mode)
   Eigen::VectorXd c0;    // C: context c_0 there
   Eigen::VectorXd goal;  // P: the desired sensory input p_d at the goal
+  Eigen::VectorXd goal_context;  // C or empty: the context c_d the model is in at the goal
+                                 // (beyond the paper; weighed by CostConfig.goal_context_weight)
 };
 
 // Throws std::invalid_argument naming the field ("Problem.goal ...") for a size that differs from

@@ -81,8 +81,10 @@ class Planner {
   explicit Planner(const PlannerConfig& cfg);
   void set_model(const rnn::ForwardModel& model);
   bool has_model() const { return model_.has_value(); }
-  // A new goal p_d (P units): the plan so far is dropped. Throws std::invalid_argument on a bad size or NaN.
-  void set_goal(const Eigen::VectorXd& goal);
+  // A new goal p_d (P units) and, optionally, its context c_d (C units, or empty; used when
+  // cost.goal_context_weight > 0): the plan so far is dropped. Throws std::invalid_argument on a
+  // bad size or NaN.
+  void set_goal(const Eigen::VectorXd& goal, const Eigen::VectorXd& context = Eigen::VectorXd());
   void cancel_goal();
   bool goal_active() const { return goal_.size() > 0 && !done_; }
   // The answer to one event (call only while goal_active()).
@@ -93,6 +95,7 @@ class Planner {
   PlannerConfig cfg_;
   std::optional<rnn::ForwardModel> model_;
   Eigen::VectorXd goal_;
+  Eigen::VectorXd goal_context_;  // C or empty
   bool done_ = false;
   int remaining_ = 0;       // entries of the executing program not yet used (paper policy)
   Eigen::MatrixXd expected_;  // monitor: P x (tau + 1), the plan's p-hat at each event after the one it answers

@@ -79,10 +79,13 @@ class CascadeKernel {
   virtual void forward(const Eigen::Ref<const Eigen::VectorXd>& xin, int count) = 0;
   // P x steps: column n is p-hat_{n+1} of the last forward() (valid up to its count).
   virtual ConstPMap predicted() const = 0;
+  // C x steps: column n is c_{n+1} of the last forward().
+  virtual ConstPMap contexts() const = 0;
   // Back-propagation through steps tau-1..0 of the last forward() (count >= tau): seed column n
-  // (P x steps) is the explicit dE/dp-hat_{n+1}; grad_xin(n) receives dE/dxin_n for n < tau and
-  // 0 after.
+  // (P x steps) is the explicit dE/dp-hat_{n+1}, context_seed (C, or empty: none) the explicit
+  // dE/dc_tau; grad_xin(n) receives dE/dxin_n for n < tau and 0 after.
   virtual void backward(int tau, const Eigen::Ref<const Eigen::MatrixXd>& seed,
+                        const Eigen::Ref<const Eigen::VectorXd>& context_seed,
                         Eigen::Ref<Eigen::VectorXd> grad_xin) = 0;
 };
 
@@ -173,8 +176,12 @@ class Cascade final : public CascadeKernel {
   ConstPMap predicted() const override {
     return ConstPMap(out_.data(), p_, steps_, Eigen::OuterStride<>(out_.rows()));
   }
+  ConstPMap contexts() const override {
+    return ConstPMap(out_.data() + p_, c_, steps_, Eigen::OuterStride<>(out_.rows()));
+  }
 
   void backward(int tau, const Eigen::Ref<const Eigen::MatrixXd>& seed,
+                const Eigen::Ref<const Eigen::VectorXd>& context_seed,
                 Eigen::Ref<Eigen::VectorXd> grad_xin) override {
     grad_xin.setZero();
     for (Eigen::Index s = tau - 1; s >= 0; --s) {
@@ -184,6 +191,8 @@ class Cascade final : public CascadeKernel {
       if (s + 1 < tau) {
         dout_.template head<P>(p_) += din_.template head<P>(p_);
         dout_.template segment<C>(p_, c_) = din_.template segment<C>(p_ + 1, c_);
+      } else if (context_seed.size() == c_) {
+        dout_.template segment<C>(p_, c_) = context_seed;  // a goal context: dE/dc_tau
       } else {
         dout_.template segment<C>(p_, c_).setZero();
       }
@@ -236,15 +245,21 @@ inline std::unique_ptr<CascadeKernel> make_cascade(
       p, c, h, w1, b1, w2, b2, p0, c0, steps);
 }
 
-// The cost of eq. (4) on a cascade, for a goal p_d. The config is assumed valid.
+// The cost of eq. (4) on a cascade, for a goal p_d (and, beyond the paper, a goal context c_d:
+// empty for none). The config is assumed valid.
 class CostCore {
  public:
   CostCore(std::unique_ptr<CascadeKernel> kernel, const CostConfig& config,
-           const Eigen::Ref<const Eigen::VectorXd>& goal)
-      : kernel_(std::move(kernel)), cfg_(config), goal_(goal) {
+           const Eigen::Ref<const Eigen::VectorXd>& goal,
+           const Eigen::Ref<const Eigen::VectorXd>& goal_context = Eigen::VectorXd())
+      : kernel_(std::move(kernel)), cfg_(config), goal_(goal), goal_context_(goal_context) {
     const int k = kernel_->steps();
     const int p = kernel_->p_units();
     if (goal_.size() != p) throw std::invalid_argument("plan::CostCore: goal of the wrong size");
+    if (goal_context_.size() != 0 && goal_context_.size() != kernel_->contexts().rows())
+      throw std::invalid_argument("plan::CostCore: goal context of the wrong size");
+    use_context_ = goal_context_.size() != 0 && cfg_.goal_context_weight > 0.0;
+    context_seed_.setZero(use_context_ ? goal_context_.size() : 0);
     if (cfg_.distance_unit < 0 || cfg_.distance_unit >= p)
       throw std::invalid_argument("plan::CostCore: distance_unit outside p");
     goal_w_.setOnes(p);
@@ -286,6 +301,9 @@ class CostCore {
     for (Eigen::Index n = 0; n < k; ++n) {
       // eq. (4): E_g(tau) = 1/2 |p_d - p-hat_tau|^2 for tau = n + 1 (unit weights goal_w_)
       goal_terms_(n) = 0.5 * (goal_w_.array() * (pred.col(n) - goal_).array().square()).sum();
+      // beyond eq. (4): + w_c / 2 |c_d - c_tau|^2, the goal's context (goal_context_weight)
+      if (use_context_)
+        goal_terms_(n) += 0.5 * cfg_.goal_context_weight * (kernel_->contexts().col(n) - goal_context_).squaredNorm();
       // eq. (4): E_c(tau) = 1/2 sum_{m=1}^{tau} (p-hat^l_m)^2  (or sum_m p-hat^l_m, linear)
       const double d = pred(l, n);
       dist += cfg_.distance == DistanceCost::kSquared ? 0.5 * d * d : d;
@@ -346,13 +364,16 @@ class CostCore {
     seed_.leftCols(tau).setZero();
     // eq. (4): dE_g/dp-hat_tau = p-hat_tau - p_d (times the unit weights)
     if (w_goal != 0.0) seed_.col(tau - 1) = w_goal * goal_w_.cwiseProduct(pred.col(tau - 1) - goal_);
+    // the goal context's term: dE_g/dc_tau = w_c (c_tau - c_d)
+    if (use_context_)
+      context_seed_ = w_goal * cfg_.goal_context_weight * (kernel_->contexts().col(tau - 1) - goal_context_);
     // eq. (4): dE_c/dp-hat^l_n = p-hat^l_n (squared) or 1 (linear), n = 1..tau
     if (w_distance != 0.0) {
       for (Eigen::Index n = 0; n < tau; ++n)
         seed_(l, n) += w_distance * (cfg_.distance == DistanceCost::kSquared ? pred(l, n) : 1.0);
     }
     // back-propagation through the cascade to every motor input (section 4.2, ref. [19])
-    kernel_->backward(tau, seed_, grad_xin_);
+    kernel_->backward(tau, seed_, context_seed_, grad_xin_);
     for (Eigen::Index n = 0; n < grad.size(); ++n) {
       if (n >= tau) {
         grad(n) = 0.0;
@@ -368,6 +389,9 @@ class CostCore {
   std::unique_ptr<CascadeKernel> kernel_;
   CostConfig cfg_;
   Eigen::VectorXd goal_;
+  Eigen::VectorXd goal_context_;      // C or empty: c_d
+  bool use_context_ = false;          // a goal context with a positive weight
+  Eigen::VectorXd context_seed_;      // C (or empty): explicit dE/dc_tau
   Eigen::VectorXd goal_w_;            // P: weight of each unit in E_g
   int count_ = 0;
   Eigen::VectorXd x_;                 // motor units of the last forward()
