@@ -128,3 +128,5 @@ situated_add_integration_test(integration_retrain_test SOURCES integration/retra
   LIBS situated_launch situated_core nlohmann_json::nlohmann_json DEPENDS situated)
 # tools/analysis/oracle_mspe.py on synthetic travels with known answers (Debian's python3 + numpy).
 add_test(NAME analysis.OracleMspe COMMAND /usr/bin/python3 ${CMAKE_CURRENT_SOURCE_DIR}/tools/analysis/oracle_mspe_test.py)
+# tools/analysis/goal_kinds.py on a synthetic sweep (planning success by kind of goal).
+add_test(NAME analysis.GoalKinds COMMAND /usr/bin/python3 ${CMAKE_CURRENT_SOURCE_DIR}/tools/analysis/goal_kinds_test.py)

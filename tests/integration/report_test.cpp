@@ -119,6 +119,7 @@ TEST(Report, RunsEveryExperimentCollectsAndResumes) {
   int lookalikes = 0, successes = 0;
   for (const json& p : plan["pairs"]) {
     lookalikes += p.value("arrived_lookalike", false) ? 1 : 0;
+    EXPECT_FALSE(p["goal_has_lookalike"].get<bool>()) << p.dump();
     successes += p["success"].get<bool>() ? 1 : 0;
   }
   EXPECT_EQ(plan["arrived_lookalike"].get<int>(), lookalikes);

@@ -329,7 +329,9 @@ json run_pairs(const PlanOptions& o, const graph::Graph& g, const graph::Reachab
       }
       return done != nullptr || (!truth.events.empty() && truth.events.rbegin()->first > first_seq + budget);
     });
-    json row{{"goal_id", goal_id}, {"goal_node", goal}, {"robot_node_when_given", *here}};
+    json row{{"goal_id", goal_id}, {"goal_node", goal}, {"robot_node_when_given", *here},
+             {"goal_has_lookalike", !distinct(goal)},  // only with --ambiguous-goals
+             {"goal_context_units", cf.size()}};
     msgs::Goal cancel{};
     cancel.id = goal_id;
     cancel.active = false;
