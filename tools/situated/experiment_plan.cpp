@@ -310,7 +310,9 @@ json run_pairs(const PlanOptions& o, const graph::Graph& g, const graph::Reachab
     m.active = true;
     std::vector<float> pf(image.begin(), image.end());
     msgs::borrow(m.p, pf);
-    const std::optional<learn_eval::Vec> context = goal_contexts()[static_cast<size_t>(goal)];
+    const bool send_context = o.goal_context == "always" || (o.goal_context == "lookalike" && !distinct(goal));
+    const std::optional<learn_eval::Vec> context =
+        send_context ? goal_contexts()[static_cast<size_t>(goal)] : std::optional<learn_eval::Vec>();
     std::vector<float> cf = context ? std::vector<float>(context->begin(), context->end()) : std::vector<float>();
     msgs::borrow(m.context, cf);
     std::string src = "node " + std::to_string(goal);
@@ -442,6 +444,7 @@ json run_pairs(const PlanOptions& o, const graph::Graph& g, const graph::Reachab
               {"distinguishable_nodes", distinguishable},
               {"goal_distinct_threshold", o.goal_distinct},
               {"ambiguous_goals", o.ambiguous_goals},
+              {"goal_context", o.goal_context},
               {"success_rate", given > 0 ? static_cast<double>(successes) / given : 0.0},
               {"arrived_lookalike", lookalikes},
               {"success_or_lookalike_rate", given > 0 ? static_cast<double>(successes + lookalikes) / given : 0.0},
@@ -561,6 +564,10 @@ void add_experiment_plan_command(CLI::App& experiment) {
                 "a goal node's image must differ from every other node's by more than this in some unit")
       ->capture_default_str();
   c->add_flag("--ambiguous-goals", o->ambiguous_goals, "also goals whose image another node shares (judged by the node)");
+  c->add_option("--goal-context", o->goal_context,
+                "goals that carry the model's context there (planner: cost.goal_context_weight > 0): lookalike, always, never")
+      ->check(CLI::IsMember({"lookalike", "always", "never"}))
+      ->capture_default_str();
   c->add_option("--set", o->learn.set, "service.param=value for one service (repeatable)");
   c->add_option("--domain", o->learn.domain, "DDS domain (default: one of its own)");
   c->add_option("--timeout", o->learn.timeout, "s of wall time")->capture_default_str();

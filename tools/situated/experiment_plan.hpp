@@ -21,6 +21,10 @@ struct PlanOptions {
   double goal_distinct = 0.15;   // a goal's image differs from every other node's by more than this in
                                  // some unit (the situator's threshold: what the robot tells apart)
   bool ambiguous_goals = false;  // also goals that look like another node (judged by the node)
+  // Which goals carry the newest model's context there (used by the planner only with
+  // chaotic_planner.cost.goal_context_weight > 0): "lookalike" (goals another node looks
+  // like), "always" or "never".
+  std::string goal_context = "lookalike";
   bool figures = true;           // fig11.png: the programs found for one goal through the true graph
 };
 
