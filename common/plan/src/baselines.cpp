@@ -98,6 +98,7 @@ ProgramResult exhaustive_search(CostFunction& cost, const ExhaustiveConfig& cfg)
   const int np = model.sizes().p;
   const int nc = model.sizes().c;
   const Eigen::Index l = cc.distance_unit;
+  const Eigen::VectorXd goal_w = detail::goal_unit_weights(np, cc);
   // level n - 1 of the tree: one column per program of length n - 1 (the root: p_0, c_0)
   Eigen::MatrixXd p = problem.p0;
   Eigen::MatrixXd c = problem.c0;
@@ -132,12 +133,9 @@ ProgramResult exhaustive_search(CostFunction& cost, const ExhaustiveConfig& cfg)
       // eq. (4) with E_m = 0: eps E_g(n) + gamma E_c(n)
       const double d = pout(l, j);
       dist_out(j) = dist_in(j) + (cc.distance == DistanceCost::kSquared ? 0.5 * d * d : d);
-      // E_g with the distance unit weighted by goal_distance_weight (CostConfig)
-      const double dl = pout(l, j) - problem.goal(l);
-      double eg = 0.5 * ((pout.col(j) - problem.goal).squaredNorm() - (1.0 - cc.goal_distance_weight) * dl * dl);
-      // and the goal context's term, as CostFunction has it
-      if (problem.goal_context.size() != 0 && cc.goal_context_weight > 0.0)
-        eg += 0.5 * cc.goal_context_weight * (cout.col(j) - problem.goal_context).squaredNorm();
+      // E_g as CostFunction has it (unit weights, the goal context's term)
+      const double eg = detail::goal_energy(pout.col(j), problem.goal, goal_w, cout.col(j), problem.goal_context,
+                                            cc.goal_context_weight);
       const double e = cc.eps * eg + cc.gamma * dist_out(j);
       if (e < best_cost) {
         best_cost = e;

@@ -245,6 +245,23 @@ inline std::unique_ptr<CascadeKernel> make_cascade(
       p, c, h, w1, b1, w2, b2, p0, c0, steps);
 }
 
+// The unit weights of E_g in eq. (4): 1, the travel-distance unit goal_distance_weight.
+inline Eigen::VectorXd goal_unit_weights(int p, const CostConfig& cfg) {
+  Eigen::VectorXd w = Eigen::VectorXd::Ones(p);
+  w(cfg.distance_unit) = cfg.goal_distance_weight;
+  return w;
+}
+
+// eq. (4): E_g = 1/2 sum_i w_i (p-hat_i - p_d,i)^2 of one prediction; beyond the paper
+// + w_c / 2 |c - c_d|^2, the goal's context (w_c = 0 or an empty c_d: the paper's E_g).
+inline double goal_energy(const Eigen::Ref<const Eigen::VectorXd>& p, const Eigen::Ref<const Eigen::VectorXd>& goal,
+                          const Eigen::Ref<const Eigen::VectorXd>& weights, const Eigen::Ref<const Eigen::VectorXd>& c,
+                          const Eigen::Ref<const Eigen::VectorXd>& goal_context, double context_weight) {
+  double e = 0.5 * (weights.array() * (p - goal).array().square()).sum();
+  if (context_weight > 0.0 && goal_context.size() != 0) e += 0.5 * context_weight * (c - goal_context).squaredNorm();
+  return e;
+}
+
 // The cost of eq. (4) on a cascade, for a goal p_d (and, beyond the paper, a goal context c_d:
 // empty for none). The config is assumed valid.
 class CostCore {
@@ -262,8 +279,7 @@ class CostCore {
     context_seed_.setZero(use_context_ ? goal_context_.size() : 0);
     if (cfg_.distance_unit < 0 || cfg_.distance_unit >= p)
       throw std::invalid_argument("plan::CostCore: distance_unit outside p");
-    goal_w_.setOnes(p);
-    goal_w_(cfg_.distance_unit) = cfg_.goal_distance_weight;
+    goal_w_ = goal_unit_weights(p, cfg_);
     xin_.setZero(k);
     dxin_.setZero(k);
     goal_terms_.setZero(k);
@@ -294,16 +310,15 @@ class CostCore {
     }
     kernel_->forward(xin_, k);
     const ConstPMap pred = kernel_->predicted();
+    const ConstPMap contexts = kernel_->contexts();
     const Eigen::Index l = cfg_.distance_unit;
     const bool binarisation = cfg_.tau_rule == TauRule::kFullCost;
     double dist = 0.0;
     double bin = 0.0;
     for (Eigen::Index n = 0; n < k; ++n) {
-      // eq. (4): E_g(tau) = 1/2 |p_d - p-hat_tau|^2 for tau = n + 1 (unit weights goal_w_)
-      goal_terms_(n) = 0.5 * (goal_w_.array() * (pred.col(n) - goal_).array().square()).sum();
-      // beyond eq. (4): + w_c / 2 |c_d - c_tau|^2, the goal's context (goal_context_weight)
-      if (use_context_)
-        goal_terms_(n) += 0.5 * cfg_.goal_context_weight * (kernel_->contexts().col(n) - goal_context_).squaredNorm();
+      // eq. (4): E_g(tau) for tau = n + 1 (and the goal context's term)
+      goal_terms_(n) = goal_energy(pred.col(n), goal_, goal_w_, contexts.col(n), goal_context_,
+                                   use_context_ ? cfg_.goal_context_weight : 0.0);
       // eq. (4): E_c(tau) = 1/2 sum_{m=1}^{tau} (p-hat^l_m)^2  (or sum_m p-hat^l_m, linear)
       const double d = pred(l, n);
       dist += cfg_.distance == DistanceCost::kSquared ? 0.5 * d * d : d;
