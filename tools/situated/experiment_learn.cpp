@@ -20,8 +20,8 @@
 #include "experiment_common.hpp"
 #include "learn_eval.hpp"
 #include "learn_session.hpp"
-#include "true_poses.hpp"
 #include "plots.hpp"
+#include "true_poses.hpp"
 #include "situated/dds/dds.hpp"
 #include "situated/msgs/borrow.hpp"
 #include "situated/msgs/stamp.hpp"
@@ -220,7 +220,9 @@ json learn::run_seed(const LearnOptions& o, uint64_t seed, const fs::path& dir, 
   dds::Writer<msgs::LookaheadRequest> look_out(participant, dds::ros_topic_name("", t::kLookaheadRequest),
                                                t::qos(t::kLookaheadRequest, true));
   Observer obs(participant, o.timeout);
-  TruePoses truth(participant);  // each event's true pose, for the recorded sequence only
+  // Each event's true pose, for the recorded sequence: the experiment's reader, or one of its own.
+  std::optional<TruePoses> own;
+  TruePoses& truth = hooks.truth != nullptr ? *hooks.truth : own.emplace(participant);
   obs.on_pump = [&] {
     truth.pump();
     for (const auto& [seq, pose] : truth.take_resolved()) obs.poses[seq] = pose;

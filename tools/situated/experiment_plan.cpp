@@ -310,7 +310,8 @@ json run_pairs(const PlanOptions& o, const graph::Graph& g, const graph::Reachab
     m.active = true;
     std::vector<float> pf(image.begin(), image.end());
     msgs::borrow(m.p, pf);
-    const bool send_context = o.goal_context == "always" || (o.goal_context == "lookalike" && !distinct(goal));
+    const bool has_lookalike = !distinct(goal);  // only with --ambiguous-goals
+    const bool send_context = o.goal_context == "always" || (o.goal_context == "lookalike" && has_lookalike);
     const std::optional<learn_eval::Vec> context =
         send_context ? goal_contexts()[static_cast<size_t>(goal)] : std::optional<learn_eval::Vec>();
     std::vector<float> cf = context ? std::vector<float>(context->begin(), context->end()) : std::vector<float>();
@@ -332,7 +333,7 @@ json run_pairs(const PlanOptions& o, const graph::Graph& g, const graph::Reachab
       return done != nullptr || (!truth.events.empty() && truth.events.rbegin()->first > first_seq + budget);
     });
     json row{{"goal_id", goal_id}, {"goal_node", goal}, {"robot_node_when_given", *here},
-             {"goal_has_lookalike", !distinct(goal)},  // only with --ambiguous-goals
+             {"goal_has_lookalike", has_lookalike},
              {"goal_context_units", cf.size()}};
     msgs::Goal cancel{};
     cancel.id = goal_id;
@@ -504,10 +505,8 @@ int run_plan(const PlanOptions& o, const PlanExtras& extras) {
                                         "--cost.tau_max", std::to_string(o.tau_max)};
   hooks.extra_services.emplace_back("chaotic_planner", planner_args);
   hooks.on_services = extras.on_services;
-  hooks.on_pump = [&] {
-    truth.pump();
-    if (extras.on_pump) extras.on_pump();
-  };
+  hooks.truth = &truth;  // pumped with every Observer::pump
+  hooks.on_pump = extras.on_pump;
   hooks.after_trials = [&](learn::Observer& obs, ServiceSet& services) {
     json r = run_pairs(o, probe.graph, reach, obs, services, truth, goal_out, o.learn.seed);
     if (extras.after_goals) {

@@ -236,7 +236,7 @@ int run_recovery(const RecoveryOptions& options) {
     dds::Writer<msgs::Obstacle> obstacle_out(participant, dds::ros_topic_name("", t::kObstacles), t::qos(t::kObstacles, true));
     dds::Writer<msgs::Goal> goal_out(participant, dds::ros_topic_name("", t::kGoal), t::qos(t::kGoal, true));
     learn::Hooks hooks;
-    hooks.on_pump = [&] { truth.pump(); };
+    hooks.truth = &truth;  // pumped with every Observer::pump
     hooks.after_trials = [&](learn::Observer& obs, ServiceSet& services) {
       if (!obstacle_out.wait_for_matched(1, 20s)) throw std::runtime_error("the simulator does not hear /obstacles");
       json rows = json::array();

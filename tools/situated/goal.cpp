@@ -8,18 +8,17 @@
 #include <fstream>
 #include <iostream>
 #include <memory>
-#include <sstream>
 #include <thread>
 
 #include "command.hpp"
 #include "experiment_common.hpp"
 #include "goal_point.hpp"
-#include "situated/graph/probe.hpp"
-#include "situated/workspace/workspace.hpp"
 #include "situated/dds/dds.hpp"
+#include "situated/graph/probe.hpp"
 #include "situated/msgs/borrow.hpp"
 #include "situated/msgs/topics.hpp"
 #include "situated/msgs/types.hpp"
+#include "situated/workspace/workspace.hpp"
 
 namespace situated::tools {
 

@@ -24,6 +24,10 @@
 #include "situated/msgs/topics.hpp"
 #include "situated/msgs/types.hpp"
 
+namespace situated::tools {
+class TruePoses;
+}
+
 namespace situated::tools::learn {
 
 using learn_eval::Vec;
@@ -129,6 +133,7 @@ struct Hooks {
   std::function<void(ServiceSet&)> on_services;                      // before any service starts (supervise())
   std::vector<std::pair<std::string, std::vector<std::string>>> extra_services;  // started with the learning services
   std::function<void()> on_pump;                                     // after every Observer::pump
+  TruePoses* truth = nullptr;  // the experiment's reader of the truth: run_seed pumps it (else its own)
   std::function<nlohmann::json(Observer&, ServiceSet&)> after_trials;  // its result goes to "after"
 };
 

@@ -2,11 +2,11 @@
 // What the experiments read of the truth while the robot runs: the true pose at each event
 // (from /ground_truth, matched by stamp), the events themselves and the planner's answers.
 // Evaluation only: nothing of it reaches a service.
+#include <algorithm>
 #include <cmath>
 #include <cstdint>
 #include <deque>
 #include <map>
-#include <algorithm>
 #include <optional>
 #include <string>
 #include <utility>

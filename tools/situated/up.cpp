@@ -16,7 +16,6 @@
 #include <unistd.h>
 
 #include "command.hpp"
-#include "situated/workspace/workspace.hpp"
 #include "experiment_common.hpp"
 #include "experiment_plan.hpp"
 #include "health_board.hpp"
@@ -24,6 +23,7 @@
 #include "situated/launch/restart.hpp"
 #include "situated/launch/stop_signal.hpp"
 #include "situated/msgs/topics.hpp"
+#include "situated/workspace/workspace.hpp"
 
 namespace situated::tools {
 
