@@ -5,6 +5,7 @@
 
 #include <signal.h>
 
+#include <algorithm>
 #include <chrono>
 #include <thread>
 
@@ -20,11 +21,8 @@ struct Status {
   int rc;
   std::string out;
 };
-situated::launch::Process start_status(const std::filesystem::path& dir, const std::string& name, const char* wait) {
-  return situated::test::start_situated(dir, name + ".txt", {"status", "--domain", "47", "--wait", wait});
-}
-Status status(const std::filesystem::path& dir, const std::string& name, const char* wait = "1.5") {
-  auto p = start_status(dir, name, wait);
+Status status(const std::filesystem::path& dir, const std::string& name) {
+  auto p = situated::test::start_situated(dir, name + ".txt", {"status", "--domain", "47", "--wait", "1.5"});
   const std::optional<int> rc = p.wait(30s);
   return {rc.value_or(-1), read_file(dir / (name + ".txt"))};
 }
@@ -51,18 +49,26 @@ TEST(Health, StatusShowsReadyServicesAndLosesKilledOnes) {
   }
   EXPECT_NE(s.out.find(std::to_string(sim.pid())), std::string::npos) << "the PID is shown";
 
-  // Hung (SIGSTOP) while status listens: its heartbeat stops, status calls it lost.
+  // Hung (SIGSTOP) while status listens: its heartbeat stops, status calls it lost. The driver
+  // is stopped only once the watcher (--follow) has heard it: a new participant's discovery can
+  // take seconds on a loaded machine, and a service never heard is not listed at all.
   {
-    auto watcher = start_status(out, "hung", "6");
-    std::this_thread::sleep_for(1500ms);
+    auto watcher = situated::test::start_situated(out, "hung.txt", {"status", "--domain", "47", "--wait", "12", "--follow"});
+    const auto heard_until = std::chrono::steady_clock::now() + 8s;
+    while (read_file(out / "hung.txt").find("sensor_driver ready") == std::string::npos &&
+           std::chrono::steady_clock::now() < heard_until)
+      std::this_thread::sleep_for(100ms);
+    ASSERT_NE(read_file(out / "hung.txt").find("sensor_driver ready"), std::string::npos) << read_file(out / "hung.txt");
     ASSERT_EQ(::kill(drv.pid(), SIGSTOP), 0);
     const std::optional<int> rc = watcher.wait(30s);
     ASSERT_EQ(::kill(drv.pid(), SIGCONT), 0);
     s = {rc.value_or(-1), read_file(out / "hung.txt")};
   }
   EXPECT_EQ(s.rc, 3) << s.out;
-  EXPECT_NE(line_of(s.out, "sensor_driver").find("lost"), std::string::npos) << s.out;
-  EXPECT_NE(line_of(s.out, "world_simulator").find("ready"), std::string::npos) << s.out;
+  const std::string table = s.out.substr(std::min(s.out.find("SERVICE"), s.out.size()));
+  EXPECT_NE(table, "") << "the table follows the followed lines: " << s.out;
+  EXPECT_NE(line_of(table, "sensor_driver").find("lost"), std::string::npos) << s.out;
+  EXPECT_NE(line_of(table, "world_simulator").find("ready"), std::string::npos) << s.out;
 
   // Killed: gone, so a fresh status does not list it.
   ASSERT_EQ(::kill(drv.pid(), SIGKILL), 0);

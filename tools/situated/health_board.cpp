@@ -19,15 +19,17 @@ double HealthBoard::now() {
   return std::chrono::duration<double>(std::chrono::system_clock::now().time_since_epoch()).count();
 }
 
-bool HealthBoard::pump(int wait_ms) {
+bool HealthBoard::pump(int wait_ms, const std::function<void(const Entry&)>& on_change) {
   ws_->wait(std::chrono::milliseconds(wait_ms));
   bool changed = false;
   in_->take_each([&](const msgs::Health& m) {
     Entry e{m.service ? m.service : "", m.ns ? m.ns : "", m.host ? m.host : "", m.detail ? m.detail : "",
             m.pid, m.state, m.uptime, msgs::from_stamp(m.header.stamp), m.heartbeat_period_ms};
     auto it = seen_.find({e.host, e.pid});
-    changed = changed || it == seen_.end() || it->second.state != e.state || it->second.detail != e.detail;
+    const bool news = it == seen_.end() || it->second.state != e.state || it->second.detail != e.detail;
+    changed = changed || news;
     seen_[{e.host, e.pid}] = e;
+    if (news && on_change) on_change(e);
   });
   return changed;
 }

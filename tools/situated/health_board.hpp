@@ -3,6 +3,7 @@
 // status` (one look) and `situated up` (a status line per service as it goes).
 #include <cstdint>
 #include <cstdio>
+#include <functional>
 #include <map>
 #include <optional>
 #include <string>
@@ -24,8 +25,8 @@ class HealthBoard {
   };
   HealthBoard(const dds::Participant& p, const std::string& ns);
   // Takes what arrived (waiting up to wait_ms for something); true when a service's state,
-  // pid or detail changed.
-  bool pump(int wait_ms);
+  // pid or detail changed; on_change (when given) sees each new or changed entry.
+  bool pump(int wait_ms, const std::function<void(const Entry&)>& on_change = {});
   // "ready", "starting", ..., or "lost" when no heartbeat came for three periods.
   static std::string state_of(const Entry& e, double now);
   // One line per running service (a cleanly stopped one is left out); `extra` adds a column.

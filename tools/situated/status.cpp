@@ -4,6 +4,7 @@
 
 #include <chrono>
 #include <cstdio>
+#include <functional>
 #include <iostream>
 #include <map>
 #include <memory>
@@ -23,14 +24,21 @@ struct StatusOptions {
   dds_domainid_t domain = 0;
   std::string ns;
   double wait = 1.5;  // s: the latched states arrive at once, a heartbeat within 1 s
+  bool follow = false;  // print each service as it is heard and each change of its state
 };
 
 int run_status(const StatusOptions& o) {
   dds::Participant participant(o.domain);
   HealthBoard board(participant, o.ns);
-  const auto until = std::chrono::steady_clock::now() +
-                     std::chrono::duration_cast<std::chrono::steady_clock::duration>(std::chrono::duration<double>(o.wait));
-  while (std::chrono::steady_clock::now() < until) board.pump(100);
+  const auto start = std::chrono::steady_clock::now();
+  const auto until = start + std::chrono::duration_cast<std::chrono::steady_clock::duration>(std::chrono::duration<double>(o.wait));
+  auto follow = [&](const HealthBoard::Entry& e) {
+    const double t = std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count();
+    std::printf("%6.1fs  %s %s pid %u on %s%s%s\n", t, e.service.c_str(), msgs::health::state_name(e.state),
+                e.pid, e.host.c_str(), e.detail.empty() ? "" : ": ", e.detail.c_str());
+    std::fflush(stdout);
+  };
+  while (std::chrono::steady_clock::now() < until) board.pump(100, o.follow ? std::function(follow) : nullptr);
   if (board.empty()) {
     std::cout << "no service on domain " << o.domain << (o.ns.empty() ? "" : " namespace " + o.ns) << "\n";
     return kExitFailure;
@@ -46,6 +54,7 @@ void add_status_command(CLI::App& app) {
   add_domain_option(*c, o->domain);
   c->add_option("--namespace", o->ns, "ROS namespace of the robot");
   c->add_option("--wait", o->wait, "s to listen for the services' heartbeats")->capture_default_str();
+  c->add_flag("--follow", o->follow, "while listening, print a line as each service is heard and as its state changes");
   set_action(*c, [o] { return run_status(*o); });
 }
 
