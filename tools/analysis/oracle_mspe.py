@@ -26,7 +26,10 @@ With --order k the count model conditions on the last k nodes and the decisions 
 where a longer one was never seen; a node never seen with the decision falls back to its
 next-node counts under any decision, then to the image mean of all nodes.
 
-Usage: /usr/bin/python3 tools/analysis/oracle_mspe.py learning.json wander.json graph.json
+A learning.json that records each event's true pose (`situated experiment learn` since session 8)
+needs no wander run: give it and the graph only.
+
+Usage: /usr/bin/python3 tools/analysis/oracle_mspe.py learning.json [wander.json] graph.json
        [--samples 193] [--lookahead 7] [--travels 50] [--every 12] [--order 1]
 """
 import argparse
@@ -41,18 +44,23 @@ from graph_locate import locate
 
 def main():
     ap = argparse.ArgumentParser(description=__doc__.split("\n\n")[0])
-    ap.add_argument("learning")
-    ap.add_argument("wander")
-    ap.add_argument("graph")
+    ap.add_argument("files", nargs="+", metavar="learning.json [wander.json] graph.json")
     ap.add_argument("--samples", type=int, default=193)
     ap.add_argument("--lookahead", type=int, default=7)
     ap.add_argument("--travels", type=int, default=50)
     ap.add_argument("--every", type=int, default=12, help="events from one travel's start to the next")
     ap.add_argument("--order", type=int, default=1, help="nodes of history the count model conditions on (backs off)")
     a = ap.parse_args()
+    if len(a.files) not in (2, 3):
+        sys.exit("oracle_mspe: give learning.json [wander.json] graph.json")
+    a.learning, a.graph = a.files[0], a.files[-1]
+    a.wander = a.files[1] if len(a.files) == 3 else a.learning
     try:
         seq = json.load(open(a.learning))["sequence"]
-        events = json.load(open(a.wander))["event_list"]
+        if len(a.files) == 3:
+            events = json.load(open(a.wander))["event_list"]
+        else:  # the learning run's own poses
+            events = [{"x": s["pose"]["x"], "y": s["pose"]["y"], "yaw": s["pose"]["yaw"], "decision": s["x"]} for s in seq]
         graph = json.load(open(a.graph))
         P = np.array([s["p"] for s in seq], dtype=float)
         X = [int(s["x"]) for s in seq]

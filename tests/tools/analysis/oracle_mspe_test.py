@@ -4,7 +4,8 @@
 A ring of three nodes with one input image each: where the ring is deterministic the oracle's
 MSPE is zero; where one (node, decision) goes to either of two nodes half the time, the
 oracle's error is the variance of that coin, which a longer history cannot remove when the coin
-is fair and independent; a wander run of another travel is refused.
+is fair and independent; a wander run of another travel is refused; a learning.json with the
+events' poses needs no wander run, one without them is refused naming the file.
 Run: /usr/bin/python3 tests/tools/analysis/oracle_mspe_test.py
 """
 import json
@@ -21,14 +22,16 @@ NODES = [(0, 0.0, 0.0, 0.0), (1, 10.0, 0.0, 0.0), (2, 20.0, 0.0, 0.0)]
 IMAGES = {0: [0.1, 0.1], 1: [0.9, 0.1], 2: [0.1, 0.9]}
 
 
-def write_run(d, coin, count=400, seed=3, flip_decision_at=None):
+def write_run(d, coin, count=400, seed=3, flip_decision_at=None, poses=False):
     """Node 0 -> 1 -> 2 -> 0 under any decision, except (1, x=1), which goes to 2 or 0 when coin."""
     rng = random.Random(seed)
     node, seq, events = 0, [], []
     for i in range(count):
         x = rng.randint(0, 1)
-        seq.append({"seq": i, "p": IMAGES[node], "x": x})
         _, nx, ny, nh = NODES[node]
+        seq.append({"seq": i, "p": IMAGES[node], "x": x})
+        if poses:
+            seq[-1]["pose"] = {"x": nx + 0.01, "y": ny, "yaw": nh}
         ex = 1 - x if flip_decision_at == i else x
         events.append({"seq": i, "x": nx + 0.01, "y": ny, "yaw": nh, "decision": ex})
         if node == 1 and x == 1 and coin:
@@ -80,6 +83,22 @@ class OracleMspe(unittest.TestCase):
             code, out = run(write_run(d, coin=False, flip_decision_at=5))
             self.assertNotEqual(code, 0, out)
             self.assertIn("not the learning run's travel", out)
+
+    def test_the_learning_runs_own_poses_give_the_same_answer(self):
+        with tempfile.TemporaryDirectory() as d:
+            learning, wander, graph = write_run(d, coin=True, poses=True)
+            code3, out3 = run([learning, wander, graph])
+            code2, out2 = run([learning, graph])
+            self.assertEqual((code3, code2), (0, 0), out3 + out2)
+            self.assertEqual(numbers(out2), numbers(out3), out2)
+            self.assertGreater(numbers(out2)[1], 0.005, out2)
+
+    def test_a_sequence_without_poses_needs_the_wander_run(self):
+        with tempfile.TemporaryDirectory() as d:
+            learning, _, graph = write_run(d, coin=False)
+            code, out = run([learning, graph])
+            self.assertNotEqual(code, 0, out)
+            self.assertIn("learning.json", out)
 
     def test_bad_options_are_refused(self):
         with tempfile.TemporaryDirectory() as d:
