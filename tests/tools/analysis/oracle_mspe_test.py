@@ -98,7 +98,7 @@ class OracleMspe(unittest.TestCase):
             learning, _, graph = write_run(d, coin=False)
             code, out = run([learning, graph])
             self.assertNotEqual(code, 0, out)
-            self.assertIn("learning.json", out)
+            self.assertIn("record no pose", out)
 
     def test_bad_options_are_refused(self):
         with tempfile.TemporaryDirectory() as d:
