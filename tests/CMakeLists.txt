@@ -130,3 +130,5 @@ situated_add_integration_test(integration_retrain_test SOURCES integration/retra
 add_test(NAME analysis.OracleMspe COMMAND /usr/bin/python3 ${CMAKE_CURRENT_SOURCE_DIR}/tools/analysis/oracle_mspe_test.py)
 # tools/analysis/goal_kinds.py on a synthetic sweep (planning success by kind of goal).
 add_test(NAME analysis.GoalKinds COMMAND /usr/bin/python3 ${CMAKE_CURRENT_SOURCE_DIR}/tools/analysis/goal_kinds_test.py)
+# tools/analysis/lookahead_errors.py on a synthetic retrain.json (lookahead error by how often a move was trained).
+add_test(NAME analysis.LookaheadErrors COMMAND /usr/bin/python3 ${CMAKE_CURRENT_SOURCE_DIR}/tools/analysis/lookahead_errors_test.py)
