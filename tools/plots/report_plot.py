@@ -2,9 +2,11 @@
 """Figures of `situated report`.
 
 usage: report_plot.py table1 out.png paper_summary.json improved_summary.json
+       report_plot.py sweeps out.png "LABEL=summary.json" ["LABEL=summary.json" ...]
   Table 1 as a figure: MSPE and steps to situate against the number of samples, median with the
   min-max band over seeds for each recipe (summary.json of `situated experiment learn --seeds`),
-  beside the paper's three trials. A missing summary file is left out.
+  beside the paper's three trials. A missing summary file is left out. `sweeps` draws any
+  labelled sweeps the same way (e.g. one body against another); a missing file is an error there.
 """
 import json
 import os
@@ -30,20 +32,19 @@ def series(summary, key):
     return xs, med, lo, hi
 
 
-def table1(out, files):
+def draw(out, sweeps, title):
+    """sweeps: (label, summary dict) in order."""
     fig, axes = plt.subplots(1, 2, figsize=(10, 4))
-    colours = {"paper recipe": "tab:blue", "improved recipe": "tab:green"}
-    for label, path in zip(colours, files):
-        if not os.path.exists(path):
-            continue
-        s = json.load(open(path))
+    colours = plt.rcParams["axes.prop_cycle"].by_key()["color"]
+    for k, (label, s) in enumerate(sweeps):
+        colour = colours[k % len(colours)]
         n = s["table"][-1]["mspe"]["n"] if s["table"] else 0
         for ax, key in zip(axes, ["mspe", "avg_steps_to_situate"]):
             xs, med, lo, hi = series(s, key)
-            ax.plot(xs, med, "o-", color=colours[label], label=f"ours, {label} (median, min-max of {n} seeds)")
-            ax.fill_between(xs, lo, hi, color=colours[label], alpha=0.15)
+            ax.plot(xs, med, "o-", color=colour, label=f"ours, {label} (median, min-max of {n} seeds)")
+            ax.fill_between(xs, lo, hi, color=colour, alpha=0.15)
         xs, med, _, _ = series(s, "mspe_mean_baseline")
-        axes[0].plot(xs, med, ":", color=colours[label], label=f"predict the mean ({label} runs)")
+        axes[0].plot(xs, med, ":", color=colour, label=f"predict the mean ({label} runs)")
     px = sorted(PAPER)
     axes[0].plot(px, [PAPER[x][1] for x in px], "ks--", label="paper, Table 1 (one run)")
     axes[1].plot(px, [PAPER[x][0] for x in px], "ks--", label="paper, Table 1 (one run)")
@@ -55,15 +56,39 @@ def table1(out, files):
         ax.grid(alpha=0.3)
     axes[0].legend(fontsize=7)
     axes[1].legend(fontsize=7)
-    fig.suptitle("Table 1: learning trials", fontsize=11)
+    fig.suptitle(title, fontsize=11)
     fig.tight_layout()
     fig.savefig(out, dpi=110)
 
 
+def table1(out, files):
+    sweeps = [(label, json.load(open(path))) for label, path in zip(["paper recipe", "improved recipe"], files)
+              if os.path.exists(path)]
+    draw(out, sweeps, "Table 1: learning trials")
+
+
+def labelled_sweeps(out, args):
+    sweeps = []
+    for a in args:
+        label, sep, path = a.partition("=")
+        if not sep or not label or not path:
+            sys.exit(f"report_plot.py sweeps: '{a}' is not LABEL=summary.json")
+        try:
+            s = json.load(open(path))
+            series(s, "mspe")
+        except (OSError, ValueError, KeyError, TypeError) as e:
+            sys.exit(f"report_plot.py sweeps: {path}: not a summary.json of `situated experiment learn --seeds` ({e})")
+        sweeps.append((label, s))
+    draw(out, sweeps, "Table 1 over bodies and models")
+
+
 def main():
-    if len(sys.argv) < 3 or sys.argv[1] != "table1" or len(sys.argv) != 5:
+    if len(sys.argv) == 5 and sys.argv[1] == "table1":
+        table1(sys.argv[2], sys.argv[3:5])
+    elif len(sys.argv) >= 4 and sys.argv[1] == "sweeps":
+        labelled_sweeps(sys.argv[2], sys.argv[3:])
+    else:
         sys.exit(__doc__)
-    table1(sys.argv[2], sys.argv[3:5])
 
 
 if __name__ == "__main__":
