@@ -33,31 +33,31 @@ def series(summary, key):
 
 
 def draw(out, sweeps, title):
-    """sweeps: (label, summary dict) in order."""
-    fig, axes = plt.subplots(1, 2, figsize=(10, 4))
+    """sweeps: (label, summary dict) in order. One legend below both panels."""
+    fig, axes = plt.subplots(1, 2, figsize=(10, 4.6 + 0.22 * len(sweeps)))
     colours = plt.rcParams["axes.prop_cycle"].by_key()["color"]
     for k, (label, s) in enumerate(sweeps):
         colour = colours[k % len(colours)]
         n = s["table"][-1]["mspe"]["n"] if s["table"] else 0
         for ax, key in zip(axes, ["mspe", "avg_steps_to_situate"]):
             xs, med, lo, hi = series(s, key)
-            ax.plot(xs, med, "o-", color=colour, label=f"ours, {label} (median, min-max of {n} seeds)")
-            ax.fill_between(xs, lo, hi, color=colour, alpha=0.15)
+            ax.plot(xs, med, "o-", color=colour, label=f"ours, {label} (median, min-max of {n} seeds)" if ax is axes[0] else None)
+            ax.fill_between(xs, lo, hi, color=colour, alpha=0.12)
         xs, med, _, _ = series(s, "mspe_mean_baseline")
-        axes[0].plot(xs, med, ":", color=colour, label=f"predict the mean ({label} runs)")
+        axes[0].plot(xs, med, ":", color=colour, label="predict the mean (each sweep's own runs)" if k == 0 else None)
     px = sorted(PAPER)
     axes[0].plot(px, [PAPER[x][1] for x in px], "ks--", label="paper, Table 1 (one run)")
-    axes[1].plot(px, [PAPER[x][0] for x in px], "ks--", label="paper, Table 1 (one run)")
+    axes[1].plot(px, [PAPER[x][0] for x in px], "ks--")
     axes[0].set_yscale("log")
     axes[0].set_ylabel("MSPE per sensory unit (7-step lookahead)")
     axes[1].set_ylabel("steps to situate (average of the tests)")
     for ax in axes:
         ax.set_xlabel("samples in the training set")
         ax.grid(alpha=0.3)
-    axes[0].legend(fontsize=7)
-    axes[1].legend(fontsize=7)
+    rows = len(sweeps) + 2
+    fig.legend(loc="lower center", ncol=1 if rows > 4 else 2, fontsize=8, frameon=False)
     fig.suptitle(title, fontsize=11)
-    fig.tight_layout()
+    fig.tight_layout(rect=(0, 0.042 * rows if rows > 4 else 0.12, 1, 1))
     fig.savefig(out, dpi=110)
 
 
