@@ -16,14 +16,14 @@ import os
 import sys
 
 sys.path.insert(0, os.path.dirname(os.path.abspath(__file__)))
-from graph_locate import locate  # noqa: E402
+from graph_locate import locate, sequence_events  # noqa: E402
 
 THRESHOLD = 0.15  # the situator's per-unit threshold, experiment plan's --goal-distinct
 
 
 def images(sequence, graph):
     posed = [e for e in sequence if e.get("pose")]
-    nodes = locate([{"x": e["pose"]["x"], "y": e["pose"]["y"], "yaw": e["pose"]["yaw"]} for e in posed], graph)
+    nodes = locate(sequence_events(posed), graph)
     sums = {}
     for n, e in zip(nodes, posed):
         if n is not None:

@@ -2,6 +2,14 @@
 import math
 
 
+def sequence_events(seq):
+    """The events of a learning.json's `sequence` as locate() takes them (true pose and decision),
+    or None when an event records no pose (a learning run from before session 8, or a pose null)."""
+    if not all(s.get("pose") for s in seq):
+        return None
+    return [{"x": s["pose"]["x"], "y": s["pose"]["y"], "yaw": s["pose"]["yaw"], "decision": s["x"]} for s in seq]
+
+
 def locate(events, graph):
     """The id of the nearest node within the graph's own gates (radius, heading) for each event, or None."""
     nodes = [(n["id"], n["x"], n["y"], n["heading"]) for n in graph["nodes"]]

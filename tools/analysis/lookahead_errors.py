@@ -22,7 +22,7 @@ import collections
 import json
 import sys
 
-from graph_locate import locate
+from graph_locate import locate, sequence_events
 
 
 def main():
@@ -52,10 +52,11 @@ def main():
             seq = json.load(open(source))["sequence"]
         except (OSError, ValueError, KeyError, TypeError) as e:
             sys.exit(f"lookahead_errors: {source} (run {run.get('name', '?')}): {e}")
-        if not all("pose" in s for s in seq):
+        events = sequence_events(seq)
+        if events is None:
             sys.exit(f"lookahead_errors: {source}: its events record no pose (a learning run from before session 8)")
-        nodes = locate([{"x": s["pose"]["x"], "y": s["pose"]["y"], "yaw": s["pose"]["yaw"]} for s in seq], graph)
-        xs = [int(s["x"]) for s in seq]
+        nodes = locate(events, graph)
+        xs = [int(e["decision"]) for e in events]
         seen = collections.Counter((nodes[i], xs[i]) for i in range(min(a.samples, len(seq)) - 1))
         for t in trial.get("test_travels", []):
             if not t.get("situated"):

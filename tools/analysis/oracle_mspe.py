@@ -39,7 +39,7 @@ import sys
 
 import numpy as np
 
-from graph_locate import locate
+from graph_locate import locate, sequence_events
 
 
 def main():
@@ -60,10 +60,10 @@ def main():
         if len(a.files) == 3:
             events = json.load(open(a.wander))["event_list"]
         else:  # the learning run's own poses
-            if not all("pose" in s for s in seq):
+            events = sequence_events(seq)
+            if events is None:
                 sys.exit(f"oracle_mspe: {a.learning}: its events record no pose; give the wander run too "
                          "(learning.json wander.json graph.json)")
-            events = [{"x": s["pose"]["x"], "y": s["pose"]["y"], "yaw": s["pose"]["yaw"], "decision": s["x"]} for s in seq]
         graph = json.load(open(a.graph))
         P = np.array([s["p"] for s in seq], dtype=float)
         X = [int(s["x"]) for s in seq]

@@ -32,13 +32,15 @@ int run_status(const StatusOptions& o) {
   HealthBoard board(participant, o.ns);
   const auto start = std::chrono::steady_clock::now();
   const auto until = start + std::chrono::duration_cast<std::chrono::steady_clock::duration>(std::chrono::duration<double>(o.wait));
-  auto follow = [&](const HealthBoard::Entry& e) {
-    const double t = std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count();
-    std::printf("%6.1fs  %s %s pid %u on %s%s%s\n", t, e.service.c_str(), msgs::health::state_name(e.state),
-                e.pid, e.host.c_str(), e.detail.empty() ? "" : ": ", e.detail.c_str());
-    std::fflush(stdout);
-  };
-  while (std::chrono::steady_clock::now() < until) board.pump(100, o.follow ? std::function(follow) : nullptr);
+  std::function<void(const HealthBoard::Entry&)> follow;
+  if (o.follow)
+    follow = [&](const HealthBoard::Entry& e) {
+      const double t = std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count();
+      std::printf("%6.1fs  %s %s pid %u on %s%s%s\n", t, e.service.c_str(), msgs::health::state_name(e.state),
+                  e.pid, e.host.c_str(), e.detail.empty() ? "" : ": ", e.detail.c_str());
+      std::fflush(stdout);
+    };
+  while (std::chrono::steady_clock::now() < until) board.pump(100, follow);
   if (board.empty()) {
     std::cout << "no service on domain " << o.domain << (o.ns.empty() ? "" : " namespace " + o.ns) << "\n";
     return kExitFailure;
