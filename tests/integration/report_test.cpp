@@ -154,6 +154,18 @@ TEST(Report, RunsEveryExperimentCollectsAndResumes) {
   EXPECT_EQ(fourth.find("situated experiment"), std::string::npos) << fourth;
   const std::string partial = situated::test::read_file(out / "report" / "report.md");
   EXPECT_NE(partial.find("*Not run yet* (step `attractor/seed-1`)"), std::string::npos) << partial;
+
+  // --set reaches the steps that run that service (the body's entries reach wander too), and a
+  // result made without it is named as another command's (here collected: --collect-only).
+  const std::string fifth =
+      run_report(out, "fifth.log", 120s, {"--collect-only", "--set", "world_simulator.range_finder.period=0.1"});
+  EXPECT_EQ(fifth.find(": situated experiment"), std::string::npos) << fifth;  // nothing ran
+  for (const char* step : {"wander/seed-1", "learn-improved", "plan-csd/seed-1", "recovery"})
+    EXPECT_NE(fifth.find(std::string(step) + ": " + (out / "runs").string()), std::string::npos) << step << "\n" << fifth;
+  EXPECT_NE(fifth.find("another command: collected all the same (--collect-only)"), std::string::npos) << fifth;
+  EXPECT_EQ(fifth.find("csd/seed-1: " + (out / "runs" / "csd").string()), std::string::npos) << fifth;  // takes no --set
+  const std::string with_set = situated::test::read_file(out / "report" / "report.md");
+  EXPECT_NE(with_set.find("--set world_simulator.range_finder.period=0.1\n```"), std::string::npos) << with_set;
 }
 
 TEST(Report, BadArgumentsAreRefusedBeforeAnythingRuns) {
@@ -163,12 +175,16 @@ TEST(Report, BadArgumentsAreRefusedBeforeAnythingRuns) {
         std::vector<std::string>{"report", "--workspace", "t-maze", "--learn-seeds", "x..y", "--out", (out / "b").string()},
         std::vector<std::string>{"report", "--workspace", "t-maze", "--trials", "49,1", "--out", (out / "c").string()},
         std::vector<std::string>{"report", "--workspace", "t-maze", "--planners", "csd,nope", "--out", (out / "d").string()},
-        std::vector<std::string>{"report", "--workspace", "t-maze", "--planners", "sd", "--out", (out / "e").string()}}) {
+        std::vector<std::string>{"report", "--workspace", "t-maze", "--planners", "sd", "--out", (out / "e").string()},
+        std::vector<std::string>{"report", "--workspace", "t-maze", "--set", "period=0.1", "--out", (out / "f").string()},
+        std::vector<std::string>{"report", "--workspace", "t-maze", "--set", "world_simulator.no_such=1", "--out",
+                                 (out / "g").string()}}) {
     auto p = situated::test::start_situated(out, "bad.log", bad);
     const auto rc = p.wait(30s);
     ASSERT_TRUE(rc.has_value());
     EXPECT_NE(*rc, 0) << bad[2] << " " << bad[4];
     EXPECT_FALSE(fs::exists(out / "a" / "runs")) << situated::test::read_file(out / "bad.log");
     EXPECT_FALSE(fs::exists(out / "b")) << situated::test::read_file(out / "bad.log");
+    EXPECT_FALSE(fs::exists(out / "g")) << situated::test::read_file(out / "bad.log");
   }
 }

@@ -118,7 +118,9 @@ TEST(Up, ScenarioServeRestartAndCleanStop) {
                             std::to_string(pose["yaw"].get<double>());
   auto at_point = start_situated(out, "goal_point.log", {"goal", "--point", point, "--sequence",
                                                         (run / "sequence.json").string(), "--dry-run"});
-  ASSERT_EQ(at_point.wait(60s).value_or(-1), 0) << read_file(out / "goal_point.log");
+  // it probes the true graph of t-maze first: about 1 s in the release build, over a minute in
+  // the sanitizer build beside another test (CI's stop 13)
+  ASSERT_EQ(at_point.wait(240s).value_or(-1), 0) << read_file(out / "goal_point.log");
   const std::string said = read_file(out / "goal_point.log");
   const size_t spread_at = said.find("spread ");
   const size_t p_at = said.find("p_d ");

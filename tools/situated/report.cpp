@@ -31,6 +31,8 @@ using nlohmann::json;
 constexpr const char* kStepRecord = "report-step.json";
 // How often a running step is checked for a stop request.
 constexpr std::chrono::milliseconds kPollInterval{200};
+// The services `situated experiment wander` runs: the robot's body, without the learning services.
+const std::set<std::string> kBodyServices{"world_simulator", "sensor_driver", "branch_detector"};
 // A learned model's files inside a learning run's directory.
 const fs::path kCheckpoint = fs::path("state") / "trainer" / "model.ckpt";
 
@@ -201,6 +203,11 @@ class Report {
     summary_ << "| " << what << " | " << paper << " | " << ours << " | " << verdict << " |\n";
   }
 
+  std::string sets() const {
+    std::string r;
+    for (const std::string& entry : o_.set) r += " --set " + entry;
+    return r;
+  }
   void header() {
     head_ << "# Reproduction report: " << o_.workspace << "\n\n"
           << "Each result of Tani's paper (sections 5.1-5.3 and 6; the paper reports one run of each) beside ours, "
@@ -210,7 +217,7 @@ class Report {
           << " --tests " << o_.tests << " --iterations " << o_.iterations << " --max-runs " << o_.max_runs << " --planners " << o_.planners << " --learn-seeds " << o_.learn_seeds << " --plan-seeds " << o_.plan_seeds << " --recovery-seeds "
           << o_.recovery_seeds << " --attractor-seeds " << o_.attractor_seeds << " --trials " << o_.trials << " --pairs "
           << o_.pairs << " --disturbances " << o_.disturbances << " --d2-iterations " << o_.d2_iterations
-          << " --attractor-steps " << o_.attractor_steps << "\n```\n\n"
+          << " --attractor-steps " << o_.attractor_steps << sets() << "\n```\n\n"
           << "which runs every experiment below (or collects it from `" << runs_.string()
           << "` when it has already run) and rewrites this page. Single-run figures (Figs. 6, 7, 10, 12, 13, 15) use the "
              "model of learning seed "
@@ -649,12 +656,22 @@ std::vector<ReportStep> report_steps(const ReportOptions& o, const std::string& 
   // Planning and recovery learn their own model on the final trial's dataset size.
   const std::string final_size = std::to_string(parse_size_list(o.trials, "--trials", 2).back());
   const std::vector<std::string> training{"--iterations", std::to_string(o.iterations), "--max-runs", std::to_string(o.max_runs)};
-  const auto with_training = [&](std::vector<std::string> args) {
-    args.insert(args.end(), training.begin(), training.end());
+  // --set entries: every entry for the experiments that run all services, the body's for wander.
+  const auto with_sets = [&](std::vector<std::string> args, bool body_only) {
+    for (const std::string& entry : o.set) {
+      if (body_only && !kBodyServices.count(parse_set_entry(entry).service)) continue;
+      args.push_back("--set");
+      args.push_back(entry);
+    }
     return args;
   };
+  const auto with_training = [&](std::vector<std::string> args) {
+    args.insert(args.end(), training.begin(), training.end());
+    return with_sets(std::move(args), false);
+  };
   for (uint64_t seed : parse_seed_range(o.learn_seeds))
-    add(seeded("wander", seed), "wander.json", {"experiment", "wander", "--workspace", ws, "--seed", std::to_string(seed)});
+    add(seeded("wander", seed), "wander.json",
+        with_sets({"experiment", "wander", "--workspace", ws, "--seed", std::to_string(seed)}, true));
   for (const std::string recipe : {"paper", "improved"})
     add("learn-" + recipe, "summary.json",
         with_training({"experiment", "learn", "--workspace", ws, "--seeds", o.learn_seeds, "--recipe", recipe, "--trials", o.trials,
@@ -669,8 +686,9 @@ std::vector<ReportStep> report_steps(const ReportOptions& o, const std::string& 
   for (uint64_t seed : parse_seed_range(o.attractor_seeds)) {
     const fs::path run = runs / "learn-improved" / seed_dir(seed);
     add(seeded("attractor", seed), "attractor.json",
-        {"experiment", "attractor", "--checkpoint", (run / kCheckpoint).string(), "--sequence", (run / "learning.json").string(),
-         "--seed", std::to_string(seed), "--steps", std::to_string(o.attractor_steps)},
+        with_sets({"experiment", "attractor", "--checkpoint", (run / kCheckpoint).string(), "--sequence",
+                   (run / "learning.json").string(), "--seed", std::to_string(seed), "--steps", std::to_string(o.attractor_steps)},
+                  false),
         (run / kCheckpoint).string());
   }
   add("recovery", "summary.json",
@@ -700,6 +718,8 @@ int run_report(const ReportOptions& options) {
   parse_size_list(o.trials, "--trials", 2);
   chosen_planners(o);
   workspace::resolve_workspace(o.workspace, workspace::default_search_dirs());
+  for (const std::string& entry : o.set) parse_set_entry(entry);
+  (void)chain_config_from_sets(o.set);  // a bad body parameter or value fails here, naming the entry
   dds::ShutdownGuard guard;
   const fs::path sweep = fs::path(o.runs) / "learn-improved";
 
@@ -710,7 +730,25 @@ int run_report(const ReportOptions& options) {
     for (size_t i = 0; i < steps.size(); ++i) {
       const ReportStep& s = steps[i];
       if (s.model.empty() == on_model) continue;
-      const bool done = fs::exists(fs::path(s.dir) / s.result);
+      bool done = fs::exists(fs::path(s.dir) / s.result);
+      if (done && !o.rerun) {
+        // A result the report ran with other options (--set, --iterations, ...) is not this step's.
+        const std::optional<json> rec = load_json(fs::path(s.dir) / kStepRecord);
+        if (rec && rec->contains("command") && (*rec)["command"] != command_line(s.args)) {
+          std::cout << "report: [" << i + 1 << "/" << steps.size() << "] " << s.name << ": " << s.dir << " was made by `"
+                    << (*rec)["command"].get<std::string>() << "`, another command: "
+                    << (o.collect_only ? "collected all the same (--collect-only)" : "running it again") << "\n";
+          done = o.collect_only;
+        }
+        // A result on a model learned again since (the sweep ran again with other options) is stale.
+        std::error_code ec;
+        if (on_model && fs::exists(s.model) &&
+            fs::last_write_time(s.model, ec) > fs::last_write_time(fs::path(s.dir) / s.result, ec) && !o.collect_only) {
+          std::cout << "report: [" << i + 1 << "/" << steps.size() << "] " << s.name << ": its model " << s.model
+                    << " is newer than its result: running it again\n";
+          done = false;
+        }
+      }
       if (done && !o.rerun) {
         std::cout << "report: [" << i + 1 << "/" << steps.size() << "] " << s.name << ": collected from " << s.dir << "\n";
         continue;
@@ -779,6 +817,9 @@ void add_report_command(CLI::App& app) {
       ->check(CLI::Range(200, 1000000));
   c->add_option("--domain", o->domain, "DDS domain of every experiment (default: each picks a free one of its own)")
       ->check(CLI::Range(0u, dds::kMaxLoopbackDomain));
+  c->add_option("--set", o->set,
+                "service.param=value for every experiment that runs that service (repeatable; wander takes the body's "
+                "only), e.g. world_simulator.range_finder.period=0.025: a report of another robot or model");
   c->add_flag("--rerun", o->rerun, "run every step, even those whose result is already in --runs");
   c->add_flag("--collect-only", o->collect_only, "run nothing: write the report from what is in --runs");
   set_action(*c, [o] { return run_report(*o); });

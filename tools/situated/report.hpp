@@ -33,11 +33,15 @@ struct ReportOptions {
   int d2_iterations = 40000;             // CSD iterations per d2 value (paper: 40000)
   int attractor_steps = 2000;            // closed-loop steps per orbit (paper: 2000)
   int domain = -1;                       // DDS domain of every step (-1: each picks one of its own)
+  std::vector<std::string> set;          // service.param=value for every step that runs that service
+                                         // (wander takes only the body's: world_simulator,
+                                         // sensor_driver, branch_detector)
   bool rerun = false;                    // run every step even when its result is there
   bool collect_only = false;             // never run a step: report what is there
 };
 
-// One experiment of the report: `situated <args>` writes <dir>/<result>.
+// One experiment of the report: `situated <args>` writes <dir>/<result>. A result made by another
+// command (its report-step.json says so) is not collected: the step runs again.
 struct ReportStep {
   std::string name;               // "learn-paper", "plan-csd/seed-3", ...
   std::string dir;                // its output directory
