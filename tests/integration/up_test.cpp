@@ -132,6 +132,14 @@ TEST(Up, ScenarioServeRestartAndCleanStop) {
   for (std::string v; std::getline(values, v, ',');) pd.push_back(std::stod(v));
   ASSERT_EQ(pd.size(), (*chosen)["p"].size()) << said;
   for (size_t i = 0; i < pd.size(); ++i) EXPECT_LE(std::abs(pd[i] - (*chosen)["p"][i].get<double>()), spread + 1e-3) << said;
+  // The run keeps the true graph it judged its goals on: with it, the same point needs no probe.
+  ASSERT_TRUE(fs::exists(run / "graph.json"));
+  auto on_graph = start_situated(out, "goal_graph.log", {"goal", "--point", point, "--sequence", (run / "sequence.json").string(),
+                                                        "--graph", (run / "graph.json").string(), "--dry-run"});
+  ASSERT_EQ(on_graph.wait(60s).value_or(-1), 0) << read_file(out / "goal_graph.log");
+  const std::string said_on_graph = read_file(out / "goal_graph.log");
+  EXPECT_EQ(said_on_graph.find("probing"), std::string::npos) << said_on_graph;
+  EXPECT_EQ(said_on_graph.substr(said_on_graph.find("goal (")), said.substr(said.find("goal ("))) << said_on_graph;
 
   // SIGTERM: everything stops, in order, and nothing it started is left.
   const int launcher = up.pid();

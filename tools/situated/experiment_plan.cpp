@@ -495,6 +495,12 @@ int run_plan(const PlanOptions& o, const PlanExtras& extras) {
   const graph::Reachability reach = graph::reachability(probe.graph, o.tau_max);
   const fs::path out(o.learn.out);
   fs::create_directories(out);
+  // The true graph the goals are drawn and judged on, beside the results: for `situated goal
+  // --point --graph` and the analysis scripts (tools/analysis), with no probe of their own.
+  json graph_file = graph::to_json(probe.graph);
+  graph_file["workspace_path"] = ws_path;
+  graph_file["probe"] = graph::to_json(probe_cfg);
+  std::ofstream(out / "graph.json") << graph_file.dump() << "\n";
   const int domain = experiment_domain(o.learn.domain);
   dds::Participant participant(static_cast<dds_domainid_t>(domain));
   TruePoses truth(participant);
