@@ -20,9 +20,9 @@ using namespace std::chrono_literals;
 
 namespace {
 
-std::vector<std::string> report_args(const fs::path& out, std::vector<std::string> extra = {}) {
+std::vector<std::string> report_args(const fs::path& out, std::vector<std::string> extra = {}, const std::string& runs = "runs") {
   std::vector<std::string> a{"report", "--workspace", "t-maze", "--out", (out / "report").string(), "--runs",
-                             (out / "runs").string(), "--learn-seeds", "1..1", "--plan-seeds", "1..1",
+                             (out / runs).string(), "--learn-seeds", "1..1", "--plan-seeds", "1..1",
                              "--recovery-seeds", "1..1", "--attractor-seeds", "1..1", "--trials", "49",
                              "--tests", "2", "--iterations", "1500", "--max-runs", "1", "--pairs", "1",
                              "--disturbances", "1", "--d2-iterations", "800", "--attractor-steps", "300",
@@ -34,8 +34,8 @@ std::vector<std::string> report_args(const fs::path& out, std::vector<std::strin
 // Runs `situated report` with report_args(out, extra), its output in out/<log>; the output,
 // after checking that it exited 0 within `timeout`.
 std::string run_report(const fs::path& out, const std::string& log, std::chrono::seconds timeout,
-                       std::vector<std::string> extra = {}) {
-  auto p = situated::test::start_situated(out, log, report_args(out, std::move(extra)));
+                       std::vector<std::string> extra = {}, const std::string& runs = "runs") {
+  auto p = situated::test::start_situated(out, log, report_args(out, std::move(extra), runs));
   const auto rc = p.wait(timeout);
   const std::string text = situated::test::read_file(out / log);
   EXPECT_TRUE(rc.has_value()) << text;
@@ -166,6 +166,13 @@ TEST(Report, RunsEveryExperimentCollectsAndResumes) {
   EXPECT_EQ(fifth.find("csd/seed-1: " + (out / "runs" / "csd").string()), std::string::npos) << fifth;  // takes no --set
   const std::string with_set = situated::test::read_file(out / "report" / "report.md");
   EXPECT_NE(with_set.find("--set world_simulator.range_finder.period=0.1\n```"), std::string::npos) << with_set;
+
+  // Runs moved to another directory are still the same steps': collected, none another command's.
+  fs::rename(out / "runs", out / "moved");
+  const std::string sixth = run_report(out, "sixth.log", 120s, {"--collect-only"}, "moved");
+  EXPECT_NE(sixth.find("wander/seed-1: collected from " + (out / "moved").string()), std::string::npos) << sixth;
+  EXPECT_NE(sixth.find("csd/seed-1: collected from"), std::string::npos) << sixth;
+  EXPECT_EQ(sixth.find("another command"), std::string::npos) << sixth;
 }
 
 TEST(Report, BadArgumentsAreRefusedBeforeAnythingRuns) {

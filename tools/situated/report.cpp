@@ -58,6 +58,36 @@ std::string command_line(const std::vector<std::string>& args) {
   return s;
 }
 
+// The options of a step's command that shape its result: without the places it reads and writes
+// and the DDS domain (--out, --checkpoint, --sequence, --domain and their values), so that runs
+// moved to another directory, or run on another domain, are still the same step's.
+std::vector<std::string> result_options(const std::vector<std::string>& args) {
+  static const std::set<std::string> kPlaces{"--out", "--checkpoint", "--sequence", "--domain"};
+  std::vector<std::string> r;
+  for (size_t i = 0; i < args.size(); ++i) {
+    if (kPlaces.count(args[i])) {
+      ++i;  // and its value
+      continue;
+    }
+    r.push_back(args[i]);
+  }
+  return r;
+}
+// The same of a recorded step: its "args", or, in a record written before they were kept, its
+// command split at spaces (without the leading "situated").
+std::vector<std::string> recorded_options(const json& rec) {
+  std::vector<std::string> args;
+  if (rec.contains("args") && rec["args"].is_array()) {
+    for (const json& a : rec["args"])
+      if (a.is_string()) args.push_back(a.get<std::string>());
+  } else if (rec.contains("command") && rec["command"].is_string()) {
+    std::stringstream in(rec["command"].get<std::string>());
+    for (std::string word; in >> word;) args.push_back(word);
+    if (!args.empty()) args.erase(args.begin());
+  }
+  return result_options(args);
+}
+
 // median [min, max] (n) of the finite values of v, with `digits` digits.
 struct Spread {
   std::vector<double> v;
@@ -630,7 +660,7 @@ bool run_step(const ReportStep& s, dds::ShutdownGuard& guard) {
   }
   const double seconds = std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
   std::ofstream(fs::path(s.dir) / kStepRecord)
-      << json{{"command", command_line(s.args)}, {"seconds", seconds}, {"exit_code", *rc}}.dump(1) << "\n";
+      << json{{"command", command_line(s.args)}, {"args", s.args}, {"seconds", seconds}, {"exit_code", *rc}}.dump(1) << "\n";
   if (*rc != 0) std::cerr << "report: step " << s.name << " failed (exit " << *rc << "), see its output above\n";
   return *rc == 0 && fs::exists(fs::path(s.dir) / s.result);
 }
@@ -734,7 +764,7 @@ int run_report(const ReportOptions& options) {
       if (done && !o.rerun) {
         // A result the report ran with other options (--set, --iterations, ...) is not this step's.
         const std::optional<json> rec = load_json(fs::path(s.dir) / kStepRecord);
-        if (rec && rec->contains("command") && (*rec)["command"] != command_line(s.args)) {
+        if (rec && rec->contains("command") && recorded_options(*rec) != result_options(s.args)) {
           std::cout << "report: [" << i + 1 << "/" << steps.size() << "] " << s.name << ": " << s.dir << " was made by `"
                     << (*rec)["command"].get<std::string>() << "`, another command: "
                     << (o.collect_only ? "collected all the same (--collect-only)" : "running it again") << "\n";
