@@ -198,6 +198,10 @@ std::vector<std::string> service_args(const std::vector<std::string>& sets, cons
   return out;
 }
 
+bool is_body_service(const std::string& service) {
+  return service == "world_simulator" || service == "sensor_driver" || service == "branch_detector";
+}
+
 graph::ChainConfig chain_config_from_sets(const std::vector<std::string>& sets) {
   world_simulator::NodeConfig sim = world_simulator::default_node_config();
   sensor_driver::NodeConfig profile = sensor_driver::default_node_config();

@@ -100,6 +100,9 @@ std::vector<std::string> service_args(const std::vector<std::string>& sets, cons
 // applied, so that the true graph is probed for the robot the run has. Bad entries throw
 // service::ConfigError naming the entry.
 graph::ChainConfig chain_config_from_sets(const std::vector<std::string>& sets);
+// Whether `service` is one of the robot's body (world_simulator, sensor_driver, branch_detector):
+// the services `experiment wander` runs and chain_config_from_sets reads.
+bool is_body_service(const std::string& service);
 
 // Parses "49,102,193" into sizes >= min; throws std::invalid_argument naming the option.
 std::vector<uint32_t> parse_size_list(const std::string& text, const std::string& option, uint32_t min);

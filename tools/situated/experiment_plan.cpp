@@ -497,10 +497,7 @@ int run_plan(const PlanOptions& o, const PlanExtras& extras) {
   fs::create_directories(out);
   // The true graph the goals are drawn and judged on, beside the results: for `situated goal
   // --point --graph` and the analysis scripts (tools/analysis), with no probe of their own.
-  json graph_file = graph::to_json(probe.graph);
-  graph_file["workspace_path"] = ws_path;
-  graph_file["probe"] = graph::to_json(probe_cfg);
-  std::ofstream(out / "graph.json") << graph_file.dump() << "\n";
+  std::ofstream(out / "graph.json") << graph::graph_file_json(probe.graph, ws_path, probe_cfg).dump() << "\n";
   const int domain = experiment_domain(o.learn.domain);
   dds::Participant participant(static_cast<dds_domainid_t>(domain));
   TruePoses truth(participant);

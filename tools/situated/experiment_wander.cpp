@@ -49,8 +49,7 @@ int run_wander(const WanderOptions& o) {
   const std::string ws_path = workspace::resolve_workspace(o.workspace, workspace::default_search_dirs()).string();
   const workspace::Workspace ws = workspace::load_workspace(ws_path);  // fails early on a bad map
   for (const std::string& entry : o.set) {
-    const std::string service = parse_set_entry(entry).service;
-    if (service != "world_simulator" && service != "sensor_driver" && service != "branch_detector")
+    if (!is_body_service(parse_set_entry(entry).service))
       throw std::invalid_argument("--set " + entry + ": wander runs only world_simulator, sensor_driver and branch_detector");
   }
   (void)chain_config_from_sets(o.set);  // a bad parameter or value fails here, naming the entry

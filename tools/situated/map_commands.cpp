@@ -85,9 +85,7 @@ int run_map_graph(MapGraphOptions o) {
   for (const graph::Node& n : g.nodes) branches += n.kind == graph::NodeKind::Branch ? 1 : 0;
   const graph::Reachability reach = graph::reachability(g, o.tau_max);
 
-  nlohmann::json j = graph::to_json(g);
-  j["workspace_path"] = path.string();
-  j["probe"] = graph::to_json(o.probe);
+  nlohmann::json j = graph::graph_file_json(g, path.string(), o.probe);
   nlohmann::json stats = graph::to_json(r.stats);
   stats["nodes"] = g.size();
   stats["branch_nodes"] = branches;

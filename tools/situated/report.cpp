@@ -31,8 +31,6 @@ using nlohmann::json;
 constexpr const char* kStepRecord = "report-step.json";
 // How often a running step is checked for a stop request.
 constexpr std::chrono::milliseconds kPollInterval{200};
-// The services `situated experiment wander` runs: the robot's body, without the learning services.
-const std::set<std::string> kBodyServices{"world_simulator", "sensor_driver", "branch_detector"};
 // A learned model's files inside a learning run's directory.
 const fs::path kCheckpoint = fs::path("state") / "trainer" / "model.ckpt";
 
@@ -689,7 +687,7 @@ std::vector<ReportStep> report_steps(const ReportOptions& o, const std::string& 
   // --set entries: every entry for the experiments that run all services, the body's for wander.
   const auto with_sets = [&](std::vector<std::string> args, bool body_only) {
     for (const std::string& entry : o.set) {
-      if (body_only && !kBodyServices.count(parse_set_entry(entry).service)) continue;
+      if (body_only && !is_body_service(parse_set_entry(entry).service)) continue;
       args.push_back("--set");
       args.push_back(entry);
     }
@@ -764,7 +762,7 @@ int run_report(const ReportOptions& options) {
       if (done && !o.rerun) {
         // A result the report ran with other options (--set, --iterations, ...) is not this step's.
         const std::optional<json> rec = load_json(fs::path(s.dir) / kStepRecord);
-        if (rec && rec->contains("command") && recorded_options(*rec) != result_options(s.args)) {
+        if (rec && rec->contains("command") && (*rec)["command"].is_string() && recorded_options(*rec) != result_options(s.args)) {
           std::cout << "report: [" << i + 1 << "/" << steps.size() << "] " << s.name << ": " << s.dir << " was made by `"
                     << (*rec)["command"].get<std::string>() << "`, another command: "
                     << (o.collect_only ? "collected all the same (--collect-only)" : "running it again") << "\n";

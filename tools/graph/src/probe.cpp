@@ -668,6 +668,13 @@ RouteCheck check_routes(const geometry::World& world, const ProbeConfig& cfg, co
   return rc;
 }
 
+nlohmann::json graph_file_json(const Graph& g, const std::string& workspace_path, const ProbeConfig& cfg) {
+  nlohmann::json j = to_json(g);
+  j["workspace_path"] = workspace_path;
+  j["probe"] = to_json(cfg);
+  return j;
+}
+
 nlohmann::json to_json(const ProbeConfig& c) {
   const auto& rf = c.chain.sim.range_finder;
   return {{"seed", c.seed},

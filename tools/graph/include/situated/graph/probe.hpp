@@ -170,5 +170,8 @@ RouteCheck check_routes(const geometry::World& world, const ProbeConfig& cfg, co
 
 nlohmann::json to_json(const ProbeConfig& cfg);
 nlohmann::json to_json(const ProbeStats& stats);
+// The graph.json of a probe: the graph, the workspace file it was probed on and the probe's
+// configuration (what `situated goal --graph` and the analysis scripts read).
+nlohmann::json graph_file_json(const Graph& g, const std::string& workspace_path, const ProbeConfig& cfg);
 
 }  // namespace situated::graph
