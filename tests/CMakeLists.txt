@@ -40,6 +40,7 @@ foreach(dir common/plan tools/graph)
   endif()
 endforeach()
 
+situated_add_test(motion_test SOURCES common/core/motion_test.cpp LIBS situated_core)
 situated_add_test(restart_test SOURCES common/launch/restart_test.cpp LIBS situated_launch)
 situated_add_test(params_test SOURCES common/service/params_test.cpp LIBS situated_service)
 situated_add_test(range_profile_test SOURCES services/sensor_driver/range_profile_test.cpp LIBS sensor_driver_kernel)

@@ -21,7 +21,7 @@ namespace launch = situated::launch;
 
 namespace {
 const std::string kBin = SITUATED_BIN_DIR;
-const std::string kShared = SITUATED_SOURCE_DIR "/../shared/maps";
+const std::string kShared = SITUATED_SOURCE_DIR "/tests/data/maps";
 
 using situated::test::out_dir;
 using situated::test::read_file;

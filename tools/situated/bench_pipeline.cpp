@@ -111,8 +111,8 @@ double compute_us_per_scan(const geometry::World& world, const geometry::Pose2& 
                               sc.range_finder.range_min, sc.range_finder.range_max, r};
     const sensor_driver::Profile p = sensor_driver::make_profile(v, pc);
     const auto out = det.step({s.time, p.angle_min, p.angle_increment, p.ranges, p.profile, p.maxima},
-                              {s.odom.x, s.odom.y, s.odom.theta});
-    world_simulator::set_command(s, out.command.linear, out.command.angular);
+                              {s.odom.x, s.odom.y, s.odom.theta, s.linear});
+    world_simulator::set_setpoint(s, out.command);
     world_simulator::step(sc, world, s);
   }
   return 1e6 * seconds_since(t0) / scans;

@@ -4,6 +4,7 @@
 #include <nlohmann/json.hpp>
 #include <unistd.h>
 
+#include <array>
 #include <chrono>
 #include <cmath>
 #include <cstring>
@@ -12,6 +13,8 @@
 #include <memory>
 #include <iostream>
 #include <map>
+#include <optional>
+#include <sstream>
 
 #include "command.hpp"
 #include "experiment_common.hpp"
@@ -43,6 +46,21 @@ struct Fnv {
   template <class T>
   void add(const T& v) { add(&v, sizeof v); }
 };
+// The robot made no event for `gap` simulated seconds: where it is and its last contact.
+std::string stuck_message(double gap, const std::array<double, 4>& pose, const std::optional<std::array<double, 4>>& contact) {
+  std::ostringstream s;
+  s.setf(std::ios::fixed);
+  s.precision(2);
+  s << "no event in " << gap << " s of simulated time (t_sim " << pose[0] << " s): the robot is at (" << pose[1] << ", "
+    << pose[2] << ") heading " << pose[3] << " rad; ";
+  if (contact)
+    s << "last contact at (" << (*contact)[1] << ", " << (*contact)[2] << ") at t_sim " << (*contact)[0] << " s, "
+      << static_cast<int>((*contact)[3]) << " contacts in all";
+  else
+    s << "no contact";
+  s << " (--max-event-gap)";
+  return s.str();
+}
 }  // namespace
 
 int run_wander(const WanderOptions& o) {
@@ -64,6 +82,7 @@ int run_wander(const WanderOptions& o) {
   dds::Reader<msgs::BranchEvent> ev_in(participant, dds::ros_topic_name("", t::kBranchEvent), keep_all(t::kBranchEvent));
   dds::Reader<msgs::Odometry> gt_in(participant, dds::ros_topic_name("", t::kGroundTruth), keep_all(t::kGroundTruth));
   dds::Reader<msgs::RangeProfile> prof_in(participant, dds::ros_topic_name("", t::kRangeProfile), keep_all(t::kRangeProfile));
+  dds::Reader<msgs::Collision> coll_in(participant, dds::ros_topic_name("", t::kCollision), keep_all(t::kCollision));
   dds::WaitSet waitset(participant);
   waitset.attach(ev_in);
   waitset.attach(gt_in);
@@ -99,6 +118,7 @@ int run_wander(const WanderOptions& o) {
   std::chrono::steady_clock::time_point last_event_wall = wall0;
   int last_report = 0;
   std::string failure;
+  std::optional<std::array<double, 4>> last_contact;  // t, x, y, count
 
   auto take_ground_truth = [&] {
     gt_in.take_each([&](const msgs::Odometry& m) {
@@ -128,6 +148,16 @@ int run_wander(const WanderOptions& o) {
       digest.add(m.profile._buffer, sizeof(float) * m.profile._length);
       last_event_wall = std::chrono::steady_clock::now();
     });
+    coll_in.take_each([&](const msgs::Collision& m) {
+      last_contact = {msgs::from_stamp(m.header.stamp), m.x, m.y, static_cast<double>(m.count)};
+    });
+    if (!traj.empty()) {
+      const double since = events.empty() ? traj.front()[0] : events.back().stamp;
+      if (traj.back()[0] - since > o.max_event_gap) {
+        failure = stuck_message(o.max_event_gap, traj.back(), last_contact);
+        break;
+      }
+    }
     const int n = static_cast<int>(events.size());
     if (n >= last_report + 10 || n == o.events) {
       std::cerr << "  " << n << "/" << o.events << " events, t_sim " << (traj.empty() ? 0.0 : traj.back()[0]) << " s\n";
@@ -230,6 +260,9 @@ void add_experiment_wander_command(CLI::App& experiment) {
   c->add_option("--domain", o->domain, "DDS domain (default: one of its own from the PID)");
   c->add_flag("--realtime", o->realtime, "real-time clock (150 ms per scan) instead of lock-step");
   c->add_option("--timeout", o->timeout, "s of wall time before giving up")->capture_default_str();
+  c->add_option("--max-event-gap", o->max_event_gap, "s of simulated time without an event after which the run fails, naming the pose and the last contact")
+      ->capture_default_str()
+      ->check(CLI::PositiveNumber);
   c->add_option("--noise", o->noise_sigma, "m, Gaussian range noise of the simulator")->capture_default_str();
   c->add_option("--slip", o->slip_sigma, "wheel slip fraction of the simulator")->capture_default_str();
   c->add_flag("!--no-plot", o->plot, "skip trajectory.png");

@@ -17,6 +17,7 @@ struct WanderOptions {
   int domain = -1;                // -1: a domain of its own derived from the PID
   bool realtime = false;          // real-time clock instead of lock-step
   double timeout = 600.0;         // s of wall time
+  double max_event_gap = 300.0;   // s of simulated time without an event after which the run fails
   bool plot = true;               // make trajectory.png
   double noise_sigma = 0.0;       // m, range-finder noise passed to the simulator
   double slip_sigma = 0.0;        // wheel slip passed to the simulator

@@ -163,6 +163,17 @@ void to_json(json& j, const situated_msgs_msg_dds__Collision_& m) {
            {"y", json_number(m.y)}};
 }
 
+void to_json(json& j, const situated_msgs_msg_dds__MotionCommand_& m) {
+  j = json{{"header", m.header},
+           {"linear", json_number(m.linear)},
+           {"angular", json_number(m.angular)},
+           {"heading", json_number(m.heading)},
+           {"yaw_gain", json_number(m.yaw_gain)},
+           {"max_yaw_rate", json_number(m.max_yaw_rate)},
+           {"stop_after", json_number(m.stop_after)},
+           {"yaw_limit", json_number(m.yaw_limit)}};
+}
+
 void to_json(json& j, const situated_msgs_msg_dds__Obstacle_& m) {
   j = json{{"header", m.header},
            {"id", m.id},

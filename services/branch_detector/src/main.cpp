@@ -7,7 +7,7 @@ int main(int argc, char** argv) {
   return service::run_service(
       argc, argv,
       {"branch_detector",
-       "situated branch_detector: /range_profile + /odom -> /cmd_vel + /branch_event (two-level control)",
+       "situated branch_detector: /range_profile + /odom -> /cmd_motion + /cmd_vel + /branch_event (two-level control)",
        [&](service::Params& p) { branch_detector::declare(p, cfg); },
        [&] { branch_detector::validate(cfg.detector); },
        [&](service::Context& ctx) { return branch_detector::run(ctx, cfg); }});

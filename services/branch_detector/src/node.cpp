@@ -22,6 +22,8 @@ NodeConfig default_node_config() { return NodeConfig{}; }
 
 void declare(service::Params& p, NodeConfig& c) {
   DetectorConfig& d = c.detector;
+  p.add("base_tracking", &d.base_tracking, "the base tracks a set-point between scans (eq. (1) carried forward, stops and turns ended exactly); false: a twist held until the next scan");
+  p.add("interpolate_events", &d.interpolate_events, "branch places between scans: births midway, Delta T as path at `speed`, refractory and p^l from there");
   p.add("speed", &d.speed, "m/s, forward speed (paper: 0.3)");
   p.add("k_p", &d.k_p, "m/s per rad, gain of eq. (1) V_dif = k_p * theta_f");
   p.add("wheel_base", &d.wheel_base, "m, turns V_dif into a yaw rate");
@@ -29,9 +31,15 @@ void declare(service::Params& p, NodeConfig& c) {
   p.add("confirm_lag", &d.confirm_lag, "s, Delta T: a new maximum must persist this long to be a branch");
   p.add("match_gate", &d.match_gate, "rad, largest jump of a tracked maximum between scans");
   p.add("refractory_distance", &d.refractory_distance, "m, travel after an event during which new maxima are absorbed");
+  p.add("terminal_refractory", &d.terminal_refractory, "m, travel after a terminal point during which new maxima are absorbed");
+  p.add("turning_gate", &d.turning_gate, "rad, new maxima born while the focus is further off the heading are absorbed (>= pi: never)");
+  p.add("focus_tie", &d.focus_tie, "rad, after a turn maxima this close to equally far off the heading are a tie, won by the preferred side");
   p.add("terminal_range", &d.terminal_range, "m, forward range below which the robot is at a dead end");
   p.add("terminal_half_angle", &d.terminal_half_angle, "rad, half-width of the forward cone of the terminal test");
   p.add("turn_rate", &d.turn_rate, "rad/s, yaw rate of the 180 degree turn at a terminal point");
+  p.add("turn_from_wall", &d.turn_from_wall, "the 180 degree turn is taken from the end wall's normal (false: from the arrival heading)");
+  p.add("wall_fit_half_angle", &d.wall_fit_half_angle, "rad, beams of the end wall's line fit");
+  p.add("max_wall_skew", &d.max_wall_skew, "rad, a fitted end wall more oblique than this is ignored (the turn is pi)");
   p.add("turn_tolerance", &d.turn_tolerance, "rad, the turn ends this close to pi");
   p.add("prefer_rightmost", &d.prefer_rightmost, "with several new maxima at once take the right-most (false: left-most)");
   p.add("safety_distance", &d.safety_distance, "m, beams closer than this push the robot away");
@@ -48,6 +56,15 @@ void declare(service::Params& p, NodeConfig& c) {
   p.add("odom_wait", &c.odom_wait, "s, lock-step: how long a profile waits for odometry of its time");
   p.add("plan_wait", &c.plan_wait, "s, while a goal is active the robot stops after each event this long at most for /plan (0: never)");
   p.add("plan_steps_terminals", &d.plan_steps_terminals, "a terminal point takes (and ignores) the plan's next entry");
+  p.add("terminal_overshoot", &d.terminal_overshoot, "m, the base stops this far inside the terminal range");
+  p.add("centring_range", &d.centring_range, "m, walls on both sides nearer than this centre the robot (0: off; beyond the paper)");
+  p.add("k_centre", &d.k_centre, "rad per unit offset, heading lean toward the corridor's middle");
+  p.add("contact_distance", &d.contact_distance, "m, a beam this short is a contact: back off and turn away");
+  p.add("stall_scans", &d.stall_scans, "scans of measured speed (/odom twist) below stall_fraction of the command: back off");
+  p.add("stall_fraction", &d.stall_fraction, "fraction of the commanded speed below which a scan counts as stalled (0: off)");
+  p.add("backoff_distance", &d.backoff_distance, "m, backwards path of a recovery");
+  p.add("backoff_speed", &d.backoff_speed, "m/s, speed of that back-off");
+  p.add("recovery_turn", &d.recovery_turn, "rad, in-place turn away from the nearest obstacle after the back-off");
 }
 
 namespace {
@@ -79,14 +96,18 @@ struct PendingProfile {
 int run(service::Context& ctx, const NodeConfig& cfg) {
   Detector det(cfg.detector);
   const bool ls = ctx.lockstep;
+  dds::Writer<msgs::MotionCommand> motion(ctx.participant, ctx.topic(msgs::topics::kCmdMotion),
+                                         msgs::topics::qos(msgs::topics::kCmdMotion, ls));
   dds::Writer<msgs::Twist> cmd(ctx.participant, ctx.topic(msgs::topics::kCmdVel), msgs::topics::qos(msgs::topics::kCmdVel, ls));
   dds::Writer<msgs::BranchEvent> events(ctx.participant, ctx.topic(msgs::topics::kBranchEvent),
                                         msgs::topics::qos(msgs::topics::kBranchEvent, ls));
   if (ls) {
-    ctx.log->info("lock-step: waiting for {} and {} reader(s) of {}", cmd.topic_name(), cfg.wait_event_subscribers,
-                  events.topic_name());
+    ctx.log->info("lock-step: waiting for a reader of {} or {} and {} reader(s) of {}", motion.topic_name(),
+                  cmd.topic_name(), cfg.wait_event_subscribers, events.topic_name());
+    auto commanded = [&] { return motion.matched() > 0 || cmd.matched() > 0; };
     while (!ctx.shutdown.requested() &&
-           !(cmd.wait_for_matched(1, 200ms) && events.wait_for_matched(cfg.wait_event_subscribers, 200ms))) {}
+           !(commanded() && events.wait_for_matched(cfg.wait_event_subscribers, 200ms)))
+      cmd.wait_for_matched(1, 50ms);
   }
   dds::Reader<msgs::Odometry> odom_in(ctx.participant, ctx.topic(msgs::topics::kOdom), msgs::topics::qos(msgs::topics::kOdom, ls));
   dds::Reader<msgs::RangeProfile> prof_in(ctx.participant, ctx.topic(msgs::topics::kRangeProfile),
@@ -125,6 +146,26 @@ int run(service::Context& ctx, const NodeConfig& cfg) {
     ++plans_applied;
     if (hold_seq && m.situation_seq == *hold_seq) hold_seq.reset();
   };
+  // The set-point on /cmd_motion for a base that tracks it, the same command as a twist on
+  // /cmd_vel for one that holds it until the next scan (a ROS 2 robot).
+  auto send_command = [&](const PendingProfile& p, const MotionSetpoint& sp) {
+    msgs::MotionCommand m{};
+    m.header.stamp = msgs::to_stamp(p.stamp);
+    m.header.frame_id = const_cast<char*>(p.frame.c_str());
+    m.linear = sp.linear;
+    m.angular = sp.angular;
+    m.heading = sp.heading;
+    m.yaw_gain = sp.yaw_gain;
+    m.max_yaw_rate = sp.max_yaw_rate;
+    m.stop_after = sp.stop_after;
+    m.yaw_limit = sp.yaw_limit;
+    motion.write(m);
+    const WheelTwist held = initial_twist(sp);
+    msgs::Twist tw{};
+    tw.linear.x = held.linear;
+    tw.angular.z = held.angular;
+    cmd.write(tw);
+  };
   auto process = [&](const PendingProfile& p, const Odometry& o) {
     // Each stamp is answered once: a scan sent again (lock-step resend) is not a new step.
     if (p.stamp <= last_stamp) {
@@ -140,16 +181,12 @@ int run(service::Context& ctx, const NodeConfig& cfg) {
       hold_seq.reset();
     }
     if (hold_seq) {  // stopped at the branch while the planner works
-      msgs::Twist stop{};
-      cmd.write(stop);
+      send_command(p, MotionSetpoint{});
       return;
     }
     ProfileView v{p.stamp, p.angle_min, p.angle_increment, p.ranges, p.profile, p.maxima};
     const StepResult r = det.step(v, o);
-    msgs::Twist tw{};
-    tw.linear.x = r.command.linear;
-    tw.angular.z = r.command.angular;
-    cmd.write(tw);
+    send_command(p, r.command);
     if (r.event) {
       const Event& e = *r.event;
       msgs::BranchEvent m{};
@@ -181,7 +218,8 @@ int run(service::Context& ctx, const NodeConfig& cfg) {
     std::lock_guard<std::mutex> lock(mu);
     odom_in.take_each([&](const msgs::Odometry& m) {
       const double t = msgs::from_stamp(m.header.stamp);
-      const Odometry o{m.pose.pose.position.x, m.pose.pose.position.y, msgs::yaw_of(m.pose.pose.orientation)};
+      const Odometry o{m.pose.pose.position.x, m.pose.pose.position.y, msgs::yaw_of(m.pose.pose.orientation),
+                       m.twist.twist.linear.x};
       if (!std::isfinite(t) || !std::isfinite(o.x) || !std::isfinite(o.y) || !std::isfinite(o.yaw)) {
         ++dropped;
         ctx.log->warn("dropped an odometry message: non-finite stamp or pose");

@@ -7,7 +7,7 @@ int main(int argc, char** argv) {
   return service::run_service(
       argc, argv,
       {"world_simulator",
-       "situated world_simulator: workspace + YAMABICO; /cmd_vel, /obstacles -> /scan, /odom, /ground_truth, /collision",
+       "situated world_simulator: workspace + YAMABICO; /cmd_motion or /cmd_vel, /obstacles -> /scan, /odom, /ground_truth, /collision",
        [&](service::Params& p) { world_simulator::declare(p, cfg); },
        [&] { world_simulator::validate(cfg.sim); },
        [&](service::Context& ctx) { return world_simulator::run(ctx, cfg); }});

@@ -83,6 +83,27 @@ msgs::Odometry odometry(const geometry::Pose2& pose, double v, double w, double 
   return m;
 }
 
+const char* check_motion(const msgs::MotionCommand& m) {
+  if (!std::isfinite(m.linear) || !std::isfinite(m.angular) || !std::isfinite(m.heading) || !std::isfinite(m.yaw_gain))
+    return "non-finite speed, heading or gain";
+  if (std::isnan(m.max_yaw_rate) || std::isnan(m.stop_after) || std::isnan(m.yaw_limit) || m.max_yaw_rate < 0.0 ||
+      m.stop_after < 0.0 || m.yaw_limit < 0.0)
+    return "limits must be >= 0 (+inf: none)";
+  return nullptr;
+}
+
+MotionSetpoint setpoint_of(const msgs::MotionCommand& m) {
+  MotionSetpoint sp;
+  sp.linear = m.linear;
+  sp.angular = m.angular;
+  sp.heading = m.heading;
+  sp.yaw_gain = m.yaw_gain;
+  sp.max_yaw_rate = m.max_yaw_rate;
+  sp.stop_after = m.stop_after;
+  sp.yaw_limit = m.yaw_limit;
+  return sp;
+}
+
 const char* check_obstacle(const msgs::Obstacle& o) {
   if (o.action > msgs::obstacle::kClear) return "unknown action";
   if (o.action != msgs::obstacle::kAdd) return nullptr;
@@ -115,6 +136,7 @@ int run(service::Context& ctx, const NodeConfig& cfg) {
   dds::Writer<msgs::Odometry> truth_out(ctx.participant, ctx.topic(t::kGroundTruth), t::qos(t::kGroundTruth, ls));
   dds::Writer<msgs::Collision> coll_out(ctx.participant, ctx.topic(t::kCollision), t::qos(t::kCollision, ls));
   dds::Reader<msgs::Twist> cmd_in(ctx.participant, ctx.topic(t::kCmdVel), t::qos(t::kCmdVel, ls));
+  dds::Reader<msgs::MotionCommand> motion_in(ctx.participant, ctx.topic(t::kCmdMotion), t::qos(t::kCmdMotion, ls));
   dds::Reader<msgs::Obstacle> obst_in(ctx.participant, ctx.topic(t::kObstacles), t::qos(t::kObstacles, ls));
   dds::WaitSet waitset(ctx.participant, &ctx.shutdown);
 
@@ -179,7 +201,24 @@ int run(service::Context& ctx, const NodeConfig& cfg) {
       coll_out.write(c);
     }
   };
+  // The base follows a motion set-point (/cmd_motion) when a writer of them is matched, else
+  // plain twists (/cmd_vel: teleoperation, another controller). In lock-step one command
+  // answers each scan; twists beside set-points are the same command and are dropped.
   auto take_command = [&](bool& got) {
+    const bool setpoints = motion_in.matched() > 0;
+    motion_in.take_each([&](const msgs::MotionCommand& m) {
+      got = true;
+      if (const char* why = check_motion(m)) {
+        ctx.log->warn("dropped a /cmd_motion: {}; stopping", why);
+        set_command(s, 0.0, 0.0);
+        return;
+      }
+      set_setpoint(s, setpoint_of(m));
+    }, ls ? 1 : 64);
+    if (setpoints && (ls || got)) {
+      cmd_in.take_each([](const msgs::Twist&) {});
+      return;
+    }
     cmd_in.take_each([&](const msgs::Twist& tw) {
       if (!std::isfinite(tw.linear.x) || !std::isfinite(tw.angular.z)) {
         ctx.log->warn("dropped a /cmd_vel with non-finite values");
@@ -196,7 +235,11 @@ int run(service::Context& ctx, const NodeConfig& cfg) {
 
   if (ls) {
     ctx.log->info("lock-step: waiting for a {} reader and a {} writer", scan_out.topic_name(), cmd_in.topic_name());
-    while (!ctx.shutdown.requested() && !(scan_out.wait_for_matched(1, 200ms) && cmd_in.wait_for_matched(1, 200ms))) {}
+    auto commanded = [&] { return cmd_in.matched() > 0 || motion_in.matched() > 0; };
+    while (!ctx.shutdown.requested() && !(scan_out.wait_for_matched(1, 200ms) && commanded())) cmd_in.wait_for_matched(1, 50ms);
+    // A commander of set-points writes /cmd_motion and /cmd_vel from one participant: give the
+    // second writer the moment its discovery takes, so that the first scan is answered by it.
+    if (motion_in.matched() == 0) motion_in.wait_for_matched(1, 1000ms);
     ctx.ready("lock-step");
     // Each command answers the current scan: step, then publish the next scan, all in the
     // delivery thread of /cmd_vel (no thread hand-off per cycle). The main thread resends a
@@ -226,6 +269,7 @@ int run(service::Context& ctx, const NodeConfig& cfg) {
       publish();
     }
     cmd_in.on_data_available(on_commands);
+    motion_in.on_data_available(on_commands);
     auto resent = wall0;
     auto warned = wall0;
     while (waitset.wait(50ms)) {
@@ -248,6 +292,7 @@ int run(service::Context& ctx, const NodeConfig& cfg) {
       }
     }
     cmd_in.on_data_available([] {});
+    motion_in.on_data_available([] {});
   } else {
     ctx.ready(fmt::format("real time, {:.0f} ms period", rf.period * 1e3));
     auto next = std::chrono::steady_clock::now();

@@ -66,28 +66,42 @@ double beam_angle(const RangeFinderConfig& rf, int i) {
 }
 
 void set_command(SimState& s, double linear, double angular) {
-  s.cmd_linear = std::isfinite(linear) ? linear : 0.0;
-  s.cmd_angular = std::isfinite(angular) ? angular : 0.0;
+  MotionSetpoint sp;
+  sp.linear = std::isfinite(linear) ? linear : 0.0;
+  sp.angular = std::isfinite(angular) ? angular : 0.0;
+  set_setpoint(s, sp);
 }
+
+void set_setpoint(SimState& s, const MotionSetpoint& sp) {
+  const bool ok = std::isfinite(sp.linear) && std::isfinite(sp.angular) && std::isfinite(sp.heading) &&
+                  std::isfinite(sp.yaw_gain) && !std::isnan(sp.max_yaw_rate) && !std::isnan(sp.stop_after) &&
+                  !std::isnan(sp.yaw_limit);
+  s.setpoint = ok ? sp : MotionSetpoint{};
+  s.progress = MotionProgress{};
+}
+
+namespace {
+struct Wheels {
+  double vr = 0.0, vl = 0.0;  // m/s
+};
+// Differential drive: wheel speeds from (v, w), saturated per wheel.
+Wheels wheels(const RobotConfig& robot, const WheelTwist& t) {
+  const double b = robot.wheel_base;
+  Wheels wh{t.linear + 0.5 * b * t.angular, t.linear - 0.5 * b * t.angular};
+  const double lim = robot.max_wheel_speed;
+  const double over = std::max({1.0, std::abs(wh.vr) / lim, std::abs(wh.vl) / lim});
+  wh.vr /= over;
+  wh.vl /= over;
+  return wh;
+}
+}  // namespace
 
 StepReport step(const SimConfig& cfg, const geometry::World& world, SimState& s) {
   StepReport report;
   const double b = cfg.robot.wheel_base;
-  // Differential drive: wheel speeds from (v, w), saturated per wheel.
-  double vr = s.cmd_linear + 0.5 * b * s.cmd_angular;
-  double vl = s.cmd_linear - 0.5 * b * s.cmd_angular;
-  const double lim = cfg.robot.max_wheel_speed;
-  const double over = std::max({1.0, std::abs(vr) / lim, std::abs(vl) / lim});
-  vr /= over;
-  vl /= over;
-  const double v = 0.5 * (vr + vl);
-  const double w = (vr - vl) / b;
-
   // Encoders: each wheel misreads by a Gaussian fraction for this period (slip).
-  const double er = vr * (1.0 + cfg.slip_sigma * (cfg.slip_sigma > 0.0 ? s.rng.normal() : 0.0));
-  const double el = vl * (1.0 + cfg.slip_sigma * (cfg.slip_sigma > 0.0 ? s.rng.normal() : 0.0));
-  const double v_odo = 0.5 * (er + el);
-  const double w_odo = (er - el) / b;
+  const double slip_r = 1.0 + cfg.slip_sigma * (cfg.slip_sigma > 0.0 ? s.rng.normal() : 0.0);
+  const double slip_l = 1.0 + cfg.slip_sigma * (cfg.slip_sigma > 0.0 ? s.rng.normal() : 0.0);
 
   const double period = cfg.range_finder.period;
   const int n_sub = std::max(1, static_cast<int>(std::lround(period / cfg.substep)));
@@ -96,6 +110,12 @@ StepReport step(const SimConfig& cfg, const geometry::World& world, SimState& s)
   const geometry::Pose2 before = s.pose;
   double moved = 0.0;
   for (int k = 0; k < n_sub; ++k) {
+    // The base's control tick: the set-point tracked from what the encoders report.
+    const Wheels wh = wheels(cfg.robot, track(s.setpoint, s.progress, dt));
+    const double v = 0.5 * (wh.vr + wh.vl);
+    const double w = (wh.vr - wh.vl) / b;
+    const double v_odo = 0.5 * (wh.vr * slip_r + wh.vl * slip_l);
+    const double w_odo = (wh.vr * slip_r - wh.vl * slip_l) / b;
     const geometry::Pose2 next = integrate(s.pose, v, w, dt);
     const double clear = world.clearance(geometry::Vec2(next.x, next.y), search);
     // A move is blocked if it ends in contact, unless it moves away from what it touches
@@ -118,6 +138,8 @@ StepReport step(const SimConfig& cfg, const geometry::World& world, SimState& s)
     }
     // The odometry integrates what the encoders report, blocked or not (the wheels spin).
     s.odom = integrate(s.odom, v_odo, w_odo, dt);
+    s.progress.turned += w_odo * dt;
+    s.progress.travelled += std::abs(v_odo) * dt;
   }
   s.path += moved;
   s.linear = moved / period;

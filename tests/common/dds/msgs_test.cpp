@@ -41,6 +41,7 @@ TEST(MsgsTopics, RegistryHasEveryProjectTopicWithItsTypeAndQos) {
   const std::vector<Expected> expected{
       {"/scan", &sensor_msgs_msg_dds__LaserScan__desc, topics::QosClass::Sensor},
       {"/cmd_vel", &geometry_msgs_msg_dds__Twist__desc, topics::QosClass::Sensor},
+      {"/cmd_motion", &situated_msgs_msg_dds__MotionCommand__desc, topics::QosClass::Sensor},
       {"/odom", &nav_msgs_msg_dds__Odometry__desc, topics::QosClass::Sensor},
       {"/ground_truth", &nav_msgs_msg_dds__Odometry__desc, topics::QosClass::Sensor},
       {"/range_profile", &situated_msgs_msg_dds__RangeProfile__desc, topics::QosClass::Sensor},
@@ -98,7 +99,7 @@ TEST(MsgsTopics, LookupIsSlashInsensitiveAndUnknownTopicsListTheKnownOnes) {
     }
   }
   EXPECT_EQ(topics::known_names(),
-            "/scan, /cmd_vel, /odom, /ground_truth, /range_profile, /branch_event, /collision, "
+            "/scan, /cmd_vel, /cmd_motion, /odom, /ground_truth, /range_profile, /branch_event, /collision, "
             "/obstacles, /sensory_input, /situation, /codebook, /model, /train_request, /situator_command, "
             "/lookahead_request, /lookahead_reply, /plan, /health, /goal");
 }

@@ -1,4 +1,4 @@
-// The real maps in shared/maps (made by others with map_saver) and the workspaces shipped in
+// The real maps in tests/data/maps (made by others with map_saver) and the workspaces shipped in
 // deploy/workspaces.
 #include "situated/geometry/free_pose.hpp"
 #include "situated/workspace/map_server.hpp"
@@ -13,7 +13,7 @@
 namespace situated::workspace {
 namespace {
 
-const std::string kMaps = SITUATED_SOURCE_DIR "/../shared/maps";
+const std::string kMaps = SITUATED_SOURCE_DIR "/tests/data/maps";
 const std::string kWorkspaces = SITUATED_SOURCE_DIR "/deploy/workspaces";
 
 std::map<int, std::size_t> histogram(const geometry::OccupancyGrid& g) {

@@ -39,6 +39,13 @@ bd::DetectorConfig config() {
   c.refractory_distance = 0.0;
   return c;
 }
+// The body whose base tracks set-points between scans and whose branch places are interpolated.
+bd::DetectorConfig tracking_config() {
+  bd::DetectorConfig c = config();
+  c.base_tracking = true;
+  c.interpolate_events = true;
+  return c;
+}
 
 struct Runner {
   bd::Detector det;
@@ -64,8 +71,22 @@ TEST(Detector, FollowsTheSingleMaximumWithoutEvents) {
     EXPECT_FALSE(r.event.has_value());
     // Full speed, slightly reduced by the heading (speed * cos(theta_f)).
     EXPECT_NEAR(r.command.linear, 0.3 * std::cos(beam_angle(11)), 1e-12);
-    // eq. (1): yaw rate = k_p * theta_f / wheel_base
+    // eq. (1): yaw rate = k_p * theta_f / wheel_base, held until the next scan.
     EXPECT_NEAR(r.command.angular, 0.3 * beam_angle(11) / 0.3, 1e-9);
+    EXPECT_DOUBLE_EQ(r.command.yaw_gain, 0.0);
+    EXPECT_TRUE(std::isinf(r.command.stop_after));
+  }
+}
+
+TEST(Detector, WithBaseTrackingEquationOneIsASetPoint) {
+  Runner run(tracking_config());
+  const Scene s = scene({11});
+  for (int k = 0; k < 5; ++k) {
+    const auto r = run.step(s);
+    // eq. (1) as a set-point: heading theta_f, yaw rate = k_p * (theta_f - turned) / wheel_base.
+    EXPECT_NEAR(r.command.heading, beam_angle(11), 1e-9);
+    EXPECT_NEAR(r.command.yaw_gain, 0.3 / 0.3, 1e-12);
+    EXPECT_NEAR(situated::initial_twist(r.command).angular, 0.3 * beam_angle(11) / 0.3, 1e-9);
   }
 }
 
@@ -106,7 +127,7 @@ TEST(Detector, PlannedDecisionsTransferOrKeepTheFocus) {
   EXPECT_EQ(r.event->decision, 1);
   EXPECT_EQ(r.event->source, bd::DecisionSource::Plan);
   EXPECT_NEAR(run.det.focus_angle(), beam_angle(20), 1e-9);  // transferred to the new one
-  EXPECT_GT(r.command.angular, 0.0);                       // turning left toward it
+  EXPECT_GT(situated::initial_twist(r.command).angular, 0.0);  // turning left toward it
   // Next branch: x = 0 keeps the focus on beam 20 although a new maximum appears at 3.
   r = {};
   for (int k = 0; k < 5 && !r.event; ++k) r = run.step(scene({3, 20}));
@@ -146,7 +167,7 @@ TEST(Detector, TracksMaximaThroughTheRobotsOwnRotation) {
 }
 
 TEST(Detector, TerminalPointTurnsThroughPi) {
-  Runner run(config());
+  Runner run(tracking_config());
   run.step(scene({11}));
   const auto r = run.step(scene({11}, 0.4f));  // forward range below 0.5 m
   ASSERT_TRUE(r.event);
@@ -155,13 +176,17 @@ TEST(Detector, TerminalPointTurnsThroughPi) {
   EXPECT_TRUE(run.det.turning());
   EXPECT_DOUBLE_EQ(r.command.linear, 0.0);
   EXPECT_GT(r.command.angular, 0.0);
-  // Rotate in place at the commanded rate until pi is covered.
+  EXPECT_DOUBLE_EQ(r.command.yaw_limit, std::numbers::pi);  // the base ends the turn at pi
+  // Rotate in place at the commanded rate until pi is covered; each set-point asks for the rest.
   int steps = 0;
+  double turned = 0.0;
   while (run.det.turning() && steps < 100) {
     const auto q = run.step(scene({11}), 0.0, 1.2 * kPeriod);
+    turned += 1.2 * kPeriod;
     if (run.det.turning()) {
       EXPECT_FALSE(q.event);
       EXPECT_DOUBLE_EQ(q.command.linear, 0.0);
+      EXPECT_NEAR(q.command.yaw_limit, std::numbers::pi - turned, 1e-9);
     }
     ++steps;
   }
@@ -170,21 +195,35 @@ TEST(Detector, TerminalPointTurnsThroughPi) {
 }
 
 TEST(Detector, TravelDistanceIsTheOdometricPathSinceTheLastEvent) {
-  Runner run(config());
+  // At the scans: the event is at the scan that confirms it.
+  Runner held(config());
+  held.step(scene({11}));
+  bd::StepResult h;
+  int n = 0;
+  for (; n < 5 && !h.event; ++n) h = held.step(scene({11, 20}), 0.05);
+  ASSERT_TRUE(h.event);
+  EXPECT_NEAR(h.event->travel_distance, 0.05 * n, 1e-9);
+  // Interpolated between scans.
+  Runner run(tracking_config());
   run.step(scene({11}));
   bd::StepResult r;
   int steps = 0;
   for (; steps < 5 && !r.event; ++steps) r = run.step(scene({11, 20}), 0.05);
   ASSERT_TRUE(r.event);
-  EXPECT_NEAR(r.event->travel_distance, 0.05 * steps, 1e-9);
-  // Second event: only the path after the first one counts.
+  // The maximum was born midway between the scan without it and the first with it (0.025 m);
+  // the branch is where Delta T (0.45 s at 0.3 m/s: 0.135 m) ended after that, between scans.
+  const double first = 0.025 + 0.135;
+  EXPECT_EQ(steps, 4);
+  EXPECT_NEAR(r.event->travel_distance, first, 1e-9);
+  // Second event: only the path after the first one's place counts.
   for (int k = 0; k < 10; ++k) run.step(scene({11}), 0.1);
   r = {};
   steps = 0;
   for (; steps < 5 && !r.event; ++steps) r = run.step(scene({3, 11}), 0.1);
   ASSERT_TRUE(r.event);
   EXPECT_EQ(r.event->seq, 1u);
-  EXPECT_NEAR(r.event->travel_distance, 0.1 * (10 + steps), 1e-9);
+  const double second = 0.2 + 1.0 + 0.05 + 0.135;  // born midway through the first 0.1 m scan
+  EXPECT_NEAR(r.event->travel_distance, second - first, 1e-9);
 }
 
 TEST(Detector, RefractoryDistanceAbsorbsMaximaRightAfterAnEvent) {
@@ -197,6 +236,128 @@ TEST(Detector, RefractoryDistanceAbsorbsMaximaRightAfterAnEvent) {
   ASSERT_TRUE(r.event);
   // A maximum born 0.1 m later is absorbed.
   for (int k = 0; k < 8; ++k) EXPECT_FALSE(run.step(scene({4, 11, 20}), 0.05).event);
+}
+
+TEST(Detector, WithInterpolationTheBranchPlaceDoesNotDependOnWhereTheScansFall) {
+  // The same continuous approach seen with scans falling at two phases: the maximum appears at
+  // 1.0 m of path; scans every 0.045 m starting at 0 or at 0.02 m. The branch's place differs
+  // by less than a scan's travel, and the next event's p^l is measured from it.
+  auto place = [](double phase) {
+    Runner run(tracking_config());
+    run.step(scene({11}), 0.0);
+    double path = 0.0;
+    run.step(scene({11}), phase);
+    path += phase;
+    for (int k = 0; k < 200; ++k) {
+      path += 0.045;
+      const auto r = run.step(path >= 1.0 ? scene({11, 20}) : scene({11}), 0.045);
+      if (r.event) return r.event->travel_distance;
+    }
+    return -1.0;
+  };
+  const double a = place(0.0), b = place(0.02);
+  ASSERT_GT(a, 0.0);
+  ASSERT_GT(b, 0.0);
+  EXPECT_NEAR(a, 1.0 + 0.135, 0.0225 + 1e-9);
+  EXPECT_NEAR(b, 1.0 + 0.135, 0.0225 + 1e-9);
+}
+
+TEST(Detector, WithBaseTrackingTheApproachToADeadEndStopsJustInsideTheTerminalRange) {
+  Runner run(tracking_config());
+  run.step(scene({11}));
+  const auto r = run.step(scene({11}, 0.62f));
+  EXPECT_FALSE(r.event);
+  EXPECT_NEAR(r.command.stop_after, 0.62 - 0.5 + 0.02, 1e-6);
+  EXPECT_GT(r.command.linear, 0.0);
+  EXPECT_TRUE(std::isinf(run.step(scene({11}, std::numeric_limits<float>::infinity())).command.stop_after));
+}
+
+TEST(Detector, WallsOnBothSidesCentreTheRobot) {
+  // Left wall 0.4 m away, right 0.6 m (beams beyond 60 degrees): the heading leans right.
+  Scene s = scene({11});
+  for (int i = 0; i < kBeams; ++i) {
+    const double a = beam_angle(i);
+    if (std::abs(a) >= std::numbers::pi / 3.0)
+      s.ranges[static_cast<size_t>(i)] = static_cast<float>((a > 0 ? 0.4 : 0.6) / std::abs(std::sin(a)));
+  }
+  auto cfg = tracking_config();
+  cfg.centring_range = 1.0;
+  Runner run(cfg);
+  run.step(s);
+  const auto r = run.step(s);
+  EXPECT_NEAR(r.command.heading, beam_angle(11) + cfg.k_centre * (0.4 - 0.6) / 1.0, 1e-3);
+  cfg.centring_range = 0.0;
+  Runner off(cfg);
+  off.step(s);
+  EXPECT_NEAR(off.step(s).command.heading, beam_angle(11), 1e-9);
+}
+
+TEST(Detector, AContactBacksOffTurnsAwayAndResumes) {
+  auto cfg = tracking_config();
+  Runner run(cfg);
+  run.step(scene({11}));
+  Scene touch = scene({11});
+  touch.ranges[20] = 0.2f;  // something at the left, within contact_distance
+  auto r = run.step(touch);
+  EXPECT_FALSE(r.event);
+  EXPECT_LT(r.command.linear, 0.0);
+  EXPECT_NEAR(r.command.stop_after, cfg.backoff_distance, 1e-12);
+  EXPECT_EQ(run.det.recoveries(), 1u);
+  // Backing: 0.1 m done, 0.05 m left.
+  r = run.step(touch, 0.1);
+  EXPECT_LT(r.command.linear, 0.0);
+  EXPECT_NEAR(r.command.stop_after, cfg.backoff_distance - 0.1, 1e-9);
+  // Backed off: turn right (away from the left), in place.
+  r = run.step(scene({11}), 0.05);
+  EXPECT_DOUBLE_EQ(r.command.linear, 0.0);
+  EXPECT_LT(r.command.angular, 0.0);
+  EXPECT_NEAR(r.command.yaw_limit, cfg.recovery_turn, 1e-9);
+  r = run.step(scene({11}), 0.0, -cfg.recovery_turn);
+  // Resumed eq. (1), no event made by the recovery.
+  EXPECT_FALSE(r.event);
+  EXPECT_GT(r.command.linear, 0.0);
+  EXPECT_GT(r.command.yaw_gain, 0.0);
+  EXPECT_EQ(run.det.events(), 0u);
+}
+
+TEST(Detector, ABaseThatDoesNotMoveAsCommandedCountsAsStalled) {
+  auto cfg = config();
+  cfg.stall_scans = 3;
+  bd::Detector det(cfg);
+  const Scene s = scene({11});
+  bd::Odometry o;
+  o.linear = 0.3;
+  det.step(s.view(0.0), o);
+  // Moving as commanded: no recovery.
+  for (int k = 1; k <= 5; ++k) EXPECT_GT(det.step(s.view(k * kPeriod), o).command.linear, 0.0);
+  // The wheels turn (odometry advances) but the base reports no speed: after 3 scans, back off.
+  o.linear = 0.0;
+  bd::StepResult r;
+  for (int k = 6; k <= 8; ++k) {
+    o.x += 0.045;
+    r = det.step(s.view(k * kPeriod), o);
+  }
+  EXPECT_LT(r.command.linear, 0.0);
+  EXPECT_EQ(det.recoveries(), 1u);
+}
+
+TEST(Detector, FromTheWallTheTurnLeavesAlongTheDeadEndsAxis) {
+  // An end wall 0.45 m ahead, skewed: its normal is 0.2 rad to the left of the heading.
+  const double skew = 0.2;
+  Scene s = scene({11});
+  for (int i = 0; i < kBeams; ++i) {
+    const double a = beam_angle(i);
+    if (std::abs(a) <= 0.6) s.ranges[static_cast<size_t>(i)] = static_cast<float>(0.45 / std::cos(a - skew));
+  }
+  for (bool from_wall : {false, true}) {
+    auto cfg = tracking_config();
+    cfg.turn_from_wall = from_wall;
+    Runner run(cfg);
+    run.step(scene({11}));
+    const auto r = run.step(s);
+    ASSERT_TRUE(r.event);
+    EXPECT_NEAR(r.command.yaw_limit, std::numbers::pi + (from_wall ? skew : 0.0), 1e-3);
+  }
 }
 
 TEST(Detector, SeededRandomPolicyIsReproducible) {

@@ -49,6 +49,59 @@ TEST(Kinematics, ArcOfConstantCurvature) {
   EXPECT_NEAR(s.pose.theta, std::numbers::pi / 2.0, 1e-9);
 }
 
+TEST(Base, TracksAHeadingSetPointBetweenScans) {
+  // eq. (1) carried forward: the yaw rate decays with the heading error inside one period,
+  // where a held twist would turn at the initial rate the whole period.
+  const auto cfg = quiet();
+  const geo::World w = room();
+  ws::SimState s = ws::initial_state(cfg, {5.0, 5.0, 0.0});
+  situated::MotionSetpoint sp;
+  sp.linear = 0.3;
+  sp.heading = 0.5;
+  sp.yaw_gain = 1.0;
+  ws::set_setpoint(s, sp);
+  ws::step(cfg, w, s);
+  const double held = 0.5 * 0.15;
+  EXPECT_LT(s.pose.theta, held);
+  EXPECT_NEAR(s.pose.theta, 0.5 * (1.0 - std::exp(-0.15)), 2e-3);  // 10 ms ticks: close to the exponential
+  EXPECT_NEAR(s.progress.turned, s.odom.theta, 1e-12);
+  // A new set-point restarts the progress.
+  ws::set_setpoint(s, sp);
+  EXPECT_DOUBLE_EQ(s.progress.turned, 0.0);
+}
+
+TEST(Base, StopsAtTheSetPointsPathAndYawWhereverTheScanFalls) {
+  const auto cfg = quiet();
+  const geo::World w = room();
+  ws::SimState s = ws::initial_state(cfg, {2.0, 5.0, 0.0});
+  situated::MotionSetpoint sp;
+  sp.linear = 0.3;
+  sp.stop_after = 0.0123;  // inside the first period, between two control ticks
+  ws::set_setpoint(s, sp);
+  ws::step(cfg, w, s);
+  ws::step(cfg, w, s);
+  EXPECT_NEAR(s.pose.x, 2.0123, 1e-9);
+  // A 180 degree turn at 1.2 rad/s ends at pi, not at the next scan.
+  situated::MotionSetpoint turn;
+  turn.angular = 1.2;
+  turn.yaw_limit = std::numbers::pi;
+  ws::set_setpoint(s, turn);
+  for (int k = 0; k < 20; ++k) ws::step(cfg, w, s);
+  EXPECT_NEAR(std::abs(s.pose.theta), std::numbers::pi, 1e-9);
+  EXPECT_NEAR(s.pose.x, 2.0123, 1e-9);
+}
+
+TEST(Base, ANonFiniteSetPointStopsTheRobot) {
+  const auto cfg = quiet();
+  const geo::World w = room();
+  ws::SimState s = ws::initial_state(cfg, {2.0, 5.0, 0.0});
+  situated::MotionSetpoint sp;
+  sp.linear = std::nan("");
+  ws::set_setpoint(s, sp);
+  ws::step(cfg, w, s);
+  EXPECT_DOUBLE_EQ(s.pose.x, 2.0);
+}
+
 TEST(Kinematics, WheelSpeedsSaturateKeepingCurvature) {
   auto cfg = quiet();
   cfg.robot.max_wheel_speed = 0.3;

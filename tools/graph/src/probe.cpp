@@ -75,11 +75,11 @@ std::optional<ChainEvent> Chain::cycle(bool keep_before) {
   const branch_detector::ProfileView pv{wire_stamp(s.time), static_cast<float>(p.angle_min),
                                         static_cast<float>(p.angle_increment), p.ranges, p.profile, p.maxima};
   // branch_detector: odometry of the same stamp.
-  const branch_detector::Odometry odom{s.odom.x, s.odom.y, wire_yaw(s.odom.theta)};
+  const branch_detector::Odometry odom{s.odom.x, s.odom.y, wire_yaw(s.odom.theta), s.linear};
   const branch_detector::StepResult r = state_.detector.step(pv, odom);
   const Pose pose{s.pose.x, s.pose.y, s.pose.theta};
   const double path = s.path;
-  world_simulator::set_command(s, r.command.linear, r.command.angular);
+  world_simulator::set_setpoint(s, r.command);
   world_simulator::step(cfg_.sim, world_, s);
   ++scans_;
   if (!r.event) return std::nullopt;

@@ -43,6 +43,7 @@ void to_json(nlohmann::json& j, const nav_msgs_msg_dds__Odometry_& m);
 void to_json(nlohmann::json& j, const situated_msgs_msg_dds__RangeProfile_& m);
 void to_json(nlohmann::json& j, const situated_msgs_msg_dds__BranchEvent_& m);
 void to_json(nlohmann::json& j, const situated_msgs_msg_dds__Collision_& m);
+void to_json(nlohmann::json& j, const situated_msgs_msg_dds__MotionCommand_& m);
 void to_json(nlohmann::json& j, const situated_msgs_msg_dds__Obstacle_& m);
 void to_json(nlohmann::json& j, const situated_msgs_msg_dds__SensoryInput_& m);
 void to_json(nlohmann::json& j, const situated_msgs_msg_dds__Situation_& m);

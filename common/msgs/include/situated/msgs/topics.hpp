@@ -28,6 +28,7 @@ namespace situated::msgs::topics {
 // ROS topic names (relative to the robot's namespace; see dds::ros_topic_name).
 inline constexpr std::string_view kScan = "/scan";
 inline constexpr std::string_view kCmdVel = "/cmd_vel";
+inline constexpr std::string_view kCmdMotion = "/cmd_motion";
 inline constexpr std::string_view kOdom = "/odom";
 inline constexpr std::string_view kGroundTruth = "/ground_truth";
 inline constexpr std::string_view kRangeProfile = "/range_profile";
@@ -71,6 +72,7 @@ struct Spec {
 inline constexpr std::tuple kRegistry{
     Spec<LaserScan>{kScan, QosClass::Sensor},
     Spec<Twist>{kCmdVel, QosClass::Sensor},
+    Spec<MotionCommand>{kCmdMotion, QosClass::Sensor},
     Spec<Odometry>{kOdom, QosClass::Sensor},
     Spec<Odometry>{kGroundTruth, QosClass::Sensor},
     Spec<RangeProfile>{kRangeProfile, QosClass::Sensor},

@@ -29,6 +29,7 @@ using Odometry = ::nav_msgs_msg_dds__Odometry_;
 using RangeProfile = ::situated_msgs_msg_dds__RangeProfile_;
 using BranchEvent = ::situated_msgs_msg_dds__BranchEvent_;
 using Collision = ::situated_msgs_msg_dds__Collision_;
+using MotionCommand = ::situated_msgs_msg_dds__MotionCommand_;
 using Obstacle = ::situated_msgs_msg_dds__Obstacle_;
 using SensoryInput = ::situated_msgs_msg_dds__SensoryInput_;
 using Situation = ::situated_msgs_msg_dds__Situation_;
@@ -92,6 +93,7 @@ SITUATED_DDS_TYPE(nav_msgs_msg_dds__Odometry_, nav_msgs_msg_dds__Odometry__desc)
 SITUATED_DDS_TYPE(situated_msgs_msg_dds__RangeProfile_, situated_msgs_msg_dds__RangeProfile__desc);
 SITUATED_DDS_TYPE(situated_msgs_msg_dds__BranchEvent_, situated_msgs_msg_dds__BranchEvent__desc);
 SITUATED_DDS_TYPE(situated_msgs_msg_dds__Collision_, situated_msgs_msg_dds__Collision__desc);
+SITUATED_DDS_TYPE(situated_msgs_msg_dds__MotionCommand_, situated_msgs_msg_dds__MotionCommand__desc);
 SITUATED_DDS_TYPE(situated_msgs_msg_dds__Obstacle_, situated_msgs_msg_dds__Obstacle__desc);
 SITUATED_DDS_TYPE(situated_msgs_msg_dds__SensoryInput_, situated_msgs_msg_dds__SensoryInput__desc);
 SITUATED_DDS_TYPE(situated_msgs_msg_dds__Situation_, situated_msgs_msg_dds__Situation__desc);

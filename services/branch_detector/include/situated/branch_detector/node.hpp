@@ -1,6 +1,7 @@
 #pragma once
-// The branch_detector service: /range_profile + /odom -> /cmd_vel (geometry_msgs/Twist) and
-// /branch_event (situated_msgs/BranchEvent). Parameters: docs/services/branch_detector.md.
+// The branch_detector service: /range_profile + /odom -> /cmd_motion (situated_msgs/MotionCommand,
+// the set-point the base tracks until the next scan), /cmd_vel (geometry_msgs/Twist, the same
+// command held) and /branch_event (situated_msgs/BranchEvent). Parameters: docs/services/branch_detector.md.
 #include "situated/branch_detector/detector.hpp"
 #include "situated/service/service.hpp"
 

@@ -1,6 +1,6 @@
 #pragma once
 // The world_simulator service: a workspace, the simulated YAMABICO and its range finder.
-// Subscribes /cmd_vel and /obstacles; publishes /scan, /odom, /ground_truth (evaluation only)
+// Subscribes /cmd_motion (a set-point its base tracks every substep) or /cmd_vel, and /obstacles; publishes /scan, /odom, /ground_truth (evaluation only)
 // and /collision. Parameters: docs/services/world_simulator.md.
 #include <string>
 

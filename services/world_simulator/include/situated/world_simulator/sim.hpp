@@ -2,11 +2,13 @@
 // The simulated YAMABICO: a differential-drive disc robot with the paper's range finder
 // (section 3: 24 beams over a 160 degree frontal arc, 0.2 to 5.0 m, one scan per 150 ms).
 // The constant model (SimConfig + the world's static map) is kept apart from the mutable state;
-// step() advances one sensor period. No DDS, no logging.
+// step() advances one sensor period, in control ticks of `substep` at which the base tracks its
+// motion set-point (situated/core/motion.hpp). No DDS, no logging.
 #include <cstdint>
 #include <numbers>
 #include <vector>
 
+#include "situated/core/motion.hpp"
 #include "situated/core/random.hpp"
 #include "situated/geometry/world.hpp"
 
@@ -33,7 +35,7 @@ struct SimConfig {
   RobotConfig robot;
   RangeFinderConfig range_finder;
   double slip_sigma = 0.0;        // fraction, per-wheel Gaussian error of the encoders per period
-  double substep = 0.01;          // s, integration and collision-check step
+  double substep = 0.01;          // s, control tick of the base: integration, set-point tracking, collision check
   uint64_t seed = 1;              // seeds every noise source
 };
 SimConfig default_sim_config();
@@ -42,8 +44,8 @@ void validate(const SimConfig& cfg);  // throws std::invalid_argument naming the
 struct SimState {
   geometry::Pose2 pose;           // true pose, world frame
   geometry::Pose2 odom;           // wheel-odometry pose, odom frame (starts at 0, 0, 0)
-  double cmd_linear = 0.0;        // m/s, last command
-  double cmd_angular = 0.0;       // rad/s
+  MotionSetpoint setpoint;        // the base's current set-point
+  MotionProgress progress;        // what the base did since it was given (from its encoders)
   double linear = 0.0;            // m/s, actual velocity over the last period
   double angular = 0.0;           // rad/s
   double time = 0.0;              // s, simulated time
@@ -60,7 +62,10 @@ struct StepReport {
   geometry::Pose2 collision_pose; // where
 };
 
+// A plain twist, held until the next command (the set-point with no heading term).
 void set_command(SimState& s, double linear, double angular);
+// A set-point the base tracks at every control tick; non-finite speeds or gains stop the robot.
+void set_setpoint(SimState& s, const MotionSetpoint& sp);
 // Advances one range-finder period: moves the robot, never into a wall.
 StepReport step(const SimConfig& cfg, const geometry::World& world, SimState& s);
 // The range finder's reading at the current pose (REP 117 encoding), noise drawn from s.rng.
