@@ -1,9 +1,10 @@
 #!/usr/bin/env bash
 # Installs what situated needs, builds the release preset with -Werror and runs the whole test
 # suite (unit + integration over loopback DDS), then the suite under AddressSanitizer + UBSan
-# (the asan preset) without the end-to-end experiment tests (label `e2e`: whole experiments and
-# the report, which exercise no code the other tests leave unchecked and take most of the
-# sanitizer half's time; they run in the release half). The README's test command; .ci/run
+# (the asan preset) without the end-to-end tests labelled `e2e` (the report, `situated up`, the
+# recovery experiment: the services they run are under the sanitizers in the other integration
+# tests, their own CLI code only in the release half; under the sanitizers they took most of
+# that half's time; `ctest --preset asan -L e2e` runs them). The README's test command; .ci/run
 # calls it. Each half prints its time.
 #   deploy/run-tests.sh [ctest args...]     e.g. -R wander, -L integration, -LE integration
 #   SITUATED_SKIP_ASAN=1 deploy/run-tests.sh   release only

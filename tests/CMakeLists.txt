@@ -17,15 +17,24 @@ function(situated_add_test name)
   gtest_discover_tests(${name} DISCOVERY_TIMEOUT 30)
 endfunction()
 
-# situated_add_integration_test(NAME SOURCES ... LIBS ... DEPENDS ... TIMEOUT S): a GoogleTest
-# executable over loopback DDS, labelled `integration`, built after the binaries it starts.
+# situated_add_integration_test(NAME SOURCES ... LIBS ... DEPENDS ... TIMEOUT S [E2E]): a GoogleTest
+# executable over loopback DDS, labelled `integration`, built after the binaries it starts. E2E
+# also labels it `e2e` (whole experiments: the sanitizer half of deploy/run-tests.sh leaves them
+# out; `ctest --preset asan -L e2e` runs them under the sanitizers).
 function(situated_add_integration_test name)
-  cmake_parse_arguments(T "" "TIMEOUT" "SOURCES;LIBS;DEPENDS" ${ARGN})
+  cmake_parse_arguments(T "E2E" "TIMEOUT" "SOURCES;LIBS;DEPENDS" ${ARGN})
   situated_test_executable(${name} "${T_SOURCES}" "${T_LIBS}")
   if(T_DEPENDS)
     add_dependencies(${name} ${T_DEPENDS})
   endif()
-  gtest_discover_tests(${name} DISCOVERY_TIMEOUT 30 PROPERTIES LABELS integration TIMEOUT ${T_TIMEOUT})
+  gtest_discover_tests(${name} DISCOVERY_TIMEOUT 30 TEST_LIST ${name}_TESTS PROPERTIES LABELS integration TIMEOUT ${T_TIMEOUT})
+  if(T_E2E)
+    # A second label: gtest_discover_tests passes no list through PROPERTIES, so a file read
+    # after its own (test include files run in order) labels the discovered tests.
+    file(WRITE ${CMAKE_CURRENT_BINARY_DIR}/${name}_e2e.cmake
+         "set_tests_properties(\${${name}_TESTS} PROPERTIES LABELS \"integration;e2e\")\n")
+    set_property(DIRECTORY APPEND PROPERTY TEST_INCLUDE_FILES ${CMAKE_CURRENT_BINARY_DIR}/${name}_e2e.cmake)
+  endif()
 endfunction()
 
 add_subdirectory(common/geometry)
@@ -91,7 +100,7 @@ situated_add_integration_test(integration_plan_test SOURCES integration/plan_tes
   LIBS situated_msgs situated_dds situated_launch situated_rnn
   DEPENDS situated chaotic_planner kohonen_encoder situator world_simulator sensor_driver branch_detector)
 
-situated_add_integration_test(integration_up_test SOURCES integration/up_test.cpp TIMEOUT 400
+situated_add_integration_test(integration_up_test SOURCES integration/up_test.cpp TIMEOUT 400 E2E
   LIBS situated_launch nlohmann_json::nlohmann_json
   DEPENDS situated chaotic_planner kohonen_encoder model_trainer situator world_simulator sensor_driver branch_detector)
 
@@ -99,7 +108,7 @@ situated_add_integration_test(integration_replay_learn_test SOURCES integration/
   LIBS situated_msgs situated_dds situated_launch model_trainer_ckpt
   DEPENDS situated kohonen_encoder model_trainer situator world_simulator sensor_driver branch_detector)
 
-situated_add_integration_test(integration_recovery_test SOURCES integration/recovery_test.cpp TIMEOUT 700
+situated_add_integration_test(integration_recovery_test SOURCES integration/recovery_test.cpp TIMEOUT 700 E2E
   LIBS situated_launch nlohmann_json::nlohmann_json
   DEPENDS situated kohonen_encoder model_trainer situator world_simulator sensor_driver branch_detector)
 
@@ -119,7 +128,7 @@ situated_add_integration_test(integration_record_replay_test SOURCES integration
   DEPENDS situated)
 
 # `situated report` on a tiny t-maze run: every experiment once (DDS domain 68), collect, resume.
-situated_add_integration_test(integration_report_test SOURCES integration/report_test.cpp TIMEOUT 1500
+situated_add_integration_test(integration_report_test SOURCES integration/report_test.cpp TIMEOUT 1500 E2E
   LIBS situated_launch nlohmann_json::nlohmann_json
   DEPENDS situated kohonen_encoder model_trainer situator world_simulator sensor_driver branch_detector chaotic_planner)
 situated_add_test(retrain_eval_test SOURCES tools/situated/retrain_eval_test.cpp
