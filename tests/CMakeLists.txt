@@ -56,7 +56,7 @@ situated_add_test(range_profile_test SOURCES services/sensor_driver/range_profil
 situated_add_test(detector_test SOURCES services/branch_detector/detector_test.cpp LIBS branch_detector_kernel)
 situated_add_test(sim_test SOURCES services/world_simulator/sim_test.cpp LIBS world_simulator_kernel)
 
-# Integration over loopback DDS: real processes, each test on domains of its own (30-52, 60-69).
+# Integration over loopback DDS: real processes, each test on domains of its own (30-55, 60-69).
 situated_add_integration_test(integration_wander_test SOURCES integration/wander_test.cpp TIMEOUT 400
   LIBS situated_dds situated_launch nlohmann_json::nlohmann_json
   DEPENDS situated world_simulator sensor_driver branch_detector)

@@ -149,6 +149,20 @@ TEST(WanderDeterminism, SameSeedSameEventSequence) {
   EXPECT_NE(a["event_digest"], c["event_digest"]);
 }
 
+// The base tracking its set-points between scans (/cmd_motion) is as deterministic in lock-step,
+// and its run differs from the held-twist body's.
+TEST(WanderDeterminism, BaseTrackingIsDeterministicToo) {
+  const std::vector<std::string> body{"--set", "branch_detector.base_tracking=true", "--set",
+                                      "branch_detector.interpolate_events=true"};
+  const json a = wander("paper-room", 53, 7, 40, "det-track-a", body);
+  const json b = wander("paper-room", 54, 7, 40, "det-track-b", body);
+  const json held = wander("paper-room", 55, 7, 40, "det-track-held");
+  ASSERT_TRUE(a.contains("event_digest") && b.contains("event_digest") && held.contains("event_digest"));
+  EXPECT_EQ(a["event_list"], b["event_list"]);
+  EXPECT_NE(a["event_digest"], held["event_digest"]);
+  EXPECT_EQ(a["collisions"].get<int>(), 0);
+}
+
 // /ground_truth is for evaluation only: with the body's services running, no reader of it exists.
 TEST(GroundTruth, NoServiceSubscribesToIt) {
   const int domain = 38;
