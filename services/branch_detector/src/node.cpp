@@ -11,6 +11,7 @@
 
 #include "situated/msgs/stamp.hpp"
 #include "situated/msgs/borrow.hpp"
+#include "situated/msgs/motion.hpp"
 #include "situated/msgs/topics.hpp"
 #include "situated/msgs/types.hpp"
 
@@ -152,13 +153,7 @@ int run(service::Context& ctx, const NodeConfig& cfg) {
     msgs::MotionCommand m{};
     m.header.stamp = msgs::to_stamp(p.stamp);
     m.header.frame_id = const_cast<char*>(p.frame.c_str());
-    m.linear = sp.linear;
-    m.angular = sp.angular;
-    m.heading = sp.heading;
-    m.yaw_gain = sp.yaw_gain;
-    m.max_yaw_rate = sp.max_yaw_rate;
-    m.stop_after = sp.stop_after;
-    m.yaw_limit = sp.yaw_limit;
+    msgs::fill(m, sp);
     motion.write(m);
     const WheelTwist held = initial_twist(sp);
     msgs::Twist tw{};

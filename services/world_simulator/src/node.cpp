@@ -11,6 +11,7 @@
 #include <thread>
 
 #include "situated/msgs/borrow.hpp"
+#include "situated/msgs/motion.hpp"
 #include "situated/msgs/stamp.hpp"
 #include "situated/msgs/topics.hpp"
 #include "situated/msgs/types.hpp"
@@ -81,27 +82,6 @@ msgs::Odometry odometry(const geometry::Pose2& pose, double v, double w, double 
   m.twist.twist.linear.x = v;
   m.twist.twist.angular.z = w;
   return m;
-}
-
-const char* check_motion(const msgs::MotionCommand& m) {
-  if (!std::isfinite(m.linear) || !std::isfinite(m.angular) || !std::isfinite(m.heading) || !std::isfinite(m.yaw_gain))
-    return "non-finite speed, heading or gain";
-  if (std::isnan(m.max_yaw_rate) || std::isnan(m.stop_after) || std::isnan(m.yaw_limit) || m.max_yaw_rate < 0.0 ||
-      m.stop_after < 0.0 || m.yaw_limit < 0.0)
-    return "limits must be >= 0 (+inf: none)";
-  return nullptr;
-}
-
-MotionSetpoint setpoint_of(const msgs::MotionCommand& m) {
-  MotionSetpoint sp;
-  sp.linear = m.linear;
-  sp.angular = m.angular;
-  sp.heading = m.heading;
-  sp.yaw_gain = m.yaw_gain;
-  sp.max_yaw_rate = m.max_yaw_rate;
-  sp.stop_after = m.stop_after;
-  sp.yaw_limit = m.yaw_limit;
-  return sp;
 }
 
 const char* check_obstacle(const msgs::Obstacle& o) {
@@ -208,12 +188,12 @@ int run(service::Context& ctx, const NodeConfig& cfg) {
     const bool setpoints = motion_in.matched() > 0;
     motion_in.take_each([&](const msgs::MotionCommand& m) {
       got = true;
-      if (const char* why = check_motion(m)) {
+      if (const char* why = msgs::check_motion(m)) {
         ctx.log->warn("dropped a /cmd_motion: {}; stopping", why);
         set_command(s, 0.0, 0.0);
         return;
       }
-      set_setpoint(s, setpoint_of(m));
+      set_setpoint(s, msgs::setpoint_of(m));
     }, ls ? 1 : 64);
     if (setpoints && (ls || got)) {
       cmd_in.take_each([](const msgs::Twist&) {});
