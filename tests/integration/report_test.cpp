@@ -77,6 +77,13 @@ TEST(Report, RunsEveryExperimentCollectsAndResumes) {
     std::snprintf(mspe, sizeof mspe, "%.4f", s["table"].back()["mspe"]["median"].get<double>());
     EXPECT_NE(md.find(std::string("(") + recipe + " recipe): MSPE, steps to situate | 0.009, 5.2 | " + mspe), std::string::npos)
         << recipe << " " << mspe << "\n" << md;
+    // Every Table 1 says how many test travels never situated (MSPE is over the others).
+    const json& never = s["table"].back()["never_situated"];
+    ASSERT_TRUE(never.contains("tests") && never.contains("of")) << s.dump();
+    EXPECT_GT(never["of"].get<int>(), 0);
+    EXPECT_LE(never["tests"].get<int>(), never["of"].get<int>());
+    const std::string cell = " | " + std::to_string(never["tests"].get<int>()) + " of " + std::to_string(never["of"].get<int>()) + " | ";
+    EXPECT_NE(md.find(cell), std::string::npos) << cell << "\n" << md;
   }
   const json csd = load(out / "runs" / "csd" / "seed-1" / "csd.json");
   for (const json& r : csd["d2_study"]["runs"]) {

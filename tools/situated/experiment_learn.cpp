@@ -356,8 +356,8 @@ json summarize(const std::vector<json>& runs, const LearnOptions& o, const std::
   for (const json& r : runs) ntrials = std::max(ntrials, r["trials"].size());
   json out = json::array();
   md << "| trial | samples | iterations | restarts | train s | steps to situate (memoryless) | MSPE | MSPE mean baseline | "
-        "MSPE memoryless | one-step MSE after situated | paper: samples / iterations / steps / MSPE |\n"
-     << "|---|---|---|---|---|---|---|---|---|---|---|\n";
+        "MSPE memoryless | one-step MSE after situated | tests never situated | paper: samples / iterations / steps / MSPE |\n"
+     << "|---|---|---|---|---|---|---|---|---|---|---|---|\n";
   for (size_t k = 0; k < ntrials; ++k) {
     json row{{"trial", k + 1}};
     std::map<std::string, Spread> sp;
@@ -373,6 +373,16 @@ json summarize(const std::vector<json>& runs, const LearnOptions& o, const std::
       const Spread& s = sp[f];
       return fixed(s.median, prec) + " [" + fixed(s.lo, prec) + ", " + fixed(s.hi, prec) + "]";
     };
+    // The MSPE and steps are over the tests that situated: say how many did not.
+    int never = 0, of = 0;
+    for (const json& r : runs) {
+      if (k >= r["trials"].size()) continue;
+      const json& t = r["trials"][k];
+      const int n = t.value("tests", o.tests);
+      of += n;
+      never += n - t.value("situated_tests", n);
+    }
+    row["never_situated"] = {{"tests", never}, {"of", of}};
     std::string paper = "-";
     if (k < std::size(kPaper))
       paper = std::to_string(kPaper[k].samples) + " / " + std::to_string(kPaper[k].iterations) + " / " +
@@ -380,8 +390,8 @@ json summarize(const std::vector<json>& runs, const LearnOptions& o, const std::
     md << "| " << k + 1 << " | " << fixed(sp["samples"].median, 0) << " | " << cell("iterations", 0) << " | "
        << cell("restarts", 0) << " | " << cell("train_seconds", 2) << " | " << cell("avg_steps_to_situate", 1) << " ("
        << fixed(sp["avg_steps_memoryless"].median, 1) << ") | " << cell("mspe", 4) << " | " << cell("mspe_mean_baseline", 4)
-       << " | " << cell("mspe_memoryless", 4) << " | " << cell("one_step_mse_after_situated", 4) << " | " << paper
-       << " |\n";
+       << " | " << cell("mspe_memoryless", 4) << " | " << cell("one_step_mse_after_situated", 4) << " | " << never
+       << " of " << of << " | " << paper << " |\n";
     if (k < std::size(kPaper))
       row["paper"] = {{"samples", kPaper[k].samples}, {"iterations", kPaper[k].iterations},
                       {"avg_steps_to_situate", kPaper[k].steps}, {"mspe", kPaper[k].mspe}};

@@ -303,8 +303,8 @@ class Report {
         continue;
       }
       body_ << "\nSeeds " << (*s)["seeds"].get<std::string>() << " (" << (*s)["failed_seeds"] << " failed).\n\n"
-            << "| trial | samples | iterations | steps to situate | MSPE | MSPE, mean baseline | MSPE, memoryless | paper: "
-               "samples / iterations / steps / MSPE |\n|---|---|---|---|---|---|---|---|\n";
+            << "| trial | samples | iterations | steps to situate | MSPE | MSPE, mean baseline | MSPE, memoryless | "
+               "tests never situated | paper: samples / iterations / steps / MSPE |\n|---|---|---|---|---|---|---|---|---|\n";
       for (const json& row : (*s)["table"]) {
         const auto cell = [&](const char* key, int digits) {
           if (!row.contains(key)) return std::string("-");
@@ -315,6 +315,12 @@ class Report {
         body_ << "| " << trial << " | " << fixed(num(row["samples"], "median"), 0) << " | " << cell("iterations", 0) << " | "
               << cell("avg_steps_to_situate", 1) << " | " << cell("mspe", 4) << " | " << cell("mspe_mean_baseline", 4) << " | "
               << cell("mspe_memoryless", 4) << " | ";
+        // MSPE and steps are over the tests that situated; those that never did are counted here.
+        if (row.contains("never_situated"))
+          body_ << row["never_situated"]["tests"].get<int>() << " of " << row["never_situated"]["of"].get<int>();
+        else
+          body_ << "-";
+        body_ << " | ";
         if (trial >= 1 && trial <= 3) {
           const PaperTrial& p = kPaperTable1[trial - 1];
           body_ << p.samples << " / " << p.iterations << " / " << p.steps << " / " << p.mspe;
