@@ -4,7 +4,7 @@ import math
 
 def sequence_events(seq):
     """The events of a learning.json's `sequence` as locate() takes them (true pose and decision),
-    or None when an event records no pose (a learning run from before session 8, or a pose null)."""
+    or None when an event records no pose (a learning run written before events carried poses, or a pose null)."""
     if not all(s.get("pose") for s in seq):
         return None
     return [{"x": s["pose"]["x"], "y": s["pose"]["y"], "yaw": s["pose"]["yaw"], "decision": s["x"]} for s in seq]

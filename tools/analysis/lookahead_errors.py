@@ -5,7 +5,7 @@ made that move in the training samples.
 Reads the retrain.json of `situated experiment retrain` (each test travel's situated event and
 the square error of each lookahead step) and the graph.json of `situated map graph` for the
 robot of those runs. Each run's recorded learning.json (its `source`) must record every event's
-true pose (`situated experiment learn` does since session 8). Each event is located at its node
+true pose (as `situated experiment learn` writes it). Each event is located at its node
 of the graph (the graph's own gates), and each lookahead step j of a travel situated at event n
 is the move (node of event n + j, decision x_{n+j}) -> event n + j + 1. The step is put in a
 class by how many times that (node, decision) pair occurs among the training samples (0 = never
@@ -54,7 +54,7 @@ def main():
             sys.exit(f"lookahead_errors: {source} (run {run.get('name', '?')}): {e}")
         events = sequence_events(seq)
         if events is None:
-            sys.exit(f"lookahead_errors: {source}: its events record no pose (a learning run from before session 8)")
+            sys.exit(f"lookahead_errors: {source}: its events record no pose (a learning run written before events carried poses)")
         nodes = locate(events, graph)
         xs = [int(e["decision"]) for e in events]
         seen = collections.Counter((nodes[i], xs[i]) for i in range(min(a.samples, len(seq)) - 1))

@@ -26,7 +26,7 @@ With --order k the count model conditions on the last k nodes and the decisions 
 where a longer one was never seen; a node never seen with the decision falls back to its
 next-node counts under any decision, then to the image mean of all nodes.
 
-A learning.json that records each event's true pose (`situated experiment learn` since session 8)
+A learning.json that records each event's true pose (as `situated experiment learn` writes them)
 needs no wander run: give it and the graph only.
 
 Usage: /usr/bin/python3 tools/analysis/oracle_mspe.py learning.json [wander.json] graph.json

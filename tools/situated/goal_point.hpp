@@ -1,6 +1,6 @@
 #pragma once
 // `situated goal --point X,Y[,YAW]`: the goal image p_d at a point of the workspace, for
-// evaluation (issue 4). The point is read as a node of the true graph (graph::Graph::locate's
+// evaluation. The point is read as a node of the true graph (graph::Graph::locate's
 // gates: 0.4 m, 45 degrees), and p_d is the mean sensory input the robot itself met at that node
 // in its recorded sequence: the rule `situated experiment plan` gives its goals by. Nothing here
 // reaches a service but the p_d it computes. No DDS: tested on its own.

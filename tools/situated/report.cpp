@@ -461,7 +461,7 @@ class Report {
   void fig11_planning() {
     body_ << "\n## Fig. 11 and planning success\n\n"
           << "Paper (one goal): of the 4 programs found, 2 nearly optimal, 1 redundant, 1 to a wrong goal whose sensory image "
-             "resembled the goal's. No success rate is given; issue 4 sets ours: 90% of goals with median optimality ratio "
+             "resembled the goal's. No success rate is given; our target: 90% of goals with median optimality ratio "
              "<= 1.1.\n";
     body_ << "\nOurs: for each of seeds " << o_.plan_seeds << ", learn (improved recipe, " << parse_size_list(o_.trials, "--trials", 2).back() << " samples), then "
           << o_.pairs
@@ -506,7 +506,7 @@ class Report {
               found.str(1) + " (" + std::to_string(verdicts["optimal"]) + " / " + std::to_string(verdicts["redundant"]) + " / " +
                   std::to_string(verdicts["wrong goal"]) + " over all goals)",
               "measured");
-        claim("Planning: goals reached by CSD (issue 4: >= 0.9, ratio <= 1.1)", "not given",
+        claim("Planning: goals reached by CSD (target: >= 0.9, ratio <= 1.1)", "not given",
               success.str(2) + ", ratio " + fixed(ratio.med(), 3), success.med() >= 0.9 && ratio.med() <= 1.1 ? "met" : "not met");
       } else if (search == "sd") {
         claim("Planning: goals reached by steepest descent alone (paper: trapped in local minima)", "not measured",

@@ -13,7 +13,7 @@ namespace situated::som {
 // The distance of the winner search. Euclidean is Kohonen's and the paper's. Manhattan (L1,
 // beyond the paper) lets one beam that jumps between visits of a place (a door frame at the end
 // of the arc returns the frame or the room behind it) weigh less against differences spread
-// over many beams (docs/LEARNING.md, session 6).
+// over many beams (docs/LEARNING.md).
 enum class Metric { kEuclidean, kManhattan };
 
 // The model. Training state (rates, neighbourhood width, generator) lives in train() only.
