@@ -2,11 +2,14 @@
 
 #include <CLI/CLI.hpp>
 #include <nlohmann/json.hpp>
+#include <png.h>
 
 #include <cmath>
+#include <cstdio>
 #include <filesystem>
 #include <fstream>
 #include <iostream>
+#include <limits>
 #include <memory>
 #include <numbers>
 
@@ -15,6 +18,9 @@
 #include "plots.hpp"
 #include "situated/graph/graph.hpp"
 #include "situated/graph/probe.hpp"
+#include "situated/mapgen/map_files.hpp"
+#include "situated/mapgen/mapgen.hpp"
+#include "situated/mapgen/wander_check.hpp"
 #include "situated/workspace/workspace.hpp"
 
 namespace situated::tools {
@@ -157,6 +163,144 @@ int run_map_graph(MapGraphOptions o) {
   }
   return 0;
 }
+
+// ---- map generate / map wander-check ----
+
+// The directory --out names, made if missing. Throws std::invalid_argument naming --out.
+fs::path output_dir(const std::string& out) {
+  std::error_code ec;
+  fs::create_directories(out, ec);
+  if (ec || !fs::is_directory(out))
+    throw std::invalid_argument("--out: cannot make directory '" + out + "'" + (ec ? ": " + ec.message() : ": not a directory"));
+  return out;
+}
+
+// The last of `count` seeds from `first`; throws std::invalid_argument naming count_option on overflow.
+uint64_t last_seed(uint64_t first, int count, const char* count_option) {
+  if (static_cast<uint64_t>(count - 1) > std::numeric_limits<uint64_t>::max() - first)
+    throw std::invalid_argument(std::string(count_option) + ": seed + " + count_option + " - 1 exceeds 2^64 - 1");
+  return first + static_cast<uint64_t>(count - 1);
+}
+
+// An RGB preview, one pixel per cell: free white, solid black, the robot at the start pose red.
+void write_preview_png(const mapgen::GeneratedMap& map, const fs::path& path) {
+  const geometry::OccupancyGrid& g = map.grid;
+  std::vector<unsigned char> rgb(static_cast<size_t>(g.width) * static_cast<size_t>(g.height) * 3);
+  const double robot_cells = 0.18 / g.resolution;
+  const double sx = map.start.x / g.resolution, sy = map.start.y / g.resolution;
+  for (int y = 0; y < g.height; ++y)
+    for (int x = 0; x < g.width; ++x) {
+      unsigned char* px = &rgb[(static_cast<size_t>(g.height - 1 - y) * static_cast<size_t>(g.width) + static_cast<size_t>(x)) * 3];
+      const unsigned char v = g.at(x, y) >= 0 && g.at(x, y) < 65 ? 255 : 0;
+      // The robot's disc at the start, and its heading as the half of the disc in front.
+      const double dx = x + 0.5 - sx, dy = y + 0.5 - sy;
+      const bool robot = dx * dx + dy * dy <= robot_cells * robot_cells;
+      const bool front = dx * std::cos(map.start.theta) + dy * std::sin(map.start.theta) > 0.0;
+      px[0] = robot ? 220 : v;
+      px[1] = robot ? (front ? 140 : 30) : v;
+      px[2] = robot ? 30 : v;
+    }
+  png_image image{};
+  image.version = PNG_IMAGE_VERSION;
+  image.width = static_cast<png_uint_32>(g.width);
+  image.height = static_cast<png_uint_32>(g.height);
+  image.format = PNG_FORMAT_RGB;
+  if (!png_image_write_to_file(&image, path.c_str(), 0, rgb.data(), 0, nullptr))
+    throw std::runtime_error("cannot write " + path.string() + ": " + image.message);
+}
+
+std::string summary(const mapgen::GeneratedMap& m) {
+  const mapgen::MapStats& s = m.stats;
+  char b[256];
+  std::snprintf(b, sizeof b, "%.1f x %.1f m, %d crossings, %d T junctions, %d L corners, %d dead ends (%d spurs), %d rooms, %d pillars, %d stubs",
+                m.grid.width * m.grid.resolution, m.grid.height * m.grid.resolution, s.crossings, s.t_junctions, s.l_corners,
+                s.dead_ends(), s.spurs, s.rooms, s.pillars, s.stubs);
+  return b;
+}
+
+struct MapGenerateOptions {
+  uint64_t seed = 1;
+  std::string size = "small";
+  int count = 1;
+  std::string out;
+  bool png = false;
+};
+
+int run_map_generate(const MapGenerateOptions& o) {
+  const mapgen::MapgenConfig cfg = mapgen::mapgen_config(mapgen::parse_map_size(o.size));
+  const uint64_t last = last_seed(o.seed, o.count, "--count");
+  const fs::path dir = output_dir(o.out);
+  for (uint64_t seed = o.seed;; ++seed) {
+    const mapgen::GeneratedMap map = mapgen::generate_map(cfg, seed);
+    const std::string stem = "gen-" + std::to_string(seed);
+    const mapgen::MapFiles files = mapgen::write_map_files(map, dir, stem);
+    if (o.png) write_preview_png(map, dir / (stem + ".png"));
+    std::cout << files.yaml.string() << ": " << summary(map) << "\n";
+    if (seed == last) break;
+  }
+  return 0;
+}
+
+struct MapWanderCheckOptions {
+  int maps = 50;
+  int events = 100;
+  uint64_t seed = 1;
+  std::string size = "small";
+  int max_scans = mapgen::default_wander_check_config().max_scans;
+  std::vector<std::string> set;  // service.param=value of the body's services
+};
+
+void print_map_wander(const mapgen::MapWander& m, int events) {
+  char b[256];
+  std::snprintf(b, sizeof b, "seed %llu (%.1f x %.1f m): events %d/%d, collisions %u, stuck %s (%llu scans, %.1f m)",
+                static_cast<unsigned long long>(m.seed), m.width_m, m.height_m, m.events, events, m.collisions,
+                m.stuck ? "yes" : "no", static_cast<unsigned long long>(m.scans), m.path_m);
+  std::cout << b << std::endl;
+}
+
+int run_map_wander_check(const MapWanderCheckOptions& o) {
+  const mapgen::MapgenConfig map_cfg = mapgen::mapgen_config(mapgen::parse_map_size(o.size));
+  mapgen::WanderCheckConfig cfg = mapgen::default_wander_check_config();
+  cfg.events = o.events;
+  cfg.max_scans = o.max_scans;
+  if (!o.set.empty()) cfg.chain = chain_config_from_sets(o.set);
+  last_seed(o.seed, o.maps, "--maps");
+  std::cout << "wander check: " << o.maps << " " << o.size << " maps from seed " << o.seed << ", " << o.events
+            << " events each, stuck after " << o.max_scans << " scans without an event" << std::endl;
+  const mapgen::WanderCheckReport r =
+      mapgen::wander_check(map_cfg, o.seed, o.maps, cfg, [&](const mapgen::MapWander& m) { print_map_wander(m, o.events); });
+  std::cout << "total: " << r.maps.size() << " maps, " << r.events() << " events, " << r.collisions() << " collisions on "
+            << r.maps_with_collisions() << " maps, " << r.stuck_maps() << " maps stuck\n";
+  if (r.clean()) return 0;
+  std::cerr << "map wander-check: not clean; write a map to look at: situated map generate --size " << o.size
+            << " --seed SEED --png --out DIR\n";
+  return kExitFailure;
+}
+
+// A seed in decimal digits without leading zeros, at most 2^64 - 1: CLI11 would turn "-3" into
+// 2^64 - 3, clamp 2^64 and read "010" as octal.
+CLI::Validator seed_digits() {
+  return CLI::Validator(
+      [](std::string& s) {
+        const std::string max = std::to_string(std::numeric_limits<uint64_t>::max());
+        const bool digits = !s.empty() && s.find_first_not_of("0123456789") == std::string::npos && (s == "0" || s[0] != '0');
+        const bool fits = digits && (s.size() < max.size() || (s.size() == max.size() && s <= max));
+        return fits ? std::string() : "must be a whole number 0.." + max + " in decimal, got '" + s + "'";
+      },
+      "", "seed");
+}
+
+// A usage error (std::invalid_argument from the options) is printed and exits kExitUsage.
+template <typename F>
+int usage_errors_named(const char* command, F&& run) {
+  try {
+    return run();
+  } catch (const std::invalid_argument& e) {
+    std::cerr << command << ": " << e.what() << "\n";
+    return kExitUsage;
+  }
+}
+
 }  // namespace
 
 void add_map_show_command(CLI::App& map) {
@@ -168,6 +312,8 @@ void add_map_show_command(CLI::App& map) {
   set_action(*c, [o] { return run_map_show(*o); });
 
   add_map_graph_command(map);
+  add_map_generate_command(map);
+  add_map_wander_check_command(map);
 }
 
 void add_map_graph_command(CLI::App& map) {
@@ -205,6 +351,46 @@ void add_map_graph_command(CLI::App& map) {
                 "world_simulator|sensor_driver|branch_detector.param=value: the robot the graph is made for (repeatable)");
   c->add_flag("--quiet", o->quiet, "no progress on stderr");
   set_action(*c, [o] { return run_map_graph(*o); });
+}
+
+void add_map_generate_command(CLI::App& map) {
+  auto o = std::make_shared<MapGenerateOptions>();
+  CLI::App* c = map.add_subcommand(
+      "generate",
+      "generate random workspaces from a seed (rooms, corridors 0.8-2 m wide, junctions, dead ends, pillars, wall stubs) "
+      "as map_server maps DIR/gen-<seed>.yaml + .pgm; see tools/mapgen/README.md");
+  c->add_option("--seed", o->seed, "seed of the first map (same seed and size, same files)")
+      ->required()
+      ->check(seed_digits());
+  c->add_option("--size", o->size, "small (~8 x 5 m, 2 x 1 blocks, like the paper's room), medium (~13 m, 3 x 3 blocks) or large (~22 m, 3 x 3 city blocks)")
+      ->check(CLI::IsMember({"small", "medium", "large"}))
+      ->capture_default_str();
+  c->add_option("--count", o->count, "maps, of seeds seed, seed + 1, ...")->check(CLI::PositiveNumber)->capture_default_str();
+  c->add_option("--out", o->out, "directory to write into (made if missing)")->required();
+  c->add_flag("--png", o->png, "also write gen-<seed>.png, a preview with the start pose (the YAML's start_pose) in red");
+  set_action(*c, [o] { return usage_errors_named("map generate", [&] { return run_map_generate(*o); }); });
+}
+
+void add_map_wander_check_command(CLI::App& map) {
+  auto o = std::make_shared<MapWanderCheckOptions>();
+  CLI::App* c = map.add_subcommand(
+      "wander-check",
+      "wander generated maps with the body chain in-process (simulator, sensor driver, branch detector; no DDS) and "
+      "count per map the events, collisions and stuck runs (no event within --max-scans); exit 1 when any map has a "
+      "collision or a stuck run");
+  c->add_option("--maps", o->maps, "maps, of seeds seed, seed + 1, ...")->check(CLI::PositiveNumber)->capture_default_str();
+  c->add_option("--events", o->events, "events wandered per map")->check(CLI::PositiveNumber)->capture_default_str();
+  c->add_option("--seed", o->seed, "seed of the first map (also seeds its start pose and decisions)")
+      ->check(seed_digits())
+      ->capture_default_str();
+  c->add_option("--size", o->size, "small, medium or large (as map generate)")
+      ->check(CLI::IsMember({"small", "medium", "large"}))
+      ->capture_default_str();
+  c->add_option("--max-scans", o->max_scans, "scans (0.15 s each) without an event after which a run is stuck")
+      ->check(CLI::PositiveNumber)
+      ->capture_default_str();
+  c->add_option("--set", o->set, "world_simulator|sensor_driver|branch_detector.param=value: the body to check (repeatable)");
+  set_action(*c, [o] { return usage_errors_named("map wander-check", [&] { return run_map_wander_check(*o); }); });
 }
 
 }  // namespace situated::tools

@@ -1,7 +1,8 @@
-# The map generator (tools/mapgen).
+# The map generator (tools/mapgen), `situated map generate` and `situated map wander-check`.
 situated_add_test(mapgen_test
-  SOURCES config_test.cpp free_space_test.cpp map_files_test.cpp mapgen_test.cpp
+  SOURCES config_test.cpp free_space_test.cpp map_files_test.cpp mapgen_test.cpp mapgen_cli_test.cpp
   LIBS situated_mapgen situated_workspace)
+add_dependencies(mapgen_test situated)
 
 # The wander check: the body chain in-process on a few generated maps (label `wander`).
 if(TARGET situated_mapgen_wander)
