@@ -212,7 +212,7 @@ void write_preview_png(const mapgen::GeneratedMap& map, const fs::path& path) {
 std::string summary(const mapgen::GeneratedMap& m) {
   const mapgen::MapStats& s = m.stats;
   char b[256];
-  std::snprintf(b, sizeof b, "%.1f x %.1f m, %d crossings, %d T junctions, %d L corners, %d dead ends (%d spurs), %d rooms, %d pillars, %d stubs",
+  std::snprintf(b, sizeof b, "%.1f x %.1f m; crossings %d, T junctions %d, L corners %d, dead ends %d (spurs %d), rooms %d, pillars %d, stubs %d",
                 m.grid.width * m.grid.resolution, m.grid.height * m.grid.resolution, s.crossings, s.t_junctions, s.l_corners,
                 s.dead_ends(), s.spurs, s.rooms, s.pillars, s.stubs);
   return b;

@@ -1,8 +1,11 @@
-# The map generator (tools/mapgen), `situated map generate` and `situated map wander-check`.
+# The map generator (tools/mapgen).
 situated_add_test(mapgen_test
-  SOURCES config_test.cpp free_space_test.cpp map_files_test.cpp mapgen_test.cpp mapgen_cli_test.cpp
+  SOURCES config_test.cpp free_space_test.cpp map_files_test.cpp mapgen_test.cpp
   LIBS situated_mapgen situated_workspace)
-add_dependencies(mapgen_test situated)
+
+# `situated map generate` and `situated map wander-check` (runs the built binary).
+situated_add_test(mapgen_cli_test SOURCES mapgen_cli_test.cpp LIBS situated_mapgen situated_workspace)
+add_dependencies(mapgen_cli_test situated)
 
 # The wander check: the body chain in-process on a few generated maps (label `wander`).
 if(TARGET situated_mapgen_wander)
