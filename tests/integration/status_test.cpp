@@ -7,7 +7,9 @@
 
 #include <algorithm>
 #include <chrono>
+#include <string>
 #include <thread>
+#include <vector>
 
 #include "support.hpp"
 
@@ -112,4 +114,50 @@ TEST(Launch, ServicesEndWithTheProcessThatStartedThem) {
     std::this_thread::sleep_for(100ms);
   }
   EXPECT_TRUE(gone) << "a service outlived its launcher";
+}
+
+// Two services with the same PID on the same host (each pid 1 of a PID namespace of its own, as
+// in containers) are two lines of `situated status`, each ready (domain 53): a service is known
+// by the instance it names on /health, not by (host, pid).
+TEST(Health, ServicesWithTheSamePidAndHostAreListedApart) {
+  const auto out = out_dir("status_same_pid");
+  if (situated::launch::Process probe({"unshare", "/usr/bin/unshare", {"--pid", "--fork", "--kill-child", "--", "true"},
+                                       (out / "probe.log").string(), {}});
+      probe.wait(10s).value_or(-1) != 0)
+    GTEST_FAIL() << "unshare --pid (root) is needed to give two services one PID: " << read_file(out / "probe.log");
+  auto in_own_pid_namespace = [&](const std::string& name, std::vector<std::string> args) {
+    std::vector<std::string> all{"--pid", "--fork", "--kill-child", "--", situated::launch::find_binary(name), "--domain", "53"};
+    all.insert(all.end(), args.begin(), args.end());
+    // SITUATED_PARENT_PID empty: the parent outside the namespace is pid 0 to the service.
+    return situated::launch::Process({name, "/usr/bin/unshare", all, (out / (name + ".log")).string(), {"SITUATED_PARENT_PID="}});
+  };
+  auto sim = in_own_pid_namespace("world_simulator", {"--workspace", "t-maze"});
+  auto drv = in_own_pid_namespace("sensor_driver", {});
+  std::string text;
+  int rc = -1;
+  for (int i = 0; i < 10; ++i) {
+    auto p = situated::test::start_situated(out, "status.txt", {"status", "--domain", "53", "--wait", "2"});
+    rc = p.wait(30s).value_or(-1);
+    text = read_file(out / "status.txt");
+    if (rc == 0 && !line_of(text, "world_simulator").empty() && !line_of(text, "sensor_driver").empty()) break;
+  }
+  ASSERT_EQ(rc, 0) << text;
+  for (const char* name : {"world_simulator", "sensor_driver"}) {
+    const std::string line = line_of(text, name);
+    ASSERT_NE(line, "") << text;
+    EXPECT_NE(line.find("ready"), std::string::npos) << text;
+    EXPECT_NE(line.find(" 1  "), std::string::npos) << "pid 1 in its namespace: " << text;
+  }
+  // --service: only the one named, ready (a container's health check).
+  auto one = situated::test::start_situated(out, "one.txt", {"status", "--domain", "53", "--service", "sensor_driver"});
+  EXPECT_EQ(one.wait(30s).value_or(-1), 0) << read_file(out / "one.txt");
+  EXPECT_EQ(line_of(read_file(out / "one.txt"), "world_simulator"), "") << read_file(out / "one.txt");
+  auto bad = situated::test::start_situated(out, "bad.txt", {"status", "--domain", "53", "--service", "sensor_drvier"});
+  EXPECT_NE(bad.wait(30s).value_or(0), 0);
+  EXPECT_NE(read_file(out / "bad.txt").find("--service: 'sensor_drvier' is not a service"), std::string::npos)
+      << read_file(out / "bad.txt");
+  auto absent = situated::test::start_situated(out, "absent.txt", {"status", "--domain", "53", "--service", "situator", "--wait", "2"});
+  EXPECT_EQ(absent.wait(30s).value_or(-1), 1) << read_file(out / "absent.txt");
+  drv.stop();  // unshare's status (SIGTERM); --kill-child ends the service with it
+  sim.stop();
 }

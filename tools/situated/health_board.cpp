@@ -1,5 +1,6 @@
 #include "health_board.hpp"
 
+#include <algorithm>
 #include <chrono>
 
 #include "situated/msgs/stamp.hpp"
@@ -24,11 +25,14 @@ bool HealthBoard::pump(int wait_ms, const std::function<void(const Entry&)>& on_
   bool changed = false;
   in_->take_each([&](const msgs::Health& m) {
     Entry e{m.service ? m.service : "", m.ns ? m.ns : "", m.host ? m.host : "", m.detail ? m.detail : "",
-            m.pid, m.state, m.uptime, msgs::from_stamp(m.header.stamp), m.heartbeat_period_ms};
-    auto it = seen_.find({e.host, e.pid});
+            m.instance ? m.instance : "", m.pid, m.state, m.uptime, msgs::from_stamp(m.header.stamp),
+            m.heartbeat_period_ms};
+    if (e.instance.empty()) e.instance = e.host + "/" + std::to_string(e.pid);
+    if (!only_.empty() && std::find(only_.begin(), only_.end(), e.service) == only_.end()) return;
+    auto it = seen_.find(e.instance);
     const bool news = it == seen_.end() || it->second.state != e.state || it->second.detail != e.detail;
     changed = changed || news;
-    seen_[{e.host, e.pid}] = e;
+    seen_[e.instance] = e;
     if (news && on_change) on_change(e);
   });
   return changed;
@@ -47,6 +51,20 @@ bool HealthBoard::all_running_ready() const {
     if (state != "stopped" && state != "ready") return false;
   }
   return true;
+}
+
+const HealthBoard::Entry* HealthBoard::find(const std::string& service) const {
+  const Entry* best = nullptr;
+  for (const auto& [key, e] : seen_)
+    if (e.service == service && e.state != msgs::health::kStopped && (best == nullptr || e.uptime < best->uptime)) best = &e;
+  return best;
+}
+
+void HealthBoard::keep_only(const std::vector<std::string>& services) {
+  only_ = services;
+  if (only_.empty()) return;
+  for (auto it = seen_.begin(); it != seen_.end();)
+    it = std::find(only_.begin(), only_.end(), it->second.service) == only_.end() ? seen_.erase(it) : std::next(it);
 }
 
 void HealthBoard::print(std::FILE* out, const std::map<std::string, std::string>& extra) const {

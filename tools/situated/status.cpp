@@ -2,6 +2,7 @@
 
 #include <CLI/CLI.hpp>
 
+#include <algorithm>
 #include <chrono>
 #include <cstdio>
 #include <functional>
@@ -9,6 +10,7 @@
 #include <map>
 #include <memory>
 #include <string>
+#include <vector>
 
 #include "command.hpp"
 #include "health_board.hpp"
@@ -25,11 +27,13 @@ struct StatusOptions {
   std::string ns;
   double wait = 1.5;  // s: the latched states arrive at once, a heartbeat within 1 s
   bool follow = false;  // print each service as it is heard and each change of its state
+  std::vector<std::string> services;  // only these (a container's health check names its own)
 };
 
 int run_status(const StatusOptions& o) {
   dds::Participant participant(o.domain);
   HealthBoard board(participant, o.ns);
+  board.keep_only(o.services);
   const auto start = std::chrono::steady_clock::now();
   const auto until = start + std::chrono::duration_cast<std::chrono::steady_clock::duration>(std::chrono::duration<double>(o.wait));
   std::function<void(const HealthBoard::Entry&)> follow;
@@ -40,12 +44,20 @@ int run_status(const StatusOptions& o) {
                   e.pid, e.host.c_str(), e.detail.empty() ? "" : ": ", e.detail.c_str());
       std::fflush(stdout);
     };
-  while (std::chrono::steady_clock::now() < until) board.pump(100, follow);
+  // Named services: done as soon as each is heard ready (a health check answers at once).
+  while (std::chrono::steady_clock::now() < until && (o.services.empty() || o.follow || !board.all_ready(o.services)))
+    board.pump(100, follow);
   if (board.empty()) {
-    std::cout << "no service on domain " << o.domain << (o.ns.empty() ? "" : " namespace " + o.ns) << "\n";
+    std::cout << "no service" << (o.services.empty() ? "" : " named") << " on domain " << o.domain
+              << (o.ns.empty() ? "" : " namespace " + o.ns) << "\n";
     return kExitFailure;
   }
   board.print(stdout);
+  if (!o.services.empty()) {
+    const std::vector<std::string> missing = board.not_ready(o.services);
+    for (const std::string& m : missing) std::cout << m << ": not ready\n";
+    return missing.empty() ? 0 : 3;
+  }
   return board.all_running_ready() ? 0 : 3;
 }
 }  // namespace
@@ -56,6 +68,15 @@ void add_status_command(CLI::App& app) {
   add_domain_option(*c, o->domain);
   c->add_option("--namespace", o->ns, "ROS namespace of the robot");
   c->add_option("--wait", o->wait, "s to listen for the services' heartbeats")->capture_default_str();
+  c->add_option("--service", o->services,
+                 "only this service (repeatable): exit 0 once each is heard ready, without waiting out --wait")
+      ->check([](const std::string& name) -> std::string {
+        const std::vector<std::string>& known = system_services();
+        if (std::find(known.begin(), known.end(), name) != known.end()) return "";
+        std::string list;
+        for (const std::string& k : known) list += (list.empty() ? "" : ", ") + k;
+        return "--service: '" + name + "' is not a service (" + list + ")";
+      });
   c->add_flag("--follow", o->follow, "while listening, print a line as each service is heard and as its state changes");
   set_action(*c, [o] { return run_status(*o); });
 }

@@ -248,7 +248,8 @@ void to_json(json& j, const situated_msgs_msg_dds__Plan_& m) {
 
 void to_json(json& j, const situated_msgs_msg_dds__Health_& m) {
   j = json{{"header", m.header},         {"service", str(m.service)}, {"ns", str(m.ns)},
-           {"host", str(m.host)},        {"pid", m.pid},              {"state", m.state},
+           {"host", str(m.host)},        {"pid", m.pid},              {"instance", str(m.instance)},
+           {"state", m.state},
            {"state_name", situated::msgs::health::state_name(m.state)},
            {"detail", str(m.detail)},    {"uptime", json_number(m.uptime)},
            {"heartbeat_period_ms", m.heartbeat_period_ms}};

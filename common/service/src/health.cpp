@@ -3,6 +3,8 @@
 #include <unistd.h>
 
 #include <array>
+#include <cstdio>
+#include <random>
 
 #include "situated/msgs/stamp.hpp"
 #include "situated/msgs/topics.hpp"
@@ -15,6 +17,17 @@ std::string hostname() {
   if (gethostname(buf.data(), buf.size() - 1) != 0) return "";
   return buf.data();
 }
+
+// A service is known by this, not by (host, pid): in containers every service is pid 1, with
+// the host's name under host networking.
+std::string new_instance_id() {
+  std::random_device rd;
+  const uint64_t v = (static_cast<uint64_t>(rd()) << 32) ^ rd() ^
+                     static_cast<uint64_t>(std::chrono::steady_clock::now().time_since_epoch().count());
+  std::array<char, 17> buf{};
+  std::snprintf(buf.data(), buf.size(), "%016llx", static_cast<unsigned long long>(v));
+  return buf.data();
+}
 }  // namespace
 
 Health::Health(const dds::Participant& participant, std::string service, std::string ns)
@@ -22,6 +35,7 @@ Health::Health(const dds::Participant& participant, std::string service, std::st
       service_(std::move(service)),
       ns_(std::move(ns)),
       host_(hostname()),
+      instance_(new_instance_id()),
       detail_("starting") {
   std::lock_guard<std::mutex> lock(mu_);
   publish_locked();
@@ -54,6 +68,7 @@ void Health::publish_locked() {
   m.ns = ns_.data();
   m.host = host_.data();
   m.pid = static_cast<uint32_t>(getpid());
+  m.instance = instance_.data();
   m.state = state_;
   m.detail = detail_.data();
   m.uptime = std::chrono::duration<double>(std::chrono::steady_clock::now() - start_).count();

@@ -22,11 +22,13 @@ class Health {
   Health& operator=(const Health&) = delete;
 
   void set(uint8_t state, const std::string& detail);
+  // The identity of this run of the service on /health: 16 random hex digits, new at every start.
+  const std::string& instance() const { return instance_; }
 
  private:
   void publish_locked();
   dds::Writer<msgs::Health> writer_;
-  std::string service_, ns_, host_, detail_;
+  std::string service_, ns_, host_, instance_, detail_;
   uint8_t state_ = msgs::health::kStarting;
   std::chrono::steady_clock::time_point start_ = std::chrono::steady_clock::now();
   std::mutex mu_;
