@@ -18,34 +18,51 @@
 #include "situated/dds/dds.hpp"
 #include "situated/msgs/topics.hpp"
 #include <stdexcept>
+#include <string_view>
 
 namespace situated::tools {
 
 namespace fs = std::filesystem;
 
 bool domain_in_use(int domain) {
-  constexpr auto kListen = std::chrono::milliseconds(400);
+  // Peers on loopback announce themselves within milliseconds: no other participant after
+  // kQuiet means no service. Another participant may be a reader only (`situated echo`,
+  // `status`, a recorder); its writers follow its announcement, so they are looked at for up to
+  // kListen before it is taken for one.
+  constexpr auto kQuiet = std::chrono::milliseconds(400);
+  constexpr auto kListen = std::chrono::milliseconds(2000);
+  const std::string_view health_type = msgs::topics::get(msgs::topics::kHealth).type_name;
   dds::Participant probe(static_cast<dds_domainid_t>(domain));
-  const dds_entity_t reader = dds_create_reader(probe.handle(), DDS_BUILTIN_TOPIC_DCPSPARTICIPANT, nullptr, nullptr);
-  if (reader < 0) return false;
-  const auto until = std::chrono::steady_clock::now() + kListen;
-  int others = 0;
-  while (std::chrono::steady_clock::now() < until && others == 0) {
+  dds_guid_t own;
+  if (dds_get_guid(probe.handle(), &own) != DDS_RETCODE_OK) return false;
+  const dds_entity_t participants = dds_create_reader(probe.handle(), DDS_BUILTIN_TOPIC_DCPSPARTICIPANT, nullptr, nullptr);
+  const dds_entity_t writers = dds_create_reader(probe.handle(), DDS_BUILTIN_TOPIC_DCPSPUBLICATION, nullptr, nullptr);
+  if (participants < 0 || writers < 0) return false;
+  const auto start = std::chrono::steady_clock::now();
+  while (std::chrono::steady_clock::now() - start < kListen) {
     std::this_thread::sleep_for(std::chrono::milliseconds(50));
-    void* samples[16] = {};
-    dds_sample_info_t infos[16];
-    const int n = dds_read(reader, samples, infos, 16, 16);
-    others = 0;
+    void* samples[64] = {};
+    dds_sample_info_t infos[64];
+    int n = dds_read(writers, samples, infos, 64, 64);
+    bool service = false;
+    for (int i = 0; i < n; ++i) {
+      const auto* w = static_cast<const dds_builtintopic_endpoint_t*>(samples[i]);
+      service = service || (infos[i].valid_data && infos[i].instance_state == DDS_IST_ALIVE && w->type_name != nullptr &&
+                            health_type == w->type_name && std::memcmp(&own, &w->participant_key, sizeof own) != 0);
+    }
+    if (n > 0) dds_return_loan(writers, samples, n);
+    if (service) return true;
+    n = dds_read(participants, samples, infos, 64, 64);
+    int others = 0;
     for (int i = 0; i < n; ++i) {
       const auto* p = static_cast<const dds_builtintopic_participant_t*>(samples[i]);
-      dds_guid_t own;
-      if (infos[i].valid_data && infos[i].instance_state == DDS_IST_ALIVE &&
-          dds_get_guid(probe.handle(), &own) == DDS_RETCODE_OK && std::memcmp(&own, &p->key, sizeof own) != 0)
+      if (infos[i].valid_data && infos[i].instance_state == DDS_IST_ALIVE && std::memcmp(&own, &p->key, sizeof own) != 0)
         ++others;
     }
-    if (n > 0) dds_return_loan(reader, samples, n);
+    if (n > 0) dds_return_loan(participants, samples, n);
+    if (others == 0 && std::chrono::steady_clock::now() - start >= kQuiet) return false;
   }
-  return others > 0;
+  return false;
 }
 
 int experiment_domain(int requested) {
@@ -61,7 +78,6 @@ int experiment_domain(int requested) {
 }
 
 ServiceSet::ServiceSet(const fs::path& out, int domain, bool lockstep) : log_dir_(out / "logs") {
-  fs::create_directories(log_dir_);
   common_ = {"--domain", std::to_string(domain)};
   if (lockstep) common_.push_back("--lockstep");
 }
@@ -73,6 +89,7 @@ double ServiceSet::now_s() {
 }
 
 void ServiceSet::start(const std::string& name, const std::vector<std::string>& args) {
+  fs::create_directories(log_dir_);  // with the first service: a set that starts none leaves no logs/
   std::vector<std::string> all = common_;
   all.insert(all.end(), args.begin(), args.end());
   launch::ProcessSpec spec = launch::service_spec(name, std::move(all), log_dir_.string());

@@ -18,11 +18,12 @@ namespace situated::tools {
 
 // The domain of an experiment: the one asked for, else one of its own from the PID (150-229),
 // so that experiments and tests running side by side never meet.
-// Skips domains where another participant answers (domain_in_use).
+// Skips domains where situated services run (domain_in_use).
 int experiment_domain(int requested);
 
-// True when a participant other than a probe of ours is on the domain: the probe listens for
-// the others' announcements for 0.4 s (peers on loopback answer within milliseconds).
+// True when a situated service runs on the domain: a participant other than the probe has a
+// /health writer (every service has one, in any namespace). Readers such as `situated echo` or
+// `situated status` do not count. 0.4 s when nothing else is on the domain, at most 2 s.
 bool domain_in_use(int domain);
 
 // Starts services with "--domain D [--lockstep]" and their logs in <out>/logs/<name>.log.
