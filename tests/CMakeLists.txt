@@ -90,7 +90,7 @@ situated_add_integration_test(integration_plan_test SOURCES integration/plan_tes
   LIBS situated_msgs situated_dds situated_launch situated_rnn
   DEPENDS situated chaotic_planner kohonen_encoder situator world_simulator sensor_driver branch_detector)
 
-situated_add_integration_test(integration_up_test SOURCES integration/up_test.cpp TIMEOUT 400
+situated_add_integration_test(integration_up_test SOURCES integration/up_test.cpp TIMEOUT 600
   LIBS situated_launch nlohmann_json::nlohmann_json
   DEPENDS situated chaotic_planner kohonen_encoder model_trainer situator world_simulator sensor_driver branch_detector)
 

@@ -158,3 +158,101 @@ TEST(Up, ScenarioServeRestartAndCleanStop) {
     }
   }
 }
+
+// The domain rule (domain 54): a reader on the domain (`situated echo`) does not keep `situated
+// up` off it; a running service does, and `situated scenario` waits for all seven services.
+TEST(Up, ReadersDoNotBlockTheDomainServicesDo) {
+  const fs::path out = out_dir("up_domain");
+  auto echo = start_situated(out, "echo.log", {"echo", "/plan", "--domain", "54", "--timeout", "120"});
+  std::this_thread::sleep_for(1s);  // it is on the domain before up looks
+  {
+    auto up = start_situated(out, "up_reader.log",
+                             {"up", "--workspace", "t-maze", "--domain", "54", "--run-dir", (out / "run").string(),
+                              "--status-every", "0"});
+    const auto log = [&] { return read_file(out / "up_reader.log"); };
+    // past the domain check: it says where it runs (then it probes the map and starts the services)
+    ASSERT_TRUE(wait_for([&] { return log().find("up: run directory") != std::string::npos || !up.running(); }, 60s)) << log();
+    EXPECT_TRUE(up.running()) << log();
+    EXPECT_EQ(log().find("in use"), std::string::npos) << log();
+    // SIGTERM: it stops at its next look at the services (after the probe, over a minute under ASan)
+    EXPECT_EQ(up.stop(std::chrono::milliseconds(240000)), 0) << log();
+  }
+  ASSERT_TRUE(echo.running()) << read_file(out / "echo.log");
+
+  auto driver = situated::test::start_service("sensor_driver", out, {"--domain", "54"});
+  ASSERT_TRUE(wait_for([&] { return read_file(out / "sensor_driver.log").find("ready") != std::string::npos; }, 30s));
+  auto up = start_situated(out, "up_service.log", {"up", "--workspace", "t-maze", "--domain", "54", "--run-dir",
+                                                   (out / "run2").string()});
+  EXPECT_EQ(up.wait(60s).value_or(-1), 1) << read_file(out / "up_service.log");
+  EXPECT_NE(read_file(out / "up_service.log").find("DDS domain 54 is in use"), std::string::npos)
+      << read_file(out / "up_service.log");
+  EXPECT_FALSE(fs::exists(out / "run2" / "logs")) << "no service was started";
+
+  auto scenario = start_situated(out, "scenario.log", {"scenario", "--workspace", "t-maze", "--domain", "54", "--wait", "3",
+                                                       "--run-dir", (out / "scenario").string()});
+  EXPECT_EQ(scenario.wait(60s).value_or(-1), 1) << read_file(out / "scenario.log");
+  const std::string said = read_file(out / "scenario.log");
+  EXPECT_NE(said.find("not on domain 54 after 3 s: world_simulator, branch_detector, kohonen_encoder, "
+                      "model_trainer, situator, chaotic_planner"),
+            std::string::npos)
+      << said;
+  echo.stop();
+}
+
+// `situated scenario` drives services started by hand with the parameters `situated up` gives
+// them (`up --print-services`), the way `up` drives its own (domain 55): the same trials and
+// goals, results printed and written; it starts and stops no service.
+TEST(Scenario, DrivesServicesStartedByHand) {
+  const fs::path out = out_dir("scenario_by_hand");
+  const std::vector<std::string> robot{"--workspace", "t-maze", "--trials", "49", "--set", "model_trainer.train.iterations=3000"};
+  std::vector<std::string> print{"up", "--print-services", "--run-dir", (out / "hand").string()};
+  print.insert(print.end(), robot.begin(), robot.end());
+  auto printer = start_situated(out, "services.txt", print);
+  ASSERT_EQ(printer.wait(30s).value_or(-1), 0) << read_file(out / "services.txt");
+  std::vector<situated::launch::Process> services;
+  std::stringstream lines(read_file(out / "services.txt"));
+  for (std::string line; std::getline(lines, line);) {
+    std::stringstream words(line);
+    std::string name, w;
+    words >> name;
+    std::vector<std::string> args{"--domain", "55", "--lockstep"};
+    while (words >> w) args.push_back(w == "\"\"" ? "" : w);
+    services.push_back(situated::test::start_service(name, out, args));
+  }
+  ASSERT_EQ(services.size(), 7u) << read_file(out / "services.txt");
+
+  std::vector<std::string> args{"scenario", "--domain", "55", "--tests", "1", "--goals", "1", "--serve", "0", "--run-dir",
+                                (out / "run").string(), "--status-every", "0"};
+  args.insert(args.end(), robot.begin(), robot.end());
+  auto scenario = start_situated(out, "scenario.log", args);
+  const auto log = [&] { return read_file(out / "scenario.log"); };
+  ASSERT_EQ(scenario.wait(300s).value_or(-1), 0) << log();
+  const std::string text = log();
+  EXPECT_NE(text.find("scenario: all 7 services ready"), std::string::npos) << text;
+  EXPECT_NE(text.find("the services run on the lock-step clock"), std::string::npos) << text;
+  EXPECT_NE(text.find("trial 1: 49 samples"), std::string::npos) << text;
+  EXPECT_NE(text.find("goals 1, success rate"), std::string::npos) << text;
+  EXPECT_NE(text.find("scenario: done; the services go on"), std::string::npos) << text;
+  for (const char* f : {"planning.json", "sequence.json", "graph.json"}) EXPECT_TRUE(fs::exists(out / "run" / f)) << f;
+  EXPECT_FALSE(fs::exists(out / "run" / "logs")) << "the scenario starts no service";
+  for (situated::launch::Process& s : services) EXPECT_TRUE(s.running()) << s.name() << " ended with the scenario";
+  // The state is the services': the trainer kept the scenario's samples in its own state_dir.
+  EXPECT_TRUE(fs::exists(out / "hand" / "state" / "trainer" / "dataset.rec"));
+
+  // --once: a run directory with results: printed, then only goals are served.
+  auto again = start_situated(out, "again.log", {"scenario", "--domain", "55", "--workspace", "t-maze", "--once", "--serve",
+                                                 "1", "--run-dir", (out / "run").string()});
+  EXPECT_EQ(again.wait(60s).value_or(-1), 0) << read_file(out / "again.log");
+  EXPECT_NE(read_file(out / "again.log").find("scenario: earlier run: goals 1, success rate"), std::string::npos)
+      << read_file(out / "again.log");
+  EXPECT_EQ(read_file(out / "again.log").find("learn: seed"), std::string::npos) << read_file(out / "again.log");
+
+  // A scenario for another workspace than the simulator's is refused, naming the option.
+  auto wrong = start_situated(out, "wrong.log", {"scenario", "--domain", "55", "--workspace", "paper-room", "--run-dir",
+                                                 (out / "wrong").string()});
+  EXPECT_EQ(wrong.wait(60s).value_or(-1), 1) << read_file(out / "wrong.log");
+  EXPECT_NE(read_file(out / "wrong.log").find("--workspace: paper-room, but the world simulator on domain 55 runs t-maze"),
+            std::string::npos)
+      << read_file(out / "wrong.log");
+  for (auto it = services.rbegin(); it != services.rend(); ++it) EXPECT_EQ(it->stop(), 0) << it->name();
+}

@@ -29,6 +29,7 @@ add_executable(situated
   status.cpp
   health_board.cpp
   up.cpp
+  scenario.cpp
   goal.cpp
   record.cpp
   replay.cpp

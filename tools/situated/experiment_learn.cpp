@@ -202,15 +202,40 @@ json learn::sequence_document(json sequence, const std::string& ws_path, const s
   return json{{"sequence", std::move(sequence)}, {"workspace_path", ws_path}, {"set", sets}};
 }
 
+std::vector<learn::ServiceCommand> learn::service_commands(
+    const LearnOptions& o, uint64_t seed, const fs::path& dir, const std::string& ws_path,
+    const std::vector<std::pair<std::string, std::vector<std::string>>>& extra) {
+  const std::vector<uint32_t> sizes = parse_size_list(o.trials, "--trials", 2);
+  const uint32_t codebook_after = o.codebook_after > 0 ? o.codebook_after : sizes.front();
+  const std::string s = std::to_string(seed);
+  std::vector<ServiceCommand> out;
+  auto add = [&](const std::string& name, const std::vector<std::string>& args) {
+    out.push_back({name, service_args(o.set, name, args)});
+  };
+  add("model_trainer", {"--state_dir", (dir / "state" / "trainer").string(), "--train_at", "", "--train.mode", o.train_mode,
+                        "--train.iterations", std::to_string(o.iterations), "--max_runs", std::to_string(o.max_runs),
+                        "--train.seed", s});
+  add("situator", {"--seed", s});
+  add("kohonen_encoder", {"--state_dir", (dir / "state" / "encoder").string(), "--train_after", std::to_string(codebook_after),
+                          "--train.seed", s});
+  for (const auto& [name, args] : extra) add(name, args);
+  add("branch_detector", {"--seed", s, "--wait_event_subscribers", "2"});
+  add("sensor_driver", {});
+  add("world_simulator", {"--workspace", ws_path, "--seed", s, "--range_finder.noise_sigma", std::to_string(o.noise_sigma),
+                          "--slip_sigma", std::to_string(o.slip_sigma)});
+  return out;
+}
+
 json learn::run_seed(const LearnOptions& o, uint64_t seed, const fs::path& dir, const std::string& ws_path,
                      dds::Participant& participant, int domain, const Hooks& hooks) {
   const std::vector<uint32_t> sizes = parse_size_list(o.trials, "--trials", 2);
-  fs::remove_all(dir / "state");  // a fresh robot: no samples, no map, no model
-  fs::create_directories(dir / "state");
-  const std::string s = std::to_string(seed);
+  if (!hooks.attach) {
+    fs::remove_all(dir / "state");  // a fresh robot: no samples, no map, no model
+    fs::create_directories(dir / "state");
+  }
   const uint32_t codebook_after = o.codebook_after > 0 ? o.codebook_after : sizes.front();
   std::cerr << "learn: seed " << seed << ", domain " << domain << ", trials " << o.trials << ", "
-            << o.train_mode << "\n";
+            << o.train_mode << (hooks.attach ? ", the services running there" : "") << "\n";
 
   namespace t = msgs::topics;
   dds::Writer<msgs::TrainRequest> train_out(participant, dds::ros_topic_name("", t::kTrainRequest),
@@ -231,22 +256,36 @@ json learn::run_seed(const LearnOptions& o, uint64_t seed, const fs::path& dir, 
 
   ServiceSet services(dir, domain, true);
   if (hooks.on_services) hooks.on_services(services);
-  services.start("model_trainer", service_args(o.set, "model_trainer", {"--state_dir", (dir / "state" / "trainer").string(), "--train_at", "",
-                                   "--train.mode", o.train_mode, "--train.iterations", std::to_string(o.iterations),
-                                   "--max_runs", std::to_string(o.max_runs), "--train.seed", s}));
-  services.start("situator", service_args(o.set, "situator", {"--seed", s}));
-  services.start("kohonen_encoder", service_args(o.set, "kohonen_encoder", {"--state_dir", (dir / "state" / "encoder").string(), "--train_after",
-                                     std::to_string(codebook_after), "--train.seed", s}));
-  // The learning services listen before the robot moves: nothing it senses is missed.
-  if (!train_out.wait_for_matched(1, 20s) || !cmd_out.wait_for_matched(1, 20s) || !look_out.wait_for_matched(1, 20s)) {
-    if (const std::string f = services.failure(); !f.empty()) throw std::runtime_error(f);
-    throw std::runtime_error("the model trainer or the situator did not come up");
+  if (hooks.attach) {
+    // The services run already: the learning services must hear the requests and be heard
+    // before the robot moves (a lock-step branch detector waits for the last reader, below).
+    const auto wait = std::chrono::milliseconds(static_cast<int64_t>(std::min(o.timeout, 1e6) * 1000.0));
+    if (!train_out.wait_for_matched(1, wait) || !cmd_out.wait_for_matched(1, wait) ||
+        !look_out.wait_for_matched(1, wait) || !obs.wait_matched(wait))
+      throw std::runtime_error("the model trainer, the situator or the Kohonen encoder is not on domain " +
+                               std::to_string(domain));
+    if (hooks.before_robot) hooks.before_robot();
+  } else {
+    const std::vector<ServiceCommand> commands = service_commands(o, seed, dir, ws_path, hooks.extra_services);
+    auto start = [&](const std::string& name) {
+      for (const ServiceCommand& c : commands)
+        if (c.name == name) services.start(c.name, c.args);
+    };
+    start("model_trainer");
+    start("situator");
+    start("kohonen_encoder");
+    // The learning services listen before the robot moves: nothing it senses is missed.
+    if (!train_out.wait_for_matched(1, 20s) || !cmd_out.wait_for_matched(1, 20s) || !look_out.wait_for_matched(1, 20s)) {
+      if (const std::string f = services.failure(); !f.empty()) throw std::runtime_error(f);
+      throw std::runtime_error("the model trainer or the situator did not come up");
+    }
+    for (const auto& extra : hooks.extra_services) start(extra.first);
+    if (hooks.before_robot) hooks.before_robot();
+    // The branch detector holds the robot until the encoder and the experiment's truth listen.
+    start("branch_detector");
+    start("sensor_driver");
+    start("world_simulator");
   }
-  for (const auto& [name, args] : hooks.extra_services) services.start(name, service_args(o.set, name, args));
-  services.start("branch_detector", service_args(o.set, "branch_detector", {"--seed", s, "--wait_event_subscribers", "1"}));
-  services.start("sensor_driver", service_args(o.set, "sensor_driver", {}));
-  services.start("world_simulator", service_args(o.set, "world_simulator", {"--workspace", ws_path, "--seed", s, "--range_finder.noise_sigma",
-                                     std::to_string(o.noise_sigma), "--slip_sigma", std::to_string(o.slip_sigma)}));
 
   json trials = json::array();
   for (size_t k = 0; k < sizes.size(); ++k) {
@@ -316,7 +355,7 @@ json learn::run_seed(const LearnOptions& o, uint64_t seed, const fs::path& dir, 
               {"domain", domain},
               {"codebook_after", codebook_after},
               {"events", obs.inputs.size()},
-              {"services_stopped_cleanly", clean},
+              {"services_stopped_cleanly", hooks.attach ? json(nullptr) : json(clean)},
               {"trials", trials},
               {"after", after}};
 }

@@ -485,6 +485,10 @@ void plot_fig11(const json& result, const graph::Graph& g, const workspace::Work
 
 }  // namespace
 
+std::vector<std::string> planner_args(const PlanOptions& o) {
+  return {"--search", o.search, "--replan", o.replan ? "true" : "false", "--cost.tau_max", std::to_string(o.tau_max)};
+}
+
 int run_plan(const PlanOptions& o, const PlanExtras& extras) {
   const std::string ws_path = workspace::resolve_workspace(o.learn.workspace, workspace::default_search_dirs()).string();
   const workspace::Workspace ws = workspace::load_workspace(ws_path);
@@ -500,16 +504,18 @@ int run_plan(const PlanOptions& o, const PlanExtras& extras) {
   std::ofstream(out / "graph.json") << graph::graph_file_json(probe.graph, ws_path, probe_cfg).dump() << "\n";
   const int domain = experiment_domain(o.learn.domain);
   dds::Participant participant(static_cast<dds_domainid_t>(domain));
-  TruePoses truth(participant);
+  // Attached, the truth is listened to only once the learning services are there: its
+  // /branch_event reader is the one a lock-step branch detector waits for (before_robot).
+  TruePoses truth(participant, extras.lockstep, !extras.attach);
   dds::Writer<msgs::Goal> goal_out(participant, dds::ros_topic_name("", msgs::topics::kGoal),
                                    msgs::topics::qos(msgs::topics::kGoal, true));
   learn::Hooks hooks;
-  std::vector<std::string> planner_args{"--search", o.search, "--replan", o.replan ? "true" : "false",
-                                        "--cost.tau_max", std::to_string(o.tau_max)};
-  hooks.extra_services.emplace_back("chaotic_planner", planner_args);
+  hooks.extra_services.emplace_back("chaotic_planner", planner_args(o));
   hooks.on_services = extras.on_services;
   hooks.truth = &truth;  // pumped with every Observer::pump
   hooks.on_pump = extras.on_pump;
+  hooks.attach = extras.attach;
+  hooks.before_robot = [&truth] { truth.listen(); };
   hooks.after_trials = [&](learn::Observer& obs, ServiceSet& services) {
     json r = run_pairs(o, probe.graph, reach, obs, services, truth, goal_out, o.learn.seed);
     if (extras.after_goals) {

@@ -5,6 +5,7 @@
 // program, and the true graph judges the route. Writes DIR/planning.json.
 #include <functional>
 #include <string>
+#include <vector>
 
 #include "experiment_learn.hpp"
 
@@ -31,14 +32,19 @@ struct PlanOptions {
 class ServiceSet;
 namespace learn { class Observer; }
 
-// What `situated up` adds to the planning run: supervision, status and serving goals after it.
+// What `situated up` and `situated scenario` add to the planning run: supervision, status and
+// serving goals after it.
 struct PlanExtras {
   std::function<void(ServiceSet&)> on_services;                 // before the services start
   std::function<void()> on_pump;                                // after every pump of the observer
   std::function<void(learn::Observer&, ServiceSet&)> after_goals;  // after the K goals, services still up
+  bool attach = false;    // drive the services running on the domain (start none, keep their state)
+  bool lockstep = true;   // their clock (a started set always runs lock-step)
 };
 
 int run_plan(const PlanOptions& o, const PlanExtras& extras = {});
+// The chaotic planner's parameters in a planning run (started with the learning services).
+std::vector<std::string> planner_args(const PlanOptions& o);
 void add_experiment_plan_command(CLI::App& experiment);
 
 }  // namespace situated::tools

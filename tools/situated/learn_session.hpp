@@ -99,6 +99,12 @@ class Observer {
     if (std::chrono::steady_clock::now() > deadline_) throw std::runtime_error("timeout");
   }
 
+  // Every reader has met its writer (the encoder, the situator and the trainer listen and speak).
+  bool wait_matched(std::chrono::milliseconds timeout) const {
+    return inputs_in_->wait_for_matched(1, timeout) && sits_in_->wait_for_matched(1, timeout) &&
+           models_in_->wait_for_matched(1, timeout) && replies_in_->wait_for_matched(1, timeout);
+  }
+
   template <class Pred>
   void pump_until(ServiceSet& services, Pred done) {
     while (!done()) pump(services);
@@ -135,6 +141,12 @@ struct Hooks {
   std::function<void()> on_pump;                                     // after every Observer::pump
   TruePoses* truth = nullptr;  // the experiment's reader of the truth: run_seed pumps it (else its own)
   std::function<nlohmann::json(Observer&, ServiceSet&)> after_trials;  // its result goes to "after"
+  // Once the learning services listen, just before the robot moves (its services start, or,
+  // attached, the branch detector is let go by a last /branch_event reader).
+  std::function<void()> before_robot;
+  // Drive the services already running on the domain (`situated scenario`): none is started or
+  // stopped and their state is left as it is; the ServiceSet given to the hooks is empty.
+  bool attach = false;
 };
 
 // The sensory-motor sequence the robot lived, [{seq, x, p, pose}] (pose: the true {x, y, yaw} of
@@ -144,8 +156,19 @@ nlohmann::json sequence_json(const Observer& obs);
 // workspace and the run's --set entries).
 nlohmann::json sequence_document(nlohmann::json sequence, const std::string& ws_path, const std::vector<std::string>& sets);
 
-// One seed of the protocol on `participant` (domain `domain`): services started, trials run,
-// hooks called, services stopped. Throws std::runtime_error on timeout or a dead service.
+// The services of a learning run and the parameters each is started with (besides --domain and
+// --lockstep), in the order they start: the learning services, `extra`, then the robot's.
+struct ServiceCommand {
+  std::string name;
+  std::vector<std::string> args;
+};
+std::vector<ServiceCommand> service_commands(const LearnOptions& o, uint64_t seed, const std::filesystem::path& dir,
+                                             const std::string& ws_path,
+                                             const std::vector<std::pair<std::string, std::vector<std::string>>>& extra);
+
+// One seed of the protocol on `participant` (domain `domain`): services started (or, with
+// hooks.attach, the running ones met), trials run, hooks called, services stopped. Throws
+// std::runtime_error on timeout or a dead service.
 nlohmann::json run_seed(const LearnOptions& o, uint64_t seed, const std::filesystem::path& dir, const std::string& ws_path,
                         dds::Participant& participant, int domain, const Hooks& hooks = {});
 

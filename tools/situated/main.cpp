@@ -20,6 +20,7 @@
 #include "status.hpp"
 #include "goal.hpp"
 #include "report.hpp"
+#include "scenario.hpp"
 #include "up.hpp"
 
 #include <exception>
@@ -33,6 +34,7 @@ int main(int argc, char** argv) {
   situated::tools::add_status_command(app);
   situated::tools::add_goal_command(app);
   situated::tools::add_up_command(app);
+  situated::tools::add_scenario_command(app);
   situated::tools::add_record_command(app);
   situated::tools::add_replay_command(app);
   CLI::App& map = situated::tools::add_group(app, "map", "Workspaces and maps");

@@ -23,13 +23,21 @@ namespace situated::tools {
 
 class TruePoses {
  public:
-  explicit TruePoses(const dds::Participant& p) {
+  // lockstep: the robot's clock (the ground truth is a sensor stream: reliable in lock-step
+  // only). Without `now`, nothing is read until listen(): its /branch_event reader is what a
+  // lock-step branch detector waiting for readers (wait_event_subscribers) counts.
+  explicit TruePoses(const dds::Participant& p, bool lockstep = true, bool now = true) : participant_(&p), lockstep_(lockstep) {
+    if (now) listen();
+  }
+  void listen() {
+    if (gt_) return;
     namespace t = msgs::topics;
-    gt_.emplace(p, dds::ros_topic_name("", t::kGroundTruth), recorder_qos(t::kGroundTruth, true));
-    ev_.emplace(p, dds::ros_topic_name("", t::kBranchEvent), recorder_qos(t::kBranchEvent, true));
-    plans_.emplace(p, dds::ros_topic_name("", t::kPlan), recorder_qos(t::kPlan, true));
+    gt_.emplace(*participant_, dds::ros_topic_name("", t::kGroundTruth), recorder_qos(t::kGroundTruth, lockstep_));
+    ev_.emplace(*participant_, dds::ros_topic_name("", t::kBranchEvent), recorder_qos(t::kBranchEvent, lockstep_));
+    plans_.emplace(*participant_, dds::ros_topic_name("", t::kPlan), recorder_qos(t::kPlan, lockstep_));
   }
   void pump() {
+    if (!gt_) return;
     gt_->take_each([&](const msgs::Odometry& m) {
       const double yaw = msgs::yaw_of(m.pose.pose.orientation);
       recent_.push_back({msgs::from_stamp(m.header.stamp), {m.pose.pose.position.x, m.pose.pose.position.y, yaw}});
@@ -101,6 +109,8 @@ class TruePoses {
   static constexpr size_t kKeep = 20000;  // scans of ground truth kept to match events with
   static constexpr size_t kKeepPending = 64;  // events waiting for their scan's ground truth
   static constexpr double kSameStamp = 1e-6;  // s: an event carries its scan's stamp exactly
+  const dds::Participant* participant_;
+  bool lockstep_;
   std::optional<dds::Reader<msgs::Odometry>> gt_;
   std::optional<dds::Reader<msgs::BranchEvent>> ev_;
   std::optional<dds::Reader<msgs::Plan>> plans_;

@@ -29,6 +29,11 @@ void Context::ready(const std::string& detail) const {
   if (health) health->set(msgs::health::kReady, detail);
 }
 
+void Context::waiting(const std::string& detail) const {
+  log->info("waiting: {}", detail);
+  if (health) health->set(msgs::health::kStarting, detail);
+}
+
 void Context::degraded(const std::string& detail) const {
   log->warn("degraded: {}", detail);
   if (health) health->set(msgs::health::kDegraded, detail);
@@ -63,7 +68,8 @@ int run_service(int argc, char** argv, const ServiceSpec& spec) {
   app.add_option("--config", config_path, "YAML file of parameters (flags override it)");
   app.add_option("--domain", domain, "DDS domain id (env SITUATED_DOMAIN)")->capture_default_str();
   app.add_option("--namespace", ns, "ROS namespace of the robot, e.g. /robot1");
-  app.add_flag("--lockstep", lockstep, "lock-step clock: reliable sensor streams, one step per command");
+  app.add_flag("--lockstep", lockstep, "lock-step clock: reliable sensor streams, one step per command (env SITUATED_LOCKSTEP=1)")
+      ->envname("SITUATED_LOCKSTEP");
   app.add_option("--log-level", log_level, "trace, debug, info, warn, error (env SPDLOG_LEVEL)");
   app.add_flag("--print-config", print_config, "print the effective parameters as YAML and exit");
 

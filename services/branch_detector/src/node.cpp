@@ -85,6 +85,10 @@ int run(service::Context& ctx, const NodeConfig& cfg) {
   if (ls) {
     ctx.log->info("lock-step: waiting for {} and {} reader(s) of {}", cmd.topic_name(), cfg.wait_event_subscribers,
                   events.topic_name());
+    // On /health meanwhile: the robot is held until its listeners are there (`situated scenario`
+    // waits for the services to be heard, then listens).
+    ctx.waiting(fmt::format("lock-step: the robot starts once a reader hears {} and {} hear {}", cmd.topic_name(),
+                            cfg.wait_event_subscribers, events.topic_name()));
     while (!ctx.shutdown.requested() &&
            !(cmd.wait_for_matched(1, 200ms) && events.wait_for_matched(cfg.wait_event_subscribers, 200ms))) {}
   }

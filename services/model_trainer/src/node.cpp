@@ -269,7 +269,8 @@ int run(service::Context& ctx, const NodeConfig& cfg) {
     });
   };
   in.on_data_available(on_inputs);
-  ctx.ready(fmt::format("{} -> {}, training at {} samples", in.topic_name(), model_out.topic_name(), cfg.train_at));
+  ctx.ready(fmt::format("{} -> {}, training {}", in.topic_name(), model_out.topic_name(),
+                        cfg.train_at.empty() ? "on request only" : "at " + cfg.train_at + " samples"));
   ctx.wait_for_shutdown();
   in.on_data_available([] {});
   requests.on_data_available([] {});

@@ -47,7 +47,7 @@ int run(service::Context& ctx, const NodeConfig& cfg) {
                                       msgs::topics::qos(msgs::topics::kRangeProfile, ctx.lockstep));
   // In lock-step mode nothing may be lost: subscribe to scans only once our output is heard.
   if (ctx.lockstep) {
-    ctx.log->info("lock-step: waiting for a subscriber of {}", out.topic_name());
+    ctx.waiting(fmt::format("lock-step: waiting for a reader of {}", out.topic_name()));
     while (!ctx.shutdown.requested() && !out.wait_for_matched(1, 200ms)) {}
   }
   dds::Reader<msgs::LaserScan> in(ctx.participant, ctx.topic(msgs::topics::kScan),

@@ -195,9 +195,10 @@ int run(service::Context& ctx, const NodeConfig& cfg) {
   auto wall0 = std::chrono::steady_clock::now();
 
   if (ls) {
-    ctx.log->info("lock-step: waiting for a {} reader and a {} writer", scan_out.topic_name(), cmd_in.topic_name());
+    ctx.waiting(fmt::format("lock-step, workspace {}: waiting for a reader of {} and a writer of {}", ws.name,
+                            scan_out.topic_name(), cmd_in.topic_name()));
     while (!ctx.shutdown.requested() && !(scan_out.wait_for_matched(1, 200ms) && cmd_in.wait_for_matched(1, 200ms))) {}
-    ctx.ready("lock-step");
+    ctx.ready("lock-step, workspace " + ws.name);
     // Each command answers the current scan: step, then publish the next scan, all in the
     // delivery thread of /cmd_vel (no thread hand-off per cycle). The main thread resends a
     // scan nobody answered and ends the run.
@@ -249,7 +250,7 @@ int run(service::Context& ctx, const NodeConfig& cfg) {
     }
     cmd_in.on_data_available([] {});
   } else {
-    ctx.ready(fmt::format("real time, {:.0f} ms period", rf.period * 1e3));
+    ctx.ready(fmt::format("real time, {:.0f} ms period, workspace {}", rf.period * 1e3, ws.name));
     auto next = std::chrono::steady_clock::now();
     const auto period = std::chrono::duration_cast<std::chrono::steady_clock::duration>(std::chrono::duration<double>(rf.period));
     while (!ctx.shutdown.requested() && !(limited && s.time >= cfg.max_sim_time)) {

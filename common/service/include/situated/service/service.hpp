@@ -32,6 +32,8 @@ struct Context {
   // Health on /health (and the log): the service is doing its job / something is wrong. The
   // skeleton publishes "starting" before run() and "stopped" after it, and a heartbeat.
   void ready(const std::string& detail) const;
+  // Still starting, and why: e.g. a lock-step service waiting for its peers before it starts.
+  void waiting(const std::string& detail) const;
   void degraded(const std::string& detail) const;
   Health* health = nullptr;
 };
