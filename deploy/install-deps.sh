@@ -1,11 +1,18 @@
 #!/usr/bin/env bash
-# Installs every Debian 12 package situated needs to build, test and run.
-# Idempotent: packages already present are left alone. Run as root (or with sudo).
-#   deploy/install-deps.sh            build + run + test dependencies
-#   deploy/install-deps.sh --bench    also the benchmark peers (libtorch-dev, large)
+# Installs the Debian 12 packages situated needs, by sets. Idempotent: packages already present
+# are left alone. Run as root (or with sudo).
+#   deploy/install-deps.sh                 build + run + test (what the README's commands need)
+#   deploy/install-deps.sh --bench         the same and the benchmark peers (libtorch-dev, large)
+#   deploy/install-deps.sh --build --run   only the sets named:
+#     --build    compile the services and the situated tool (compilers, CMake, -dev packages)
+#     --run      run them (the shared libraries only: the runtime Docker image)
+#     --test     build and run the tests and benchmarks (GoogleTest, Google Benchmark, matplotlib,
+#                docker-compose for the compose lint, Node.js and tools/mcap-check's npm packages)
+#     --bench    the benchmark peers (libtorch-dev)
+#     --docker   a Docker engine for deploy/docker/check.sh (docker.io, debootstrap, docker-compose)
 set -euo pipefail
 
-PACKAGES=(
+BUILD=(
   build-essential cmake ninja-build pkg-config git
   cyclonedds-dev cyclonedds-tools
   libeigen3-dev
@@ -13,15 +20,45 @@ PACKAGES=(
   libspdlog-dev libfmt-dev
   libcli11-dev libyaml-cpp-dev nlohmann-json3-dev
   libpng-dev zlib1g-dev
+)
+# What the binaries link against (ldd of build/release/bin/*), nothing else.
+RUN=(
+  libddsc0debian
+  libprotobuf32
+  libspdlog1.10 libfmt9
+  libyaml-cpp0.7
+  libpng16-16 zlib1g
+)
+TEST=(
   libgtest-dev libgmock-dev libbenchmark-dev
   python3-matplotlib python3-numpy
   iproute2 procps
   docker-compose            # lints docker-compose.yml in the tests (no engine is needed)
   nodejs npm                # tools/mcap-check: the reference MCAP reader (@mcap/core) in the tests
 )
-if [[ "${1:-}" == "--bench" ]]; then
-  PACKAGES+=(libtorch-dev)
-fi
+BENCH=(libtorch-dev)
+DOCKER=(docker.io debootstrap docker-compose)
+
+want_build=0 want_run=0 want_test=0 want_bench=0 want_docker=0 named=0
+for arg in "$@"; do
+  case "$arg" in
+    --build) want_build=1 named=1 ;;
+    --run) want_run=1 named=1 ;;
+    --test) want_test=1 named=1 ;;
+    --bench) want_bench=1 ;;
+    --docker) want_docker=1 named=1 ;;
+    -h|--help) sed -n '2,12p' "$0" | sed 's/^# \{0,1\}//'; exit 0 ;;
+    *) echo "install-deps: unknown option '$arg' (--build, --run, --test, --bench, --docker, --help)" >&2; exit 2 ;;
+  esac
+done
+if [[ $named -eq 0 ]]; then want_build=1 want_run=1 want_test=1; fi
+
+PACKAGES=()
+[[ $want_build -eq 1 ]] && PACKAGES+=("${BUILD[@]}")
+[[ $want_run -eq 1 ]] && PACKAGES+=("${RUN[@]}")
+[[ $want_test -eq 1 ]] && PACKAGES+=("${TEST[@]}")
+[[ $want_bench -eq 1 ]] && PACKAGES+=("${BENCH[@]}")
+[[ $want_docker -eq 1 ]] && PACKAGES+=("${DOCKER[@]}")
 
 SUDO=""
 if [[ $(id -u) -ne 0 ]]; then SUDO="sudo"; fi
@@ -31,6 +68,7 @@ for p in "${PACKAGES[@]}"; do
   # A nodejs that bundles npm (NodeSource's) conflicts with Debian's npm package: an npm
   # command is enough.
   if [[ "$p" == npm ]] && command -v npm >/dev/null; then continue; fi
+  if [[ " ${missing[*]} " == *" $p "* ]]; then continue; fi
   if ! dpkg-query -W -f='${Status}' "$p" 2>/dev/null | grep -q "install ok installed"; then
     missing+=("$p")
   fi
@@ -46,6 +84,7 @@ else
   echo "install-deps: done"
 fi
 
+[[ $want_test -eq 1 ]] || exit 0
 # The node packages of tools/mcap-check, exactly as package-lock.json pins them (as the
 # invoking user, not root). npm ci again only when the lock file changed since the last one.
 MCAP_CHECK="$(cd "$(dirname "$0")/.." && pwd)/tools/mcap-check"
