@@ -1,77 +1,135 @@
-# situated on Docker (issue 6): one container per service, all from one image
-# (deploy/docker/Dockerfile), real time (no --lockstep), DDS on the host's loopback.
+# situated on Docker: one container per service, all from one image (deploy/docker/Dockerfile),
+# and a one-shot `scenario` container that drives them through the scenario of `situated up`:
+# learning at 49, 102 and 193 samples with test travels, then goals planned and executed, the
+# results printed (docker compose logs scenario) and written to the volume situated-results;
+# then it keeps serving goals. DDS stays on the host's loopback (network_mode: host), so
+# `situated status`, `echo`, `goal` on the host (same domain) see the services.
 #
-#   docker-compose build                    # the image situated:latest (several minutes on 2 cores)
-#   docker-compose up -d                    # the seven services
-#   docker-compose run --rm status          # `situated status`: one line per service (profile "tools")
-#   docker-compose logs -f branch_detector
-#   SITUATED_DOMAIN=5 SPDLOG_LEVEL=debug docker-compose up -d
+#   docker compose up -d                        (Debian 12's compose 1.29: docker-compose up -d)
+#   docker compose logs -f scenario             the scenario's results, then the plans of goals
+#   situated status                             on the host: one line per service
+#   docker compose run --rm situated status     the same from the image (profile "tools")
+#   docker compose run --rm situated goal --event 150 --sequence /situated/results/sequence.json
+#   SITUATED_LOCKSTEP=0 docker compose up -d    real time (the robot at its own pace: ~7 min to
+#                                               49 samples) instead of lock-step (~1 min in all)
+#   SITUATED_DOMAIN=5 docker compose up -d      another DDS domain
+#   docker compose down -v                      stop, and forget the robot's state and results
 #
-# Parameters: deploy/config/<service>.yaml (mounted read-only; edit, then `docker-compose restart`).
-# The Kohonen encoder's and the model trainer's state (profiles, codebook, dataset, checkpoint)
-# lives in the named volume situated-state, under /situated/state/<service>.
-# network_mode: host, so that the services (and `situated` on the host, same domain) meet on
-# the host's lo interface, as deploy/cyclonedds-loopback.xml asks.
-version: "3.8"
+# Parameters: deploy/config/<service>.yaml (mounted read-only; edit, then `docker compose
+# restart`): the parameters `situated up` starts the services with, so that the scenario here
+# is the one of `situated up`. State: the Kohonen encoder's and the model trainer's (profiles,
+# codebook, dataset, checkpoint) in the volume situated-state, kept across restarts; the
+# scenario's results in situated-results (a second `up` finds them, prints them and serves goals
+# on the state the services kept: --once).
+# Health: every container's check is `situated status --service <its service>` (/health).
 
 x-situated: &situated
   image: situated:latest
   build:
     context: .
     dockerfile: deploy/docker/Dockerfile
+    network: host
   network_mode: host
+  init: true
   working_dir: /situated
   restart: unless-stopped
   environment:
-    CYCLONEDDS_URI: file:///situated/deploy/cyclonedds-loopback.xml
+    SITUATED_DOMAIN: ${SITUATED_DOMAIN:-0}
+    SITUATED_LOCKSTEP: ${SITUATED_LOCKSTEP:-1}
     SPDLOG_LEVEL: ${SPDLOG_LEVEL:-info}
   volumes:
-    - ./deploy/cyclonedds-loopback.xml:/situated/deploy/cyclonedds-loopback.xml:ro
     - ./deploy/config:/situated/deploy/config:ro
 
 x-situated-stateful: &situated-stateful
   <<: *situated
   volumes:
-    - ./deploy/cyclonedds-loopback.xml:/situated/deploy/cyclonedds-loopback.xml:ro
     - ./deploy/config:/situated/deploy/config:ro
     - situated-state:/situated/state
+
+x-health: &health
+  interval: 10s
+  timeout: 10s
+  retries: 3
+  start_period: 30s
 
 services:
   world_simulator:
     <<: *situated
-    command: ["build/release/bin/world_simulator", "--config", "/situated/deploy/config/world_simulator.yaml", "--domain", "${SITUATED_DOMAIN:-0}"]
+    command: ["/situated/bin/world_simulator", "--config", "/situated/deploy/config/world_simulator.yaml"]
+    healthcheck:
+      <<: *health
+      test: ["CMD", "situated", "status", "--service", "world_simulator", "--wait", "5"]
 
   sensor_driver:
     <<: *situated
-    command: ["build/release/bin/sensor_driver", "--config", "/situated/deploy/config/sensor_driver.yaml", "--domain", "${SITUATED_DOMAIN:-0}"]
+    command: ["/situated/bin/sensor_driver", "--config", "/situated/deploy/config/sensor_driver.yaml"]
+    healthcheck:
+      <<: *health
+      test: ["CMD", "situated", "status", "--service", "sensor_driver", "--wait", "5"]
 
   branch_detector:
     <<: *situated
-    command: ["build/release/bin/branch_detector", "--config", "/situated/deploy/config/branch_detector.yaml", "--domain", "${SITUATED_DOMAIN:-0}"]
+    command: ["/situated/bin/branch_detector", "--config", "/situated/deploy/config/branch_detector.yaml"]
+    healthcheck:
+      <<: *health
+      test: ["CMD", "situated", "status", "--service", "branch_detector", "--wait", "5"]
 
   kohonen_encoder:
     <<: *situated-stateful
-    command: ["build/release/bin/kohonen_encoder", "--config", "/situated/deploy/config/kohonen_encoder.yaml", "--domain", "${SITUATED_DOMAIN:-0}"]
+    command: ["/situated/bin/kohonen_encoder", "--config", "/situated/deploy/config/kohonen_encoder.yaml"]
+    healthcheck:
+      <<: *health
+      test: ["CMD", "situated", "status", "--service", "kohonen_encoder", "--wait", "5"]
 
   model_trainer:
     <<: *situated-stateful
-    command: ["build/release/bin/model_trainer", "--config", "/situated/deploy/config/model_trainer.yaml", "--domain", "${SITUATED_DOMAIN:-0}"]
+    command: ["/situated/bin/model_trainer", "--config", "/situated/deploy/config/model_trainer.yaml"]
+    healthcheck:
+      <<: *health
+      test: ["CMD", "situated", "status", "--service", "model_trainer", "--wait", "5"]
 
   situator:
     <<: *situated
-    command: ["build/release/bin/situator", "--config", "/situated/deploy/config/situator.yaml", "--domain", "${SITUATED_DOMAIN:-0}"]
+    command: ["/situated/bin/situator", "--config", "/situated/deploy/config/situator.yaml"]
+    healthcheck:
+      <<: *health
+      test: ["CMD", "situated", "status", "--service", "situator", "--wait", "5"]
 
   chaotic_planner:
     <<: *situated
-    command: ["build/release/bin/chaotic_planner", "--config", "/situated/deploy/config/chaotic_planner.yaml", "--domain", "${SITUATED_DOMAIN:-0}"]
+    command: ["/situated/bin/chaotic_planner", "--config", "/situated/deploy/config/chaotic_planner.yaml"]
+    healthcheck:
+      <<: *health
+      test: ["CMD", "situated", "status", "--service", "chaotic_planner", "--wait", "5"]
 
-  # Not a service: `docker-compose run --rm status` (exit 0 when every service is ready).
-  # Only started when asked for (profile "tools"; `docker-compose up` leaves it alone).
-  status:
+  # Not a service: the scenario, once (restart "no"). It waits for the seven services on /health
+  # and reads their clock from the world simulator's; under lock-step the branch detector holds
+  # the robot until the scenario listens (the robot's services are "starting" until then). Then
+  # it serves goals until stopped.
+  scenario:
+    <<: *situated
+    restart: "no"
+    depends_on: [world_simulator, sensor_driver, branch_detector, kohonen_encoder, model_trainer, situator, chaotic_planner]
+    command: ["/situated/bin/situated", "scenario", "--run-dir", "/situated/results", "--once", "--serve", "-1",
+              "--status-every", "0"]
+    volumes:
+      - ./deploy/config:/situated/deploy/config:ro
+      - situated-results:/situated/results
+    healthcheck:
+      test: ["NONE"]
+
+  # Not a service: the situated tool, `docker compose run --rm situated SUBCOMMAND ...` (status,
+  # echo, goal; the scenario's results under /situated/results). Profile "tools": `up` leaves it.
+  situated:
     <<: *situated
     profiles: ["tools"]
     restart: "no"
-    command: ["build/release/bin/situated", "status", "--domain", "${SITUATED_DOMAIN:-0}"]
+    entrypoint: ["/situated/bin/situated"]
+    command: ["status"]
+    volumes:
+      - ./deploy/config:/situated/deploy/config:ro
+      - situated-results:/situated/results
 
 volumes:
   situated-state:
+  situated-results:

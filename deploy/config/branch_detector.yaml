@@ -4,6 +4,8 @@
 # /situated/deploy/config and starts `branch_detector --config /situated/deploy/config/branch_detector.yaml`).
 # Command-line flags (--PARAM VALUE, --domain, --namespace, --lockstep) override this file.
 # Empty strings are written "" (a bare empty value is YAML null and is rejected).
+# Differs from the defaults as `situated up` starts the branch detector: under lock-step it holds
+# the robot until two readers hear /branch_event (the Kohonen encoder and the scenario).
 
 speed: 0.3  # m/s, forward speed (paper: 0.3)
 k_p: 0.3  # m/s per rad, gain of eq. (1) V_dif = k_p * theta_f
@@ -27,7 +29,7 @@ slow_distance: 0.7  # m, below this forward range the speed ramps down
 min_speed_fraction: 0.3  # fraction of speed kept at the terminal range
 branch_probability: 0.5  # p(x = 1) of the random wandering policy (paper: 0.5)
 seed: 1  # seed of the random wandering policy
-wait_event_subscribers: 0  # lock-step: wait for this many /branch_event readers before starting
+wait_event_subscribers: 2  # lock-step: wait for this many /branch_event readers before starting
 odom_wait: 2  # s, lock-step: how long a profile waits for odometry of its time
 plan_wait: 5  # s, while a goal is active the robot stops after each event this long at most for /plan (0: never)
 plan_steps_terminals: true  # a terminal point takes (and ignores) the plan's next entry

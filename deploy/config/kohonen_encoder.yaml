@@ -4,7 +4,8 @@
 # /situated/deploy/config and starts `kohonen_encoder --config /situated/deploy/config/kohonen_encoder.yaml`).
 # Command-line flags (--PARAM VALUE, --domain, --namespace, --lockstep) override this file.
 # Empty strings are written "" (a bare empty value is YAML null and is rejected).
-# Differs from the defaults only in state_dir: the situated-state volume of docker-compose.yml.
+# Differs from the defaults as `situated up` starts the encoder (train_after: the first trial
+# size, 49) and in state_dir: the situated-state volume of docker-compose.yml.
 
 lattice.dims: 3  # l, dimensions of the Kohonen lattice (paper: 3)
 lattice.side: 6  # m, nodes per side (paper: 6)
@@ -17,7 +18,7 @@ train.alpha1: 0.01  # learning rate at the end (online rule)
 train.sigma0: 3  # lattice units, neighbourhood width at the start
 train.sigma1: 0.5  # lattice units, neighbourhood width at the end
 train.seed: 1  # seeds the random initialisation and the shuffles
-train_after: 100  # profiles collected before the map is trained
+train_after: 49  # profiles collected before the map is trained
 encoding.address_lo: 0.1  # sigmoid-range value of lattice coordinate 0
 encoding.address_hi: 0.9  # sigmoid-range value of lattice coordinate m-1
 encoding.distance_scale: 5  # m, travel distance mapped to address_hi

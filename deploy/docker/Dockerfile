@@ -1,28 +1,55 @@
-# situated: one image for every service (issue 6). Build context: the repository root,
-#   docker build -f deploy/docker/Dockerfile -t situated .      (or: docker-compose build)
-# The .dockerignore at the repository root keeps build/ and runs/ out of the context: a host
-# build tree would carry a CMakeCache.txt made for another source directory.
-FROM debian:12
+# situated: one image for every service and the situated tool. Build context: the repository root,
+#   docker build --network host -f deploy/docker/Dockerfile -t situated:latest .   (or: docker compose build)
+# Three stages, for the classic builder (docker-compose 1.29) as for BuildKit:
+#   runtime-base  Debian 12, the shared libraries (install-deps.sh --run), the workspaces, the
+#                 services' configs and the loopback DDS config: no compiler, no test tools
+#   build         the build set (install-deps.sh --build) and the release build of the seven
+#                 services and the situated tool only (no tests, no benchmarks)
+#   runtime       runtime-base with the binaries of build in /situated/bin (the default target)
+# deploy/docker/Dockerfile.prebuilt puts binaries built elsewhere (CI's build/release/bin) on
+# runtime-base instead of compiling them again (deploy/docker/check.sh --binaries DIR).
+# The .dockerignore at the repository root keeps build/, runs/ and .git out of the context.
+# FROM debian:12: with no registry, deploy/docker/check.sh makes it with debootstrap.
 
+FROM debian:12 AS runtime-base
 ENV DEBIAN_FRONTEND=noninteractive
+# The Debian packages first, in their own layer: rebuilt only when install-deps.sh changes. As
+# root the script calls apt-get directly; it runs apt-get update itself and installs with
+# --no-install-recommends.
+COPY deploy/install-deps.sh /tmp/install-deps.sh
+RUN bash /tmp/install-deps.sh --run && rm -rf /var/lib/apt/lists/* /tmp/install-deps.sh
 WORKDIR /situated
+COPY deploy/cyclonedds-loopback.xml deploy/cyclonedds-loopback.xml
+COPY deploy/workspaces deploy/workspaces
+COPY deploy/config deploy/config
+# Every process of the image uses the loopback DDS configuration (with network_mode: host, lo
+# is the host's); the same is compiled in, this one can be mounted over.
+ENV CYCLONEDDS_URI=file:///situated/deploy/cyclonedds-loopback.xml
+ENV PATH=/situated/bin:$PATH
+# state/: the Kohonen encoder's and the model trainer's (named volume situated-state);
+# results/: the scenario's (named volume situated-results).
+RUN mkdir -p bin state results
+CMD ["situated", "--help"]
 
-# The Debian packages first, in their own layer: rebuilt only when install-deps.sh changes.
-# As root the script calls apt-get directly (no sudo); it runs apt-get update itself and
-# installs with --no-install-recommends.
-COPY deploy/install-deps.sh /situated/deploy/install-deps.sh
-RUN bash deploy/install-deps.sh && rm -rf /var/lib/apt/lists/*
-
+FROM debian:12 AS build
+ENV DEBIAN_FRONTEND=noninteractive
+COPY deploy/install-deps.sh /tmp/install-deps.sh
+RUN bash /tmp/install-deps.sh --build && rm -rf /var/lib/apt/lists/*
+# The sources at /situated, as in the runtime image (the situated tool keeps its source
+# directory for the plot scripts; workspaces are found under deploy/workspaces of the working
+# directory).
+WORKDIR /situated
 COPY . /situated
 # rm -rf build: never configure over a host build tree, even from a context without .dockerignore.
 RUN rm -rf build \
- && cmake --preset release \
- && cmake --build --preset release \
- && test -x build/release/bin/world_simulator && test -x build/release/bin/situated
+ && cmake --preset release -DSITUATED_BUILD_TESTS=OFF -DSITUATED_BUILD_BENCH=OFF >/dev/null \
+ && cmake --build --preset release --target situated world_simulator sensor_driver branch_detector \
+      kohonen_encoder model_trainer situator chaotic_planner \
+ && mkdir -p /out \
+ && cd build/release/bin \
+ && cp situated world_simulator sensor_driver branch_detector kohonen_encoder model_trainer situator chaotic_planner /out/ \
+ && strip /out/*
 
-# Every process of the image uses the loopback DDS configuration (docker-compose.yml mounts
-# deploy/cyclonedds-loopback.xml over this path read-only; with network_mode: host, lo is the host's).
-ENV CYCLONEDDS_URI=file:///situated/deploy/cyclonedds-loopback.xml
-ENV PATH=/situated/build/release/bin:$PATH
-
-CMD ["build/release/bin/situated", "--help"]
+FROM runtime-base AS runtime
+COPY --from=build /out/ /situated/bin/
+RUN situated --help >/dev/null && world_simulator --help >/dev/null

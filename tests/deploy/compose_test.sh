@@ -1,14 +1,18 @@
 #!/usr/bin/env bash
-# Checks the Docker deployment (issue 6) without a Docker engine:
+# Checks the Docker deployment without a Docker engine (deploy/docker/check.sh runs it for real):
 #   1. docker-compose.yml is valid: `docker-compose config` when docker-compose is installed,
 #      else a YAML parse with /usr/bin/python3 + python3-yaml, else skipped (with a message);
-#   2. every compose service that runs with --config runs build/release/bin/<service> with
-#      /situated/deploy/config/<service>.yaml, and that file exists; services without --config
-#      must sit in a profile (tools such as `status`, not started by `docker-compose up`);
+#   2. every compose service that runs with --config runs /situated/bin/<service> with
+#      /situated/deploy/config/<service>.yaml, and that file exists, restarts unless-stopped and
+#      has a health check `situated status --service <service>`; a service without --config runs
+#      the situated tool and is not restarted (the one-shot scenario, tools in a profile);
 #      every host path mounted from ./ exists; every deploy/config/*.yaml has a compose service;
 #   3. each deploy/config/<service>.yaml loads: `<service> --config FILE --print-config` exits 0
 #      and prints exactly the parameters and values of the file, and the file holds every
-#      parameter the binary has (the key set of `<service> --print-config`).
+#      parameter the binary has (the key set of `<service> --print-config`);
+#   4. the configs are the robot of `situated up` (so the compose scenario is up's): every
+#      parameter `situated up --print-services` gives a service has that value in its file
+#      (state_dir aside, the workspace by name).
 # Usage: tests/deploy/compose_test.sh BIN_DIR [REPO_DIR]   (REPO_DIR: default, this script's ../..)
 # Exits non-zero on any failure.
 set -uo pipefail
@@ -64,24 +68,45 @@ import os, shlex, sys, yaml
 compose, repo = sys.argv[1], sys.argv[2]
 doc = yaml.safe_load(open(compose))
 bad = False
+def err(msg):
+    global bad
+    print(msg, file=sys.stderr)
+    bad = True
 for name, svc in doc["services"].items():
     cmd = svc.get("command", [])
     if isinstance(cmd, str):
         cmd = shlex.split(cmd)
+    entry = svc.get("entrypoint", [])
+    if isinstance(entry, str):
+        entry = shlex.split(entry)
     cfg = cmd[cmd.index("--config") + 1] if "--config" in cmd and cmd.index("--config") + 1 < len(cmd) else ""
-    binary = cmd[0] if cmd else ""
+    binary = (entry or cmd or [""])[0]
     print(f"{name}|{cfg}|{binary}|{1 if svc.get('profiles') else 0}")
+    restart = str(svc.get("restart", "no"))
+    test = (svc.get("healthcheck") or {}).get("test", [])
+    if cfg:
+        if restart != "unless-stopped":
+            err(f"service {name}: restart {restart}, expected unless-stopped")
+        if test[:5] != ["CMD", "situated", "status", "--service", name]:
+            err(f"service {name}: health check {test}, expected CMD situated status --service {name} ...")
+    else:
+        if binary != "/situated/bin/situated":
+            err(f"service {name}: no --config and runs {binary}, not the situated tool")
+        if restart != "no":
+            err(f"service {name}: a one-shot tool with restart {restart}, expected \"no\"")
+    if svc.get("network_mode") != "host":
+        err(f"service {name}: network_mode {svc.get('network_mode')}, expected host (DDS on the host's loopback)")
     for v in svc.get("volumes", []):
         src = v.split(":")[0] if isinstance(v, str) else str(v.get("source", ""))
         if src.startswith("./") and not os.path.exists(os.path.join(repo, src)):
-            print(f"service {name}: mounted host path {src} does not exist", file=sys.stderr)
-            bad = True
+            err(f"service {name}: mounted host path {src} does not exist")
     build = svc.get("build")
     if isinstance(build, dict):
         df = os.path.join(repo, build.get("context", "."), build.get("dockerfile", "Dockerfile"))
         if not os.path.isfile(df):
-            print(f"service {name}: no Dockerfile {df}", file=sys.stderr)
-            bad = True
+            err(f"service {name}: no Dockerfile {df}")
+        if build.get("network") != "host":
+            err(f"service {name}: build.network {build.get('network')}, expected host (apt in the build)")
 sys.exit(1 if bad else 0)
 PYEOF
   ); then
@@ -110,18 +135,18 @@ declare -A in_compose=()
 while IFS='|' read -r name cfg binary profiled; do
   [[ -n "$name" ]] || continue
   if [[ -z "$cfg" ]]; then
-    if [[ "$profiled" == 1 ]]; then
-      pass "service $name: a tool in a profile, no config needed"
+    if [[ "$binary" == */situated ]]; then
+      pass "service $name: the situated tool$([[ "$profiled" == 1 ]] && echo ' in a profile'), no config needed"
     else
-      fail "service $name: no --config on its command and not in a profile"
+      fail "service $name: no --config on its command and it does not run the situated tool"
     fi
     continue
   fi
   in_compose[$name]=1
   [[ "$cfg" == "/situated/deploy/config/$name.yaml" ]] \
     || fail "service $name: --config $cfg, expected /situated/deploy/config/$name.yaml"
-  [[ "$binary" == "build/release/bin/$name" ]] \
-    || fail "service $name: runs $binary, expected build/release/bin/$name"
+  [[ "$binary" == "/situated/bin/$name" ]] \
+    || fail "service $name: runs $binary, expected /situated/bin/$name"
   if [[ -f "$CONFIG_DIR/$name.yaml" ]]; then
     pass "service $name: deploy/config/$name.yaml exists"
   else
@@ -168,6 +193,45 @@ for f in "${configs[@]}"; do
     fail "deploy/config/$svc.yaml: parameters differ from $svc --print-config (< file, > binary):"$'\n'"$d"
   fi
 done
+
+# --- 4. the configs are the robot of `situated up` ----------------------------------------------
+# `situated up --print-services`: "NAME --param value ..." per service; each value must be the
+# file's (numbers compared as numbers: 0.000000 is 0), state_dir aside (a path of the run
+# directory there, of the volume here), the workspace by name.
+if [[ ! -x "$BIN_DIR/situated" ]]; then
+  fail "no $BIN_DIR/situated: the configs are not compared with situated up"
+elif ! up_services=$(cd "$REPO_DIR" && "$BIN_DIR/situated" up --print-services 2>&1); then
+  fail "situated up --print-services: $up_services"
+else
+  while read -r svc args; do
+    [[ -n "$svc" ]] || continue
+    f="$CONFIG_DIR/$svc.yaml"
+    if [[ ! -f "$f" ]]; then
+      fail "situated up starts $svc, which has no deploy/config/$svc.yaml"
+      continue
+    fi
+    printed=$("$BIN_DIR/$svc" --config "$f" --print-config 2>&1 | normalise)
+    read -r -a words <<<"$args"
+    mismatched=0
+    for ((i = 0; i + 1 < ${#words[@]}; i += 2)); do
+      key=${words[i]#--}
+      want=${words[i + 1]}
+      [[ "$want" == '""' ]] && want=""
+      [[ "$key" == state_dir ]] && continue
+      have=$(grep -m1 "^$key=" <<<"$printed" | cut -d= -f2-)
+      if [[ "$key" == workspace ]]; then
+        want=$(basename "$want"); want=${want%%.*}
+      fi
+      if [[ "$have" == "$want" ]] || { [[ "$have" =~ ^-?[0-9.eE+-]+$ && "$want" =~ ^-?[0-9.eE+-]+$ ]] &&
+                                          awk -v a="$have" -v b="$want" 'BEGIN { exit !(a + 0 == b + 0) }'; }; then
+        continue
+      fi
+      fail "deploy/config/$svc.yaml: $key is '$have', situated up starts $svc with '$want'"
+      mismatched=1
+    done
+    [[ $mismatched -eq 0 ]] && pass "deploy/config/$svc.yaml: every parameter situated up gives $svc"
+  done <<<"$up_services"
+fi
 
 if [[ $failures -gt 0 ]]; then
   echo "compose_test: $failures failure(s)"
