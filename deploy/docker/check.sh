@@ -29,7 +29,7 @@ PROJECT=situated-check
 BINS=(situated world_simulator sensor_driver branch_detector kohonen_encoder model_trainer situator chaotic_planner)
 SERVICES=(world_simulator sensor_driver branch_detector kohonen_encoder model_trainer situator chaotic_planner)
 
-usage() { sed -n '2,20p' "${BASH_SOURCE[0]}" | sed 's/^# \{0,1\}//'; }
+usage() { sed -n '2,21p' "${BASH_SOURCE[0]}" | sed 's/^# \{0,1\}//'; }
 while [[ $# -gt 0 ]]; do
   case "$1" in
     --binaries) BINARIES=${2:?--binaries: a directory}; shift 2 ;;

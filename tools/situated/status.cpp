@@ -75,7 +75,7 @@ void add_status_command(CLI::App& app) {
         if (std::find(known.begin(), known.end(), name) != known.end()) return "";
         std::string list;
         for (const std::string& k : known) list += (list.empty() ? "" : ", ") + k;
-        return "--service: '" + name + "' is not a service (" + list + ")";
+        return "'" + name + "' is not a service (" + list + ")";
       });
   c->add_flag("--follow", o->follow, "while listening, print a line as each service is heard and as its state changes");
   set_action(*c, [o] { return run_status(*o); });
