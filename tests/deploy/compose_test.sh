@@ -119,10 +119,15 @@ else
     /^[^ #]/ { in_s = ($0 ~ /^services:/) }
     in_s && /^  [A-Za-z0-9_.-]+:[[:space:]]*$/ { if (n) print n "|" c "|" b "|" p; n = $1; sub(":", "", n); c = ""; b = ""; p = 0 }
     in_s && n && /profiles:/ { p = 1 }
-    in_s && n && /command:/ {
+    in_s && n && /(command|entrypoint):/ {
       line = $0; gsub(/[\[\]",]/, " ", line); k = split(line, w, /[[:space:]]+/)
-      for (i = 1; i <= k; i++) { if (w[i] == "command:") b = w[i + 1]; if (w[i] == "--config") c = w[i + 1] }
+      for (i = 1; i <= k; i++) {
+        if (w[i] == "entrypoint:") { b = w[i + 1]; e = 1 }
+        if (w[i] == "command:" && !e) b = w[i + 1]
+        if (w[i] == "--config") c = w[i + 1]
+      }
     }
+    in_s && /^  [A-Za-z0-9_.-]+:[[:space:]]*$/ { e = 0 }
     END { if (n) print n "|" c "|" b "|" p }' "$COMPOSE")
   echo "note: no python3-yaml: compose services read with awk"
 fi
