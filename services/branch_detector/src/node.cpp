@@ -106,6 +106,10 @@ int run(service::Context& ctx, const NodeConfig& cfg) {
     ctx.log->info("lock-step: waiting for a reader of {} or {} and {} reader(s) of {}", motion.topic_name(),
                   cmd.topic_name(), cfg.wait_event_subscribers, events.topic_name());
     auto commanded = [&] { return motion.matched() > 0 || cmd.matched() > 0; };
+    // On /health meanwhile: the robot is held until its listeners are there (`situated scenario`
+    // waits for the services to be heard, then listens).
+    ctx.waiting(fmt::format("lock-step: the robot starts once a reader hears {} or {} and {} hear {}", motion.topic_name(),
+                            cmd.topic_name(), cfg.wait_event_subscribers, events.topic_name()));
     while (!ctx.shutdown.requested() &&
            !(commanded() && events.wait_for_matched(cfg.wait_event_subscribers, 200ms)))
       cmd.wait_for_matched(1, 50ms);

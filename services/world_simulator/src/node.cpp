@@ -214,13 +214,14 @@ int run(service::Context& ctx, const NodeConfig& cfg) {
   auto wall0 = std::chrono::steady_clock::now();
 
   if (ls) {
-    ctx.log->info("lock-step: waiting for a {} reader and a {} writer", scan_out.topic_name(), cmd_in.topic_name());
+    ctx.waiting(fmt::format("lock-step, workspace {}: waiting for a reader of {} and a writer of {} or {}", ws.name,
+                            scan_out.topic_name(), motion_in.topic_name(), cmd_in.topic_name()));
     auto commanded = [&] { return cmd_in.matched() > 0 || motion_in.matched() > 0; };
     while (!ctx.shutdown.requested() && !(scan_out.wait_for_matched(1, 200ms) && commanded())) cmd_in.wait_for_matched(1, 50ms);
     // A commander of set-points writes /cmd_motion and /cmd_vel from one participant: give the
     // second writer the moment its discovery takes, so that the first scan is answered by it.
     if (motion_in.matched() == 0) motion_in.wait_for_matched(1, 1000ms);
-    ctx.ready("lock-step");
+    ctx.ready("lock-step, workspace " + ws.name);
     // Each command answers the current scan: step, then publish the next scan, all in the
     // delivery thread of /cmd_vel (no thread hand-off per cycle). The main thread resends a
     // scan nobody answered and ends the run.
@@ -274,7 +275,7 @@ int run(service::Context& ctx, const NodeConfig& cfg) {
     cmd_in.on_data_available([] {});
     motion_in.on_data_available([] {});
   } else {
-    ctx.ready(fmt::format("real time, {:.0f} ms period", rf.period * 1e3));
+    ctx.ready(fmt::format("real time, {:.0f} ms period, workspace {}", rf.period * 1e3, ws.name));
     auto next = std::chrono::steady_clock::now();
     const auto period = std::chrono::duration_cast<std::chrono::steady_clock::duration>(std::chrono::duration<double>(rf.period));
     while (!ctx.shutdown.requested() && !(limited && s.time >= cfg.max_sim_time)) {
