@@ -9,6 +9,7 @@
 #include <string>
 #include <vector>
 
+#include "../../common/workspace/test_files.hpp"
 #include "situated/geometry/occupancy_grid.hpp"
 
 namespace situated::mapgen::test {
@@ -52,23 +53,6 @@ Regions regions_of(const geometry::OccupancyGrid& g, Member member) {
 inline bool is_free(const geometry::OccupancyGrid& g, int x, int y) { return g.at(x, y) == geometry::kCellFree; }
 
 // A fresh directory under the system temp dir, removed with everything in it on destruction.
-class TempDir {
- public:
-  TempDir() {
-    std::string tmpl = (std::filesystem::temp_directory_path() / "situated-mapgen-XXXXXX").string();
-    if (mkdtemp(tmpl.data()) == nullptr) throw std::runtime_error("mkdtemp failed");
-    path_ = tmpl;
-  }
-  ~TempDir() {
-    std::error_code ec;
-    std::filesystem::remove_all(path_, ec);
-  }
-  TempDir(const TempDir&) = delete;
-  TempDir& operator=(const TempDir&) = delete;
-  const std::filesystem::path& path() const { return path_; }
-
- private:
-  std::filesystem::path path_;
-};
+using workspace::test::TempDir;
 
 }  // namespace situated::mapgen::test
