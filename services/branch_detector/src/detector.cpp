@@ -159,15 +159,23 @@ double Detector::clear_heading(const ProfileView& p, double focus) const {
   return focus;
 }
 
+double Detector::forward_range(const ProfileView& p) const {
+  double forward = std::numeric_limits<double>::infinity();
+  for (size_t i = 0; i < p.ranges.size(); ++i) {
+    const double a = p.angle_min + static_cast<double>(i) * p.angle_increment;
+    if (std::abs(a) <= cfg_.terminal_half_angle) forward = std::min(forward, static_cast<double>(p.ranges[i]));
+  }
+  return forward;
+}
+
 MotionSetpoint Detector::steer(const ProfileView& p, double focus) const {
   // The control level heads for the focus maximum along the nearest clear heading.
   double heading = clear_heading(p, focus);
-  double forward = std::numeric_limits<double>::infinity();
+  const double forward = std::max(1e-3, forward_range(p));
   double left = std::numeric_limits<double>::infinity(), right = left;
   for (size_t i = 0; i < p.ranges.size(); ++i) {
     const double a = p.angle_min + static_cast<double>(i) * p.angle_increment;
     const double r = std::max(1e-3, static_cast<double>(p.ranges[i]));
-    if (std::abs(a) <= cfg_.terminal_half_angle) forward = std::min(forward, r);
     // Lateral distance of the walls beside the robot (beams more than 60 degrees off the heading).
     if (std::abs(a) >= kPi / 3.0) (a > 0.0 ? left : right) = std::min(a > 0.0 ? left : right, r * std::abs(std::sin(a)));
   }
@@ -380,12 +388,7 @@ StepResult Detector::step(const ProfileView& p, const Odometry& odom) {
   match_tracks(angles, dyaw, p.stamp);
 
   // Terminal point: a concave dead end straight ahead.
-  double forward = std::numeric_limits<double>::infinity();
-  for (size_t i = 0; i < p.ranges.size(); ++i) {
-    const double a = p.angle_min + static_cast<double>(i) * p.angle_increment;
-    if (std::abs(a) <= cfg_.terminal_half_angle) forward = std::min(forward, static_cast<double>(p.ranges[i]));
-  }
-  if (forward < cfg_.terminal_range) {
+  if (forward_range(p) < cfg_.terminal_range) {
     // A terminal point is a step of the plan too (its entry has no effect): the planner's
     // cascade counts every event, the ones at dead ends included.
     if (cfg_.plan_steps_terminals && !plan_.empty()) plan_.pop_front();

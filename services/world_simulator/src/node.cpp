@@ -185,7 +185,6 @@ int run(service::Context& ctx, const NodeConfig& cfg) {
   // plain twists (/cmd_vel: teleoperation, another controller). In lock-step one command
   // answers each scan; twists beside set-points are the same command and are dropped.
   auto take_command = [&](bool& got) {
-    const bool setpoints = motion_in.matched() > 0;
     motion_in.take_each([&](const msgs::MotionCommand& m) {
       got = true;
       if (const char* why = msgs::check_motion(m)) {
@@ -195,7 +194,9 @@ int run(service::Context& ctx, const NodeConfig& cfg) {
       }
       set_setpoint(s, msgs::setpoint_of(m));
     }, ls ? 1 : 64);
-    if (setpoints && (ls || got)) {
+    // Only a scan without a set-point asks whether a writer of them is matched (in lock-step,
+    // then the answer is still to come).
+    if (got || (ls && motion_in.matched() > 0)) {
       cmd_in.take_each([](const msgs::Twist&) {});
       return;
     }

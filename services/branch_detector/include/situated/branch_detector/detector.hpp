@@ -144,6 +144,7 @@ class Detector {
                                     const std::vector<double>& angles);
   MotionSetpoint steer(const ProfileView& p, double focus) const;
   double wall_skew(const ProfileView& p) const;
+  double forward_range(const ProfileView& p) const;  // m, nearest range in the terminal cone (inf: none)
  public:
   // The clear heading nearest to `focus`: a straight path of path_lookahead along it keeps
   // robot_radius + path_margin from every beam's end point; `focus` itself if none is clear.
