@@ -254,7 +254,7 @@ json run_pairs(const PlanOptions& o, const graph::Graph& g, const graph::Reachab
             << " over " << inputs["events"] << " events, " << inputs["edges_seen"] << " edges\n";
   json rows = json::array();
   std::vector<double> ratios, plan_ms;
-  int successes = 0, reached_any = 0, lookalikes = 0;
+  int successes = 0, reached_any = 0, lookalikes = 0, below_one = 0, off_graph_routes = 0;
   std::map<std::string, int> misses{{"model error", 0}, {"cost", 0}, {"unjudged", 0}};
   int redraws = 0, empty_draws = 0, distinguishable = -1;
   constexpr int kMaxRedraws = 3;  // per goal asked for, at most
@@ -362,12 +362,21 @@ json run_pairs(const PlanOptions& o, const graph::Graph& g, const graph::Reachab
       obs.pump_until(services, [&] { return truth.events.rbegin()->first >= next; });
       continue;
     }
+    // The route from the event after the plan's to the last: its nodes, the decision taken at
+    // each, the measured length of each leg.
     std::vector<int> visited;
+    std::vector<uint8_t> decisions;
+    std::vector<double> legs;
     double length = 0.0;
     for (uint32_t s = n + 1; s <= d; ++s) {
       visited.push_back(node_of(s).value_or(-1));
-      if (s > n + 1 && truth.events.count(s)) length += truth.events.at(s).distance;
+      if (s == n + 1) continue;
+      const auto ev = truth.events.find(s), before = truth.events.find(s - 1);
+      legs.push_back(ev != truth.events.end() ? ev->second.distance : 0.0);
+      decisions.push_back(before != truth.events.end() ? before->second.decision : 0);
+      length += legs.back();
     }
+    const graph::TravelledRoute travelled = graph::travelled_route(g, visited, decisions, legs);
     const bool success = arrived && *arrived == goal;
     // A miss at a node the robot cannot tell from the goal (only possible with --ambiguous-goals):
     // it went where p_d is seen.
@@ -384,6 +393,8 @@ json run_pairs(const PlanOptions& o, const graph::Graph& g, const graph::Reachab
     row["arrived_lookalike"] = lookalike;
     row["reached_on_the_way"] = reached;
     row["route_length_m"] = length;
+    row["route_graph_length_m"] = travelled.distance;
+    row["route_off_graph_steps"] = travelled.off_graph;
     row["cost_goal"] = made_v->cost_goal;
     // Where a miss comes from: the model read a step of the route as another node than the one
     // the robot met ("model error"), or it foresaw the route right and the program, by the
@@ -421,9 +432,14 @@ json run_pairs(const PlanOptions& o, const graph::Graph& g, const graph::Reachab
         row["shortest_length_m"] = best->distance;
         row["shortest_program"] = graph::program_string(best->program);
         row["program_is_shortest"] = made_v->program == graph::program_string(best->program);
+        // Judged on the graph's own metric (graph::travelled_route), so that the ratio is never
+        // below 1 unless a step of the route is off the graph.
         if (success && best->distance > 0) {
-          row["optimality_ratio"] = length / best->distance;
-          ratios.push_back(length / best->distance);
+          const double ratio = travelled.distance / best->distance;
+          row["optimality_ratio"] = ratio;
+          ratios.push_back(ratio);
+          if (travelled.off_graph > 0) ++off_graph_routes;
+          if (ratio < 1.0 - 1e-9) ++below_one;
         }
       }
     }
@@ -451,6 +467,8 @@ json run_pairs(const PlanOptions& o, const graph::Graph& g, const graph::Reachab
               {"success_or_lookalike_rate", given > 0 ? static_cast<double>(successes + lookalikes) / given : 0.0},
               {"reached_on_the_way_rate", given > 0 ? static_cast<double>(reached_any) / given : 0.0},
               {"median_optimality_ratio", median(ratios)},
+              {"optimality_ratios_below_one", below_one},
+              {"judged_routes_off_graph", off_graph_routes},
               {"misses", misses},
               {"inputs", inputs},
               {"median_plan_ms", median(plan_ms)}};

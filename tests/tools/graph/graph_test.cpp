@@ -12,7 +12,10 @@
 #include <fstream>
 #include <limits>
 #include <memory>
+#include <optional>
+#include <stdexcept>
 #include <string>
+#include <vector>
 
 #include <sys/wait.h>
 #include <unistd.h>
@@ -162,6 +165,66 @@ TEST(graph_routes, MatchBruteForceOnRandomGraphs) {
           edges.emplace_back(i, d, static_cast<int>(rng.below(static_cast<uint64_t>(n))), rng.uniform(0.5, 5.0));
     expect_routes_match_brute_force(make_graph(kinds, edges), 6);
   }
+}
+
+// The judge of a travelled route, by hand on the small graph: 0 -1-> 2 is 5 m on the graph
+// whatever the robot's odometry said; 0 -0-> 1 -1-> 2 is the shortest, 2 m.
+TEST(graph_travelled, CountsEdgesAtTheGraphsDistance) {
+  const Graph g = small_graph();
+  const std::vector<int> direct{0, 2};
+  const std::vector<uint8_t> d1{1};
+  const std::vector<double> m1{4.2};
+  const TravelledRoute r = travelled_route(g, direct, d1, m1);
+  EXPECT_DOUBLE_EQ(r.distance, 5.0);
+  EXPECT_EQ(r.steps, 1);
+  EXPECT_EQ(r.off_graph, 0);
+  const std::vector<int> via{0, 1, 2};
+  const std::vector<uint8_t> d2{0, 1};
+  const std::vector<double> m2{0.9, 0.8};
+  EXPECT_DOUBLE_EQ(travelled_route(g, via, d2, m2).distance, shortest_route(g, 0, 2)->distance);
+  // 0 -0-> 2 is not the graph's edge (it leads to 1), and node -1 is no node: both count at
+  // their measured distance, as off the graph.
+  const std::vector<int> odd{0, 2, -1, 0};
+  const std::vector<uint8_t> d3{0, 0, 0};
+  const std::vector<double> m3{0.7, 0.4, 0.3};
+  const TravelledRoute o = travelled_route(g, odd, d3, m3);
+  EXPECT_EQ(o.off_graph, 3);
+  EXPECT_DOUBLE_EQ(o.distance, 1.4);
+  EXPECT_THROW(travelled_route(g, odd, d1, m1), std::invalid_argument);
+  EXPECT_THROW(travelled_route(g, {}, {}, {}), std::invalid_argument);
+}
+
+// No route travelled on the graph's edges is shorter than the judge's shortest route between
+// its ends: an optimality ratio below 1 can only come from a transition off the graph.
+TEST(graph_travelled, NeverShorterThanTheShortestRoute) {
+  Rng rng(19);
+  int checked = 0;
+  for (int trial = 0; trial < 30; ++trial) {
+    const int n = 3 + static_cast<int>(rng.below(8));
+    std::vector<NodeKind> kinds;
+    std::vector<std::tuple<int, int, int, double>> edges;
+    for (int i = 0; i < n; ++i) kinds.push_back(rng.bernoulli(0.25) ? NodeKind::Terminal : NodeKind::Branch);
+    for (int i = 0; i < n; ++i)
+      for (int d = 0; d < (kinds[static_cast<size_t>(i)] == NodeKind::Branch ? 2 : 1); ++d)
+        edges.emplace_back(i, d, static_cast<int>(rng.below(static_cast<uint64_t>(n))), rng.uniform(0.5, 5.0));
+    const Graph g = make_graph(kinds, edges);
+    for (int k = 0; k < 20; ++k) {
+      const int from = static_cast<int>(rng.below(static_cast<uint64_t>(n)));
+      std::vector<uint8_t> program;
+      for (uint64_t s = 1 + rng.below(8); s > 0; --s) program.push_back(static_cast<uint8_t>(rng.below(2)));
+      const std::vector<int> nodes = run_program(g, from, program);
+      program.resize(nodes.size() - 1);
+      if (nodes.back() == from) continue;
+      const std::vector<double> measured(program.size(), 0.01);  // odometry far below the graph's
+      const TravelledRoute r = travelled_route(g, nodes, program, measured);
+      ASSERT_EQ(r.off_graph, 0);
+      const std::optional<Route> best = shortest_route(g, from, nodes.back());
+      ASSERT_TRUE(best);
+      EXPECT_GE(r.distance, best->distance - 1e-9) << from << " -> " << nodes.back() << " by " << program_string(program);
+      ++checked;
+    }
+  }
+  EXPECT_GT(checked, 200);
 }
 
 TEST(graph_routes, Reachability) {
@@ -393,8 +456,45 @@ void check_ShortestProgramsArriveInTheSimulator(const Probed& p) {
   EXPECT_EQ(arrived, tried);
 }
 
-void check_probe(const std::string& name) {
-  const std::unique_ptr<Probed> p = probe_workspace(name);
+// The terminal node nearest a dead end's far wall.
+int terminal_near(const Graph& g, double x, double y) {
+  int best = -1;
+  double best_d = std::numeric_limits<double>::infinity();
+  for (const Node& n : g.nodes) {
+    const double d = std::hypot(n.x - x, n.y - y);
+    if (n.kind == NodeKind::Terminal && d < best_d) best = n.id, best_d = d;
+  }
+  return best;
+}
+
+// t-maze is a tree, so the shortest route between two dead ends is the corridor between them,
+// whose length is known by hand from the map (deploy/workspaces/t-maze.workspace.txtpb): the
+// terminal point lies about 0.5 m (the terminal range) before a dead end's far wall, on the
+// corridor's centre line.
+void check_HandKnownRoutesOfTMaze(const Probed& p) {
+  const Graph& g = p.result.graph;
+  const int left = terminal_near(g, -3.5, 4.5), right = terminal_near(g, 3.5, 4.5), bottom = terminal_near(g, 0.0, -1.0);
+  ASSERT_TRUE(left >= 0 && right >= 0 && bottom >= 0);
+  ASSERT_TRUE(left != right && right != bottom && left != bottom);
+  // Along the centre lines: x -3 .. 3 at y 4.5 (6 m, straight); L or R to B also y 4.5 .. -0.5
+  // at x 0 (8 m, less what the turn at the T cuts of its corner: at most 0.6 m).
+  struct Known {
+    int from, to;
+    double least, most;  // m
+  };
+  for (const Known& k : {Known{left, right, 5.8, 6.2}, Known{right, left, 5.8, 6.2}, Known{left, bottom, 7.4, 8.05},
+                         Known{bottom, right, 7.4, 8.05}}) {
+    const std::optional<Route> r = shortest_route(g, k.from, k.to);
+    ASSERT_TRUE(r) << k.from << " -> " << k.to;
+    EXPECT_GE(r->distance, k.least) << k.from << " -> " << k.to << " by " << program_string(r->program);
+    EXPECT_LE(r->distance, k.most) << k.from << " -> " << k.to << " by " << program_string(r->program);
+    // On the way it meets no other dead end.
+    for (size_t i = 1; i + 1 < r->nodes.size(); ++i) EXPECT_FALSE(g.nodes[static_cast<size_t>(r->nodes[i])].kind == NodeKind::Terminal);
+  }
+}
+
+std::unique_ptr<Probed> check_probe(const std::string& name) {
+  std::unique_ptr<Probed> p = probe_workspace(name);
   {
     SCOPED_TRACE("graph built and complete");
     check_GraphIsBuiltAndComplete(*p);
@@ -415,9 +515,14 @@ void check_probe(const std::string& name) {
     SCOPED_TRACE("shortest programs arrive in the simulator");
     check_ShortestProgramsArriveInTheSimulator(*p);
   }
+  return p;
 }
 
-TEST(graph_probe, TMaze) { check_probe("t-maze"); }
+TEST(graph_probe, TMaze) {
+  const std::unique_ptr<Probed> p = check_probe("t-maze");
+  SCOPED_TRACE("hand-known routes");
+  check_HandKnownRoutesOfTMaze(*p);
+}
 TEST(graph_probe, PaperRoom) { check_probe("paper-room"); }
 
 // ---- the command line ----

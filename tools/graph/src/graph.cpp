@@ -8,6 +8,7 @@
 #include <limits>
 #include <numbers>
 #include <stdexcept>
+#include <string>
 
 namespace situated::graph {
 
@@ -80,6 +81,26 @@ std::vector<int> run_program(const Graph& g, int from, std::span<const uint8_t> 
     visited.push_back(at);
   }
   return visited;
+}
+
+TravelledRoute travelled_route(const Graph& g, std::span<const int> nodes, std::span<const uint8_t> decisions,
+                               std::span<const double> measured) {
+  if (nodes.empty() || decisions.size() + 1 != nodes.size() || measured.size() != decisions.size())
+    throw std::invalid_argument("travelled_route: " + std::to_string(nodes.size()) + " nodes need one fewer decisions and distances, got " +
+                                std::to_string(decisions.size()) + " and " + std::to_string(measured.size()));
+  TravelledRoute r;
+  for (size_t k = 0; k < decisions.size(); ++k) {
+    const bool known = nodes[k] >= 0 && nodes[k] < g.size() && nodes[k + 1] >= 0;
+    const Edge* e = known ? g.edge(nodes[k], decisions[k]) : nullptr;
+    if (e != nullptr && e->to == nodes[k + 1]) {
+      r.distance += e->distance;
+    } else {
+      r.distance += measured[k];
+      ++r.off_graph;
+    }
+    ++r.steps;
+  }
+  return r;
 }
 
 namespace {

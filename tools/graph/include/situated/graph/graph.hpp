@@ -122,6 +122,22 @@ struct Route {
 std::optional<Route> shortest_route(const Graph& g, int from, int to, RouteMetric metric = RouteMetric::Distance,
                                     int max_steps = -1);
 
+// A route the robot travelled, measured on the graph's own metric, so that it can be held
+// against shortest_route: each transition (nodes[k], decisions[k]) -> nodes[k + 1] that is the
+// graph's edge counts at the edge's distance; one that is not (a rarer outcome of an uncertain
+// pair, or an event that no node holds, node -1) counts at its measured distance measured[k]
+// and as off the graph. With no transition off the graph the distance is never below the
+// shortest route's between the same nodes.
+struct TravelledRoute {
+  double distance = 0.0;  // m
+  int steps = 0;
+  int off_graph = 0;      // transitions that are not an edge of the graph
+};
+// nodes: one per event, the start first; decisions and measured: one per transition
+// (nodes.size() - 1 entries each). Throws std::invalid_argument when the sizes disagree.
+TravelledRoute travelled_route(const Graph& g, std::span<const int> nodes, std::span<const uint8_t> decisions,
+                               std::span<const double> measured);
+
 // All pairs: min_steps[a][b] (-1: unreachable), and distance[a][b] of the distance-shortest
 // route within tau_max steps (-1: not reachable within tau_max).
 struct Reachability {
