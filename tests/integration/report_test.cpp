@@ -5,12 +5,16 @@
 #include <gtest/gtest.h>
 #include <nlohmann/json.hpp>
 
+#include <algorithm>
 #include <chrono>
+#include <cstdio>
 #include <filesystem>
 #include <fstream>
 #include <map>
 #include <regex>
 #include <set>
+#include <string>
+#include <vector>
 
 #include "support.hpp"
 
@@ -90,6 +94,35 @@ TEST(Report, RunsEveryExperimentCollectsAndResumes) {
     char row[32];
     std::snprintf(row, sizeof row, "| %.1f | %d |", r["d2"].get<double>(), r["distinct"].get<int>());
     EXPECT_NE(md.find(row), std::string::npos) << row;
+  }
+  // The summary's verdicts follow the runs: Fig. 8 is met only when every lost disturbance was
+  // regained within 4 events (median) of the removal, the paper's 2 and a few; Fig. 15 gives the
+  // share of orbit steps predicting an input the robot really meets.
+  {
+    const json rec = load(out / "runs" / "recovery" / "seed-1" / "recovery.json");
+    int lost = 0, recovered = 0;
+    std::vector<double> after;
+    for (const json& d : rec["disturbances"]) {
+      if (!d.value("placed", false)) continue;
+      lost += d.value("lost", false) ? 1 : 0;
+      if (d.value("recovered", false)) {
+        ++recovered;
+        after.push_back(d["steps_to_recover_after_removal"].get<double>());
+      }
+    }
+    std::sort(after.begin(), after.end());
+    const double med = after.empty() ? 1e9
+                       : after.size() % 2 ? after[after.size() / 2]
+                                          : 0.5 * (after[after.size() / 2 - 1] + after[after.size() / 2]);
+    const std::string verdict = lost > 0 && recovered == lost && med <= 4.0 ? "met" : recovered > 0 ? "partly" : "not met";
+    const size_t row = md.find("| Fig. 8: recovered within 4 events");
+    ASSERT_NE(row, std::string::npos) << md;
+    const std::string line = md.substr(row, md.find('\n', row) - row);
+    EXPECT_NE(line.find("| " + verdict + " |"), std::string::npos) << line << " (median " << med << ", " << recovered << " of " << lost << ")";
+    const json att = load(out / "runs" / "attractor" / "seed-1" / "attractor.json");
+    char share[32];
+    std::snprintf(share, sizeof share, "%.3f", att["comparison"]["share_orbit_steps_near_true_p"].get<double>());
+    EXPECT_NE(md.find(std::string("orbit steps predicting an input the robot meets ") + share), std::string::npos) << share << "\n" << md;
   }
   const json plan = load(out / "runs" / "plan-csd" / "seed-1" / "planning.json");
   char rate[16];

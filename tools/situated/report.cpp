@@ -108,6 +108,8 @@ double num(const json& j, const char* key) {
 // The paper's results (sections 5.1-5.3 and 6), one run each.
 // Table 1: kPaperTable1 (experiment_common.hpp).
 constexpr double kPaperFig6GoodShare = 0.70;  // "more than 70 percent" of unit errors below 0.1
+constexpr double kPaperFig8AfterRemoval = 2.0;  // branches from the obstacle's removal to correct predictions
+constexpr double kFig8Within = 2.0;             // branches beyond the paper's 2 that still count as met
 constexpr double kFig6GoodError = 0.1;        // the paper's "good" prediction
 constexpr double kGoodLookaheadMspe = 0.01;   // a test travel whose 7-step lookahead we call accurate
 constexpr int kPaperFig10Programs = 4;        // 101, 01010, 110, 00 in 2,500 iterations
@@ -422,9 +424,13 @@ class Report {
     body_ << "\nOurs (seeds " << o_.recovery_seeds << ", " << placed << " disturbances): situatedness lost in " << lost << ", regained in "
           << recovered << "; events from removal to regained " << after.str(1) << "; events without situatedness " << lost_steps.str(1)
           << ".\n";
-    claim("Fig. 8: recovered after the obstacle's removal", "yes, 2 branches after removal (one travel)",
+    // Met when every lost disturbance recovered, within a few branches of the paper's 2 (median).
+    const bool all_back = lost > 0 && recovered == lost;
+    const bool soon = !after.v.empty() && after.med() <= kPaperFig8AfterRemoval + kFig8Within;
+    claim("Fig. 8: recovered within " + fixed(kPaperFig8AfterRemoval + kFig8Within, 0) + " events of the obstacle's removal (median)",
+          "yes, 2 branches after removal (one travel)",
           std::to_string(recovered) + " of " + std::to_string(lost) + " lost; " + after.str(1) + " events after removal",
-          lost > 0 && recovered == lost ? "met" : "partly");
+          all_back && soon ? "met" : recovered > 0 ? "partly" : "not met");
     command("recovery");
     figure(fs::path(s->dir) / seed_dir(first_seed(o_.recovery_seeds)) / "recovery_fig8.png",
            "fig8_recovery.png", "Fig. 8 b: actual against predicted per branch step, one seed");
@@ -583,20 +589,26 @@ class Report {
              "orbits of two context units from several initial contexts all reach the same invariant set, with a highly "
              "one-dimensional structure.\n";
     int runs = 0, same = 0;
-    Spread dim, ratio;
+    Spread dim, ratio, real;
     for (const auto& [seed, a] : per_seed("attractor", o_.attractor_seeds)) {
       ++runs;
       if ((*a)["between"].value("same_invariant_set", false)) ++same;
       dim.add(num((*a)["pooled"]["correlation"], "dimension"));
       ratio.add(num((*a)["between"], "ratio_to_floor"));
+      if (a->contains("comparison")) real.add(num((*a)["comparison"], "share_orbit_steps_near_true_p"));
     }
     const std::string first = seeded("attractor", first_seed(o_.attractor_seeds));
     if (runs == 0) return missing(first);
     body_ << "\nOurs (the models of seeds " << o_.attractor_seeds << ", " << runs << " in all, 5 initial contexts each, independent random programs; docs/ATTRACTOR.md): one "
           << "invariant set in " << same << " of " << runs << " (between-orbit distance against a two-halves noise floor, ratio "
-          << ratio.str(2) << "); correlation dimension of the pooled orbits " << dim.str(2) << ".\n";
+          << ratio.str(2) << "); correlation dimension of the pooled orbits " << dim.str(2)
+          << "; share of orbit steps whose predicted input is one the robot really meets (within the clusters' radius of a "
+             "travelled input) "
+          << real.str(3) << ".\n";
     claim("Fig. 15: orbits from different contexts on one invariant set", "yes (one model)",
-          std::to_string(same) + " of " + std::to_string(runs) + " models; dimension " + dim.str(2), same == runs ? "met" : "partly");
+          std::to_string(same) + " of " + std::to_string(runs) + " models; dimension " + dim.str(2) +
+              "; orbit steps predicting an input the robot meets " + real.str(3),
+          same == runs ? "met" : "partly");
     command(first);
     figure(fs::path(step(first)->dir) / "attractor_fig15.png", "fig15_attractor.png", "Fig. 15: context orbits from 5 initial contexts");
   }
