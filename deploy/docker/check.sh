@@ -12,11 +12,13 @@
 #      (its samples and model from the volume), and a goal given afterwards gets a plan;
 #   6. `docker compose down -v`: no container, volume or service is left.
 # It stops whatever it started (containers, volumes, dockerd); the images stay, as a cache.
-# Usage: deploy/docker/check.sh [--binaries DIR] [--domain N] [--compose CMD] [--help]
+# Usage: deploy/docker/check.sh [--binaries DIR] [--domain N] [--compose CMD] [--nice N] [--help]
 #   --binaries DIR  use these binaries (a Debian 12 release build, e.g. build/release/bin)
 #                   instead of compiling them in the image; also the host's situated tool
 #   --domain N      the DDS domain of the check (default 88, or $SITUATED_CHECK_DOMAIN)
 #   --compose CMD   "docker compose" or "docker-compose" (default: the first that works)
+#   --nice N        niceness of dockerd (so of the containers), debootstrap and the builds
+#                   (default 15: the machine stays responsive; 0 beside other CPU-bound work)
 # Needs root (dockerd, debootstrap); installs the engine with deploy/install-deps.sh --docker
 # if it is missing. Exits non-zero, naming the step, on the first failure.
 set -euo pipefail
@@ -25,21 +27,24 @@ REPO=$(cd "$(dirname "${BASH_SOURCE[0]}")/../.." && pwd)
 BINARIES=""
 DOMAIN=${SITUATED_CHECK_DOMAIN:-88}
 COMPOSE_CMD=""
+NICE=15
 PROJECT=situated-check
 BINS=(situated world_simulator sensor_driver branch_detector kohonen_encoder model_trainer situator chaotic_planner)
 SERVICES=(world_simulator sensor_driver branch_detector kohonen_encoder model_trainer situator chaotic_planner)
 
-usage() { sed -n '2,21p' "${BASH_SOURCE[0]}" | sed 's/^# \{0,1\}//'; }
+usage() { sed -n '2,23p' "${BASH_SOURCE[0]}" | sed 's/^# \{0,1\}//'; }
 while [[ $# -gt 0 ]]; do
   case "$1" in
     --binaries) BINARIES=${2:?--binaries: a directory}; shift 2 ;;
     --domain) DOMAIN=${2:?--domain: a number}; shift 2 ;;
     --compose) COMPOSE_CMD=${2:?--compose: a command}; shift 2 ;;
+    --nice) NICE=${2:?--nice: a number}; shift 2 ;;
     -h|--help) usage; exit 0 ;;
     *) echo "check.sh: unknown option '$1'" >&2; usage >&2; exit 2 ;;
   esac
 done
 [[ "$DOMAIN" =~ ^[0-9]+$ ]] || { echo "check.sh: --domain: '$DOMAIN' is not a number" >&2; exit 2; }
+[[ "$NICE" =~ ^-?[0-9]+$ ]] || { echo "check.sh: --nice: '$NICE' is not a number" >&2; exit 2; }
 if [[ -n "$BINARIES" ]]; then
   BINARIES=$(cd "$BINARIES" 2>/dev/null && pwd) || { echo "check.sh: --binaries: no directory $BINARIES" >&2; exit 2; }
   for b in "${BINS[@]}"; do
@@ -77,6 +82,8 @@ cleanup() {
   exit $rc
 }
 trap cleanup EXIT
+trap 'exit 143' TERM
+trap 'exit 130' INT
 
 # --- 1. the engine --------------------------------------------------------------------------
 if ! command -v dockerd >/dev/null || ! command -v debootstrap >/dev/null || ! command -v docker >/dev/null; then
@@ -87,7 +94,7 @@ if docker info >/dev/null 2>&1; then
   step "a Docker engine runs already: using it"
 else
   step "starting dockerd --bridge=none --iptables=false (log $WORK/dockerd.log)"
-  nice -n 15 dockerd --bridge=none --iptables=false >"$WORK/dockerd.log" 2>&1 &
+  nice -n "$NICE" dockerd --bridge=none --iptables=false >"$WORK/dockerd.log" 2>&1 &
   DOCKERD_PID=$!
   for _ in $(seq 1 150); do docker info >/dev/null 2>&1 && break; kill -0 "$DOCKERD_PID" 2>/dev/null || break; sleep 0.2; done
   docker info >/dev/null 2>&1 || { tail -20 "$WORK/dockerd.log" >&2; DOCKERD_PID=""; die "dockerd did not come up"; }
@@ -124,7 +131,7 @@ if docker image inspect debian:12 >/dev/null 2>&1; then
   step "debian:12 is there"
 else
   step "making debian:12 with debootstrap --variant=minbase bookworm"
-  nice -n 15 debootstrap --variant=minbase bookworm "$WORK/rootfs" http://deb.debian.org/debian >"$WORK/debootstrap.log" 2>&1 \
+  nice -n "$NICE" debootstrap --variant=minbase bookworm "$WORK/rootfs" http://deb.debian.org/debian >"$WORK/debootstrap.log" 2>&1 \
     || { tail -20 "$WORK/debootstrap.log" >&2; die "debootstrap"; }
   rm -rf "$WORK"/rootfs/var/cache/apt/archives/*.deb "$WORK"/rootfs/var/lib/apt/lists/*
   tar -C "$WORK/rootfs" -c . | docker import - debian:12 >/dev/null
@@ -134,16 +141,16 @@ fi
 # --- 3. the image -----------------------------------------------------------------------------
 if [[ -n "$BINARIES" ]]; then
   step "building situated:runtime-base, then situated:latest with the binaries of $BINARIES"
-  nice -n 15 docker build -q --network host -f "$REPO/deploy/docker/Dockerfile" --target runtime-base \
+  nice -n "$NICE" docker build -q --network host -f "$REPO/deploy/docker/Dockerfile" --target runtime-base \
     -t situated:runtime-base "$REPO" >"$WORK/build.log" 2>&1 || { tail -30 "$WORK/build.log" >&2; die "docker build runtime-base"; }
   mkdir "$WORK/bin"
   for b in "${BINS[@]}"; do cp "$BINARIES/$b" "$WORK/bin/"; done
   strip "$WORK"/bin/* 2>/dev/null || true
-  nice -n 15 docker build -q --network host -f "$REPO/deploy/docker/Dockerfile.prebuilt" -t situated:latest "$WORK/bin" >>"$WORK/build.log" 2>&1 \
+  nice -n "$NICE" docker build -q --network host -f "$REPO/deploy/docker/Dockerfile.prebuilt" -t situated:latest "$WORK/bin" >>"$WORK/build.log" 2>&1 \
     || { tail -30 "$WORK/build.log" >&2; die "docker build Dockerfile.prebuilt"; }
 else
   step "$COMPOSE_CMD build (compiles the services in the image)"
-  nice -n 15 $COMPOSE build >"$WORK/build.log" 2>&1 || { tail -30 "$WORK/build.log" >&2; die "$COMPOSE_CMD build"; }
+  nice -n "$NICE" $COMPOSE build >"$WORK/build.log" 2>&1 || { tail -30 "$WORK/build.log" >&2; die "$COMPOSE_CMD build"; }
 fi
 ok "image situated:latest, $(docker image inspect situated:latest --format '{{.Size}}' | awk '{printf "%.0f MB", $1 / 1e6}')"
 
