@@ -63,7 +63,8 @@ if [[ -n "$check_pid" ]]; then
   check_pid=""
   echo "run-tests: compose check (deploy/docker/check.sh, build/docker-check.log):"
   sed 's/^/  /' build/docker-check.log
-  echo "run-tests: compose check: $((SECONDS - t_check)) s from its start, $( [[ $rc -eq 0 ]] && echo passed || echo "FAILED ($rc)")"
+  own=$(grep -Eo '(passed|failed) in [0-9]+ s' build/docker-check.log | tail -1 || true)
+  echo "run-tests: compose check: ${own:-no result} beside the tests (waited for $((SECONDS - t_check)) s after its start), $( [[ $rc -eq 0 ]] && echo passed || echo "FAILED ($rc)")"
   [[ $rc -eq 0 ]] || exit "$rc"
 fi
 echo "run-tests: all: $((SECONDS - t0)) s"
