@@ -53,6 +53,21 @@ Graph make_graph(std::vector<NodeKind> kinds, std::vector<std::tuple<int, int, i
   return g;
 }
 
+// 3-10 nodes, a quarter of them terminal, each edge to a random node (missing with probability
+// `missing`), 0.5-5 m long.
+Graph random_graph(Rng& rng, double missing) {
+  const int n = 3 + static_cast<int>(rng.below(8));
+  std::vector<NodeKind> kinds;
+  std::vector<std::tuple<int, int, int, double>> edges;
+  for (int i = 0; i < n; ++i) kinds.push_back(rng.bernoulli(0.25) ? NodeKind::Terminal : NodeKind::Branch);
+  for (int i = 0; i < n; ++i)
+    for (int d = 0; d < (kinds[static_cast<size_t>(i)] == NodeKind::Branch ? 2 : 1); ++d) {
+      if (missing > 0.0 && rng.bernoulli(missing)) continue;
+      edges.emplace_back(i, d, static_cast<int>(rng.below(static_cast<uint64_t>(n))), rng.uniform(0.5, 5.0));
+    }
+  return make_graph(kinds, edges);
+}
+
 // 0, 1, 3 branch, 2 terminal. By steps 0 -> 2 is "1" (5 m); by distance "01" (2 m).
 Graph small_graph() {
   return make_graph({NodeKind::Branch, NodeKind::Branch, NodeKind::Terminal, NodeKind::Branch},
@@ -155,15 +170,7 @@ TEST(graph_routes, MatchBruteForceOnSmallGraph) { expect_routes_match_brute_forc
 TEST(graph_routes, MatchBruteForceOnRandomGraphs) {
   Rng rng(7);
   for (int trial = 0; trial < 20; ++trial) {
-    const int n = 3 + static_cast<int>(rng.below(8));
-    std::vector<NodeKind> kinds;
-    std::vector<std::tuple<int, int, int, double>> edges;
-    for (int i = 0; i < n; ++i) kinds.push_back(rng.bernoulli(0.25) ? NodeKind::Terminal : NodeKind::Branch);
-    for (int i = 0; i < n; ++i)
-      for (int d = 0; d < (kinds[static_cast<size_t>(i)] == NodeKind::Branch ? 2 : 1); ++d)
-        if (!rng.bernoulli(0.1))  // a few edges missing
-          edges.emplace_back(i, d, static_cast<int>(rng.below(static_cast<uint64_t>(n))), rng.uniform(0.5, 5.0));
-    expect_routes_match_brute_force(make_graph(kinds, edges), 6);
+    expect_routes_match_brute_force(random_graph(rng, 0.1), 6);  // a few edges missing
   }
 }
 
@@ -200,14 +207,8 @@ TEST(graph_travelled, NeverShorterThanTheShortestRoute) {
   Rng rng(19);
   int checked = 0;
   for (int trial = 0; trial < 30; ++trial) {
-    const int n = 3 + static_cast<int>(rng.below(8));
-    std::vector<NodeKind> kinds;
-    std::vector<std::tuple<int, int, int, double>> edges;
-    for (int i = 0; i < n; ++i) kinds.push_back(rng.bernoulli(0.25) ? NodeKind::Terminal : NodeKind::Branch);
-    for (int i = 0; i < n; ++i)
-      for (int d = 0; d < (kinds[static_cast<size_t>(i)] == NodeKind::Branch ? 2 : 1); ++d)
-        edges.emplace_back(i, d, static_cast<int>(rng.below(static_cast<uint64_t>(n))), rng.uniform(0.5, 5.0));
-    const Graph g = make_graph(kinds, edges);
+    const Graph g = random_graph(rng, 0.0);
+    const int n = g.size();
     for (int k = 0; k < 20; ++k) {
       const int from = static_cast<int>(rng.below(static_cast<uint64_t>(n)));
       std::vector<uint8_t> program;
