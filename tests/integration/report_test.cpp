@@ -128,6 +128,22 @@ TEST(Report, RunsEveryExperimentCollectsAndResumes) {
   char rate[16];
   std::snprintf(rate, sizeof rate, "%.2f", plan["success_rate"].get<double>());
   EXPECT_NE(md.find(std::string("| chaotic steepest descent, plan once (the paper) | 1 | ") + rate + " |"), std::string::npos) << md;
+  // The judge: a ratio below 1 only where a step of the route is off the true graph; the
+  // report's row counts both.
+  ASSERT_TRUE(plan.contains("optimality_ratios_below_one") && plan.contains("judged_routes_off_graph")) << plan.dump();
+  EXPECT_LE(plan["optimality_ratios_below_one"].get<int>(), plan["judged_routes_off_graph"].get<int>());
+  for (const json& p : plan["pairs"])
+    if (p.contains("optimality_ratio") && p["optimality_ratio"].get<double>() < 1.0 - 1e-9) {
+      EXPECT_GT(p["route_off_graph_steps"].get<int>(), 0) << p.dump();
+    }
+  {
+    const size_t row = md.find("| chaotic steepest descent, plan once (the paper) | 1 | ");
+    ASSERT_NE(row, std::string::npos);
+    const std::string line = md.substr(row, md.find('\n', row) - row);
+    const std::string cell = " | " + std::to_string(plan["optimality_ratios_below_one"].get<int>()) + " / " +
+                             std::to_string(plan["judged_routes_off_graph"].get<int>()) + " | ";
+    EXPECT_NE(line.find(cell), std::string::npos) << cell << "\n" << line;
+  }
 
   // Each miss of the planning run is classified by the plan's own predictions, consistently.
   std::map<std::string, int> misses;

@@ -476,8 +476,12 @@ class Report {
              "redundant / wrong goal). A miss is a model error when a predicted step of the chosen program is nearest to the "
              "image of another node than the one the robot met there, else a cost miss (the model foresaw the route and "
              "that it ends elsewhere: the least cost found was not at the goal).\n\n"
-          << "| search | seeds | success rate | median optimality ratio | median plan ms | programs found per goal | optimal / "
-             "redundant / wrong goal | misses: model error / cost |\n|---|---|---|---|---|---|---|---|\n";
+          << "The optimality ratio is the route's length on the true graph's own edges over the shortest route's "
+             "(graph::travelled_route), so it is below 1 only where a step of the route left the graph; the table counts "
+             "both.\n\n"
+          << "| search | seeds | success rate | median optimality ratio | ratios below 1 / routes with a step off the graph | "
+             "median plan ms | programs found per goal | optimal / redundant / wrong goal | misses: model error / cost "
+             "|\n|---|---|---|---|---|---|---|---|---|\n";
     bool any = false;
     for (const PlannerVariant* variant : chosen_planners(o_)) {
       const PlannerVariant& planner = *variant;
@@ -487,7 +491,10 @@ class Report {
       const auto runs = per_seed("plan-" + search, o_.plan_seeds);
       const size_t seeds = runs.size();
       bool judged = false;  // runs older than the miss classification have none
+      int below_one = 0, off_graph = 0;
       for (const auto& [seed, p] : runs) {
+        below_one += p->value("optimality_ratios_below_one", 0);
+        off_graph += p->value("judged_routes_off_graph", 0);
         success.add(num(*p, "success_rate"));
         ratio.add(num(*p, "median_optimality_ratio"));
         ms.add(num(*p, "median_plan_ms"));
@@ -504,7 +511,8 @@ class Report {
       if (seeds == 0) continue;
       any = true;
       body_ << "| " << planner.label << " | " << seeds << " | "
-            << success.str(2) << " | " << ratio.str(3) << " | " << ms.str(1) << " | " << found.str(1) << " | " << verdicts["optimal"]
+            << success.str(2) << " | " << ratio.str(3) << " | " << below_one << " / " << off_graph << " | " << ms.str(1) << " | "
+            << found.str(1) << " | " << verdicts["optimal"]
             << " / " << verdicts["redundant"] << " / " << verdicts["wrong goal"] << " | "
             << (judged ? std::to_string(misses["model error"]) + " / " + std::to_string(misses["cost"]) : "-") << " |\n";
       if (search == "csd") {
