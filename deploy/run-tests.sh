@@ -22,7 +22,9 @@ elif [[ $(id -u) -ne 0 ]]; then
   echo "run-tests: the compose check needs root (dockerd, debootstrap): skipped; SITUATED_SKIP_DOCKER=1 says so quietly"
   docker_check=0
 fi
-if [[ $docker_check -eq 1 ]]; then deploy/install-deps.sh --build --run --test --docker; else deploy/install-deps.sh; fi
+sets=(--build --run --test)
+[[ $docker_check -eq 1 ]] && sets+=(--docker)
+deploy/install-deps.sh "${sets[@]}"
 echo "run-tests: dependencies: $((SECONDS - t0)) s"
 # Every DDS participant of the suite uses the project's loopback config (compiled in), unless
 # the caller set CYCLONEDDS_URI deliberately.

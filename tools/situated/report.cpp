@@ -109,7 +109,7 @@ double num(const json& j, const char* key) {
 // Table 1: kPaperTable1 (experiment_common.hpp).
 constexpr double kPaperFig6GoodShare = 0.70;  // "more than 70 percent" of unit errors below 0.1
 constexpr double kPaperFig8AfterRemoval = 2.0;  // branches from the obstacle's removal to correct predictions
-constexpr double kFig8Within = 2.0;             // branches beyond the paper's 2 that still count as met
+constexpr double kFig8MetWithin = kPaperFig8AfterRemoval + 2.0;  // median events to recovery that still count as met
 constexpr double kFig6GoodError = 0.1;        // the paper's "good" prediction
 constexpr double kGoodLookaheadMspe = 0.01;   // a test travel whose 7-step lookahead we call accurate
 constexpr int kPaperFig10Programs = 4;        // 101, 01010, 110, 00 in 2,500 iterations
@@ -426,8 +426,8 @@ class Report {
           << ".\n";
     // Met when every lost disturbance recovered, within a few branches of the paper's 2 (median).
     const bool all_back = lost > 0 && recovered == lost;
-    const bool soon = !after.v.empty() && after.med() <= kPaperFig8AfterRemoval + kFig8Within;
-    claim("Fig. 8: recovered within " + fixed(kPaperFig8AfterRemoval + kFig8Within, 0) + " events of the obstacle's removal (median)",
+    const bool soon = !after.v.empty() && after.med() <= kFig8MetWithin;
+    claim("Fig. 8: recovered within " + fixed(kFig8MetWithin, 0) + " events of the obstacle's removal (median)",
           "yes, 2 branches after removal (one travel)",
           std::to_string(recovered) + " of " + std::to_string(lost) + " lost; " + after.str(1) + " events after removal",
           all_back && soon ? "met" : recovered > 0 ? "partly" : "not met");
