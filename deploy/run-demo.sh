@@ -8,22 +8,24 @@
 #      executes, and the true graph judges the route;
 # results printed, runs/demo/planning.json written; then it keeps serving goals
 # (`situated goal --event SEQ --sequence runs/demo/sequence.json`) until Ctrl-C.
-#   deploy/run-demo.sh [--workspace W] [--seed S] [--recipe paper|improved] [--serve SECONDS]
+#   deploy/run-demo.sh [--workspace W] [--seed S] [--recipe paper|improved | --paper-literal] [--serve SECONDS]
+# --paper-literal: the paper's literal reading for every service (docs/DEFAULTS.md).
 set -euo pipefail
 cd "$(dirname "$0")/.."
-workspace=paper-room seed=1 recipe=improved serve=-1
+workspace=paper-room seed=1 recipe=(--recipe improved) serve=-1
 while [[ $# -gt 0 ]]; do
   case "$1" in
     --workspace) workspace="$2"; shift 2 ;;
     --seed) seed="$2"; shift 2 ;;
-    --recipe) recipe="$2"; shift 2 ;;
+    --recipe) recipe=(--recipe "$2"); shift 2 ;;
+    --paper-literal) recipe=(--paper-literal); shift ;;
     --serve) serve="$2"; shift 2 ;;
-    -h|--help) sed -n '2,12p' "$0"; exit 0 ;;
+    -h|--help) sed -n '2,13p' "$0"; exit 0 ;;
     *) echo "run-demo.sh: unknown option $1" >&2; exit 2 ;;
   esac
 done
 deploy/install-deps.sh
 cmake --preset release >/dev/null
 cmake --build --preset release
-exec build/release/bin/situated up --workspace "$workspace" --seed "$seed" --recipe "$recipe" --serve "$serve" \
+exec build/release/bin/situated up --workspace "$workspace" --seed "$seed" "${recipe[@]}" --serve "$serve" \
   --run-dir runs/demo

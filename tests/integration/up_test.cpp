@@ -11,6 +11,7 @@
 #include <filesystem>
 #include <fstream>
 #include <functional>
+#include <map>
 #include <sstream>
 #include <string>
 #include <thread>
@@ -255,4 +256,40 @@ TEST(Scenario, DrivesServicesStartedByHand) {
             std::string::npos)
       << read_file(out / "wrong.log");
   for (auto it = services.rbegin(); it != services.rend(); ++it) EXPECT_EQ(it->stop(), 0) << it->name();
+}
+
+// --paper-literal gives every service the paper's literal reading (docs/DEFAULTS.md): the
+// paper's training, no near-tie rule, no recovery, the paper's planner; a later --set wins, and
+// --recipe together with it is refused.
+TEST(Up, PaperLiteralGivesTheServicesThePapersReading) {
+  const fs::path out = out_dir("paper_literal");
+  const auto services = [&](const std::string& log, std::vector<std::string> extra) {
+    std::vector<std::string> args{"up", "--print-services", "--workspace", "t-maze", "--run-dir", (out / "run").string()};
+    args.insert(args.end(), extra.begin(), extra.end());
+    auto printer = start_situated(out, log, args);
+    EXPECT_EQ(printer.wait(30s).value_or(-1), 0) << read_file(out / log);
+    std::map<std::string, std::string> line;
+    std::stringstream lines(read_file(out / log));
+    for (std::string l; std::getline(lines, l);) line[l.substr(0, l.find(' '))] = l + ' ';
+    return line;
+  };
+  auto plain = services("plain.txt", {});
+  EXPECT_NE(plain["model_trainer"].find("--train.adam true "), std::string::npos) << plain["model_trainer"];
+  EXPECT_EQ(plain["sensor_driver"].find("--profile.tie_margin"), std::string::npos) << plain["sensor_driver"];
+
+  auto literal = services("literal.txt", {"--paper-literal", "--set", "chaotic_planner.monitor=true"});
+  EXPECT_NE(literal["model_trainer"].find("--train.mode closed_loop_free_c0 "), std::string::npos) << literal["model_trainer"];
+  EXPECT_EQ(literal["model_trainer"].find("--train.adam"), std::string::npos) << literal["model_trainer"];
+  EXPECT_NE(literal["sensor_driver"].find("--profile.tie_margin 0 "), std::string::npos) << literal["sensor_driver"];
+  for (const char* flag : {"--contact_distance 0 ", "--stall_fraction 0 "})
+    EXPECT_NE(literal["branch_detector"].find(flag), std::string::npos) << flag << ' ' << literal["branch_detector"];
+  for (const char* flag : {"--cost.tau_rule full ", "--cost.motor_input raw ", "--csd.past_tau none ", "--replan false ",
+                           "--cost.goal_context_weight 0 ", "--monitor true "})
+    EXPECT_NE(literal["chaotic_planner"].find(flag), std::string::npos) << flag << ' ' << literal["chaotic_planner"];
+  EXPECT_EQ(literal["chaotic_planner"].find("--monitor false"), std::string::npos) << literal["chaotic_planner"];
+
+  auto both = start_situated(out, "both.txt", {"up", "--print-services", "--workspace", "t-maze", "--paper-literal", "--recipe",
+                                               "improved", "--run-dir", (out / "run").string()});
+  EXPECT_NE(both.wait(30s).value_or(0), 0);
+  EXPECT_NE(read_file(out / "both.txt").find("--recipe excludes --paper-literal"), std::string::npos) << read_file(out / "both.txt");
 }

@@ -588,7 +588,7 @@ void add_experiment_attractor_command(CLI::App& experiment) {
   c->add_option("--trials", o->learn.trials, "learning trials (dataset sizes)")->capture_default_str();
   c->add_option("--tests", o->learn.tests, "test travels per learning trial")->capture_default_str();
   c->add_option("--iterations", o->learn.iterations, "BPTT iterations per run")->capture_default_str();
-  c->add_option("--recipe", o->learn.recipe, "training recipe: paper or improved")->capture_default_str();
+  add_recipe_options(*c, o->learn, "training recipe: paper or improved");
   c->add_option("--set", o->learn.set, "service.param=value for one service (repeatable)")->take_all();
   c->add_option("--domain", o->learn.domain, "DDS domain (default: one of its own)");
   c->add_option("--timeout", o->learn.timeout, "s of wall time per seed")->capture_default_str();

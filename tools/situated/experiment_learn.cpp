@@ -445,7 +445,20 @@ json summarize(const std::vector<json>& runs, const LearnOptions& o, const std::
 
 }  // namespace
 
+std::vector<std::string> paper_literal_sets() {
+  return {"sensor_driver.profile.tie_margin=0",   "branch_detector.contact_distance=0",
+          "branch_detector.stall_fraction=0",     "chaotic_planner.cost.tau_rule=full",
+          "chaotic_planner.cost.motor_input=raw", "chaotic_planner.csd.past_tau=none",
+          "chaotic_planner.replan=false",         "chaotic_planner.monitor=false",
+          "chaotic_planner.cost.goal_context_weight=0"};
+}
+
 void apply_recipe(LearnOptions& o) {
+  if (o.paper_literal) {
+    o.recipe = "paper";
+    const std::vector<std::string> literal = paper_literal_sets();
+    o.set.insert(o.set.begin(), literal.begin(), literal.end());
+  }
   // The recipes of docs/LEARNING.md.
   if (o.recipe == "improved") {
     o.train_mode = "warmup_closed_loop";
@@ -454,6 +467,16 @@ void apply_recipe(LearnOptions& o) {
   } else if (o.recipe != "paper") {
     throw std::invalid_argument("--recipe: '" + o.recipe + "' is not paper or improved");
   }
+}
+
+void add_recipe_options(CLI::App& c, LearnOptions& o, const std::string& recipe_help) {
+  CLI::Option* recipe = c.add_option("--recipe", o.recipe, recipe_help)->capture_default_str();
+  std::string sets;
+  for (const std::string& s : paper_literal_sets()) sets += (sets.empty() ? "" : " ") + s;
+  c.add_flag("--paper-literal", o.paper_literal,
+             "the paper's literal reading (docs/DEFAULTS.md): --recipe paper and the --set entries " + sets +
+                 "; later --set entries win")
+      ->excludes(recipe);
 }
 
 int run_learn(const LearnOptions& options) {
@@ -520,8 +543,8 @@ void add_experiment_learn_command(CLI::App& experiment) {
   c->add_option("--tests", o->tests, "test travels per trial (paper: 10)")->capture_default_str();
   c->add_option("--lookahead", o->lookahead, "steps of the lookahead compared in each test (paper: 7)")->capture_default_str();
   c->add_option("--max-steps", o->max_steps, "open-loop steps after which a test counts as not situated")->capture_default_str();
-  c->add_option("--recipe", o->recipe, "paper (the paper's training) or improved (warm-up closed loop, "
-                 "overlapping windows, Adam; docs/LEARNING.md)")->capture_default_str();
+  add_recipe_options(*c, *o, "paper (the paper's training) or improved (warm-up closed loop, "
+                     "overlapping windows, Adam; docs/LEARNING.md)");
   c->add_option("--train-mode", o->train_mode, "closed_loop_free_c0 (paper), warmup_closed_loop, teacher_forced")
       ->capture_default_str();
   c->add_option("--iterations", o->iterations, "BPTT iterations per run (paper: 20000)")->capture_default_str();

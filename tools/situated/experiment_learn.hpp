@@ -24,6 +24,7 @@ struct LearnOptions {
   int lookahead = 7;                     // steps of the test's motor program (paper: 7)
   int max_steps = 40;                    // open-loop steps before a test counts as not situated
   std::string recipe = "paper";          // paper, or improved (warm-up closed loop, stride 2, Adam 0.01)
+  bool paper_literal = false;            // the paper's recipe and paper_literal_sets() (docs/DEFAULTS.md)
   std::string train_mode = "closed_loop_free_c0";  // the paper's recipe; or warmup_closed_loop, teacher_forced
   int iterations = 20000;                // BPTT iterations per run (paper: 20,000)
   int max_runs = 5;                      // runs from fresh weights per training at most
@@ -36,9 +37,18 @@ struct LearnOptions {
   std::vector<std::string> set;          // "service.param=value": extra parameters for one service
 };
 
-// Expands o.recipe ("paper" or "improved") into the training mode and --set entries; the
-// user's own --set entries come after and win. Throws std::invalid_argument for another recipe.
+// The --set entries that undo our choices beyond the paper's text for the body and the planner
+// (docs/DEFAULTS.md, second table): no near-tie rule, no recovery, the paper's tau rule, raw
+// motor input, no force past tau, plan once, the goal as p_d alone.
+std::vector<std::string> paper_literal_sets();
+
+// Expands o.recipe ("paper" or "improved") into the training mode and --set entries, and
+// o.paper_literal into the paper's recipe and paper_literal_sets(); the user's own --set entries
+// come after and win. Throws std::invalid_argument for another recipe.
 void apply_recipe(LearnOptions& o);
+
+// --recipe and --paper-literal (which excludes --recipe) on an experiment's command.
+void add_recipe_options(CLI::App& c, LearnOptions& o, const std::string& recipe_help);
 
 int run_learn(const LearnOptions& o);
 void add_experiment_learn_command(CLI::App& experiment);

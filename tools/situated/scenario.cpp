@@ -109,7 +109,7 @@ void add_scenario_options(CLI::App& c, ScenarioOptions& o) {
       ->capture_default_str();
   c.add_option("--trials", lo.trials, "dataset sizes at which the model is retrained (paper: 49,102,193)")->capture_default_str();
   c.add_option("--tests", lo.tests, "test travels per trial (the paper's MSPE; paper: 10)")->capture_default_str();
-  c.add_option("--recipe", lo.recipe, "training recipe: paper or improved")->capture_default_str();
+  add_recipe_options(c, lo, "training recipe: paper or improved");
   c.add_option("--goals", o.plan.pairs, "goals of the scenario (nodes of the true graph, given as sensory images)")
       ->capture_default_str();
   c.add_option("--search", o.plan.search, "planner: csd, sd, random, annealing, exhaustive")->capture_default_str();
