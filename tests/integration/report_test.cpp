@@ -128,20 +128,29 @@ TEST(Report, RunsEveryExperimentCollectsAndResumes) {
   char rate[16];
   std::snprintf(rate, sizeof rate, "%.2f", plan["success_rate"].get<double>());
   EXPECT_NE(md.find(std::string("| chaotic steepest descent, plan once (the paper) | 1 | ") + rate + " |"), std::string::npos) << md;
-  // The judge: a ratio below 1 only where a step of the route is off the true graph; the
-  // report's row counts both.
-  ASSERT_TRUE(plan.contains("optimality_ratios_below_one") && plan.contains("judged_routes_off_graph")) << plan.dump();
-  EXPECT_LE(plan["optimality_ratios_below_one"].get<int>(), plan["judged_routes_off_graph"].get<int>());
-  for (const json& p : plan["pairs"])
-    if (p.contains("optimality_ratio") && p["optimality_ratio"].get<double>() < 1.0 - 1e-9) {
-      EXPECT_GT(p["route_off_graph_steps"].get<int>(), 0) << p.dump();
+  // The judge: no ratio below 1; a route with a step off the true graph has no ratio and is
+  // counted apart; the report's row gives both counts.
+  ASSERT_TRUE(plan.contains("optimality_ratios_below_one") && plan.contains("routes_off_graph")) << plan.dump();
+  EXPECT_EQ(plan["optimality_ratios_below_one"].get<int>(), 0);
+  int off_graph = 0;
+  for (const json& p : plan["pairs"]) {
+    if (p.contains("optimality_ratio")) {
+      EXPECT_GE(p["optimality_ratio"].get<double>(), 1.0 - 1e-9) << p.dump();
+      EXPECT_EQ(p["route_off_graph_steps"].get<int>(), 0) << p.dump();
     }
+    const bool judged = p.contains("shortest_length_m") && p["shortest_length_m"].get<double>() > 0;
+    if (judged && p["success"].get<bool>() && p["route_off_graph_steps"].get<int>() > 0) {
+      EXPECT_FALSE(p.contains("optimality_ratio")) << p.dump();
+      ++off_graph;
+    }
+  }
+  EXPECT_EQ(plan["routes_off_graph"].get<int>(), off_graph);
   {
     const size_t row = md.find("| chaotic steepest descent, plan once (the paper) | 1 | ");
     ASSERT_NE(row, std::string::npos);
     const std::string line = md.substr(row, md.find('\n', row) - row);
     const std::string cell = " | " + std::to_string(plan["optimality_ratios_below_one"].get<int>()) + " / " +
-                             std::to_string(plan["judged_routes_off_graph"].get<int>()) + " | ";
+                             std::to_string(plan["routes_off_graph"].get<int>()) + " | ";
     EXPECT_NE(line.find(cell), std::string::npos) << cell << "\n" << line;
   }
 

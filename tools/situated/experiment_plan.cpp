@@ -432,13 +432,15 @@ json run_pairs(const PlanOptions& o, const graph::Graph& g, const graph::Reachab
         row["shortest_length_m"] = best->distance;
         row["shortest_program"] = graph::program_string(best->program);
         row["program_is_shortest"] = made_v->program == graph::program_string(best->program);
-        // Judged on the graph's own metric (graph::travelled_route), so that the ratio is never
-        // below 1 unless a step of the route is off the graph.
-        if (success && best->distance > 0) {
+        // Judged on the graph's own metric (graph::travelled_route), where the shortest route
+        // is the least: a route with a step the graph does not have (an outcome other than the
+        // edge's) has no length on that metric, so it is counted apart and gets no ratio.
+        if (success && best->distance > 0 && travelled.off_graph > 0) {
+          ++off_graph_routes;
+        } else if (success && best->distance > 0) {
           const double ratio = travelled.distance / best->distance;
           row["optimality_ratio"] = ratio;
           ratios.push_back(ratio);
-          if (travelled.off_graph > 0) ++off_graph_routes;
           if (ratio < 1.0 - 1e-9) ++below_one;
         }
       }
@@ -468,7 +470,7 @@ json run_pairs(const PlanOptions& o, const graph::Graph& g, const graph::Reachab
               {"reached_on_the_way_rate", given > 0 ? static_cast<double>(reached_any) / given : 0.0},
               {"median_optimality_ratio", median(ratios)},
               {"optimality_ratios_below_one", below_one},
-              {"judged_routes_off_graph", off_graph_routes},
+              {"routes_off_graph", off_graph_routes},
               {"misses", misses},
               {"inputs", inputs},
               {"median_plan_ms", median(plan_ms)}};

@@ -477,9 +477,10 @@ class Report {
              "image of another node than the one the robot met there, else a cost miss (the model foresaw the route and "
              "that it ends elsewhere: the least cost found was not at the goal).\n\n"
           << "The optimality ratio is the route's length on the true graph's own edges over the shortest route's "
-             "(graph::travelled_route), so it is below 1 only where a step of the route left the graph; the table counts "
-             "both.\n\n"
-          << "| search | seeds | success rate | median optimality ratio | ratios below 1 / routes with a step off the graph | "
+             "(graph::travelled_route), so it cannot be below 1; a route that reached the goal with a step the graph "
+             "does not have (an outcome other than the edge's) has no length on that metric and is counted apart, "
+             "without a ratio.\n\n"
+          << "| search | seeds | success rate | median optimality ratio | ratios below 1 / routes with a step off the graph (no ratio) | "
              "median plan ms | programs found per goal | optimal / redundant / wrong goal | misses: model error / cost "
              "|\n|---|---|---|---|---|---|---|---|---|\n";
     bool any = false;
@@ -494,7 +495,7 @@ class Report {
       int below_one = 0, off_graph = 0;
       for (const auto& [seed, p] : runs) {
         below_one += p->value("optimality_ratios_below_one", 0);
-        off_graph += p->value("judged_routes_off_graph", 0);
+        off_graph += p->value("routes_off_graph", 0);
         success.add(num(*p, "success_rate"));
         ratio.add(num(*p, "median_optimality_ratio"));
         ms.add(num(*p, "median_plan_ms"));
