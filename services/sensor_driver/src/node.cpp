@@ -23,6 +23,8 @@ void declare(service::Params& p, NodeConfig& c) {
   p.add("profile.range_max", &c.profile.range_max, "m, readings are clamped down to this (paper: 5.0)");
   p.add("profile.sigma_beams", &c.profile.sigma_beams, "beams, std. dev. of the Gaussian filter across beams");
   p.add("profile.min_prominence", &c.profile.min_prominence, "m, least prominence of a local maximum");
+  p.add("profile.edge_beams", &c.profile.edge_beams,
+        "beams: a peak this close to an end of the arc, with no higher peak toward it, is judged by its other side alone (0: off)");
   p.add("profile.tie_margin", &c.profile.tie_margin,
         "m, peaks within this of each other's height are a tie won by the preferred side (0: plain prominence)");
   p.add("profile.tie_prefers_right", &c.profile.tie_prefers_right, "ties go to the right-hand peak (false: left-hand)");

@@ -27,6 +27,7 @@ void validate(const ProfileConfig& cfg) {
   if (!(cfg.sigma_beams >= 0.0)) throw std::invalid_argument("profile.sigma_beams must be >= 0");
   if (!(cfg.min_prominence >= 0.0)) throw std::invalid_argument("profile.min_prominence must be >= 0");
   if (!(cfg.tie_margin >= 0.0)) throw std::invalid_argument("profile.tie_margin must be >= 0");
+  if (cfg.edge_beams < 0) throw std::invalid_argument("profile.edge_beams must be >= 0");
 }
 
 std::vector<float> resample(const ScanView& scan, const ProfileConfig& cfg) {
@@ -130,7 +131,7 @@ std::vector<float> gaussian_filter(std::span<const float> r, double sigma_beams)
 }
 
 std::vector<int32_t> local_maxima(std::span<const float> r, double min_prominence, double tie_margin,
-                                  bool tie_prefers_right) {
+                                  bool tie_prefers_right, int edge_beams) {
   const int n = static_cast<int>(r.size());
   std::vector<int32_t> peaks;
   std::vector<std::pair<int, int>> runs;  // plateau [begin, end] of each peak
@@ -167,6 +168,7 @@ std::vector<int32_t> local_maxima(std::span<const float> r, double min_prominenc
       left_min = std::min(left_min, r[static_cast<size_t>(k)]);
       left_any = true;
     }
+    if (!bounded && b <= edge_beams) left_any = false;  // near the arc's end: judged by the other side
     bounded = false;
     for (size_t qi = pi + 1; qi < runs.size(); ++qi)
       if (above(qi, pi)) { stop = static_cast<size_t>(runs[qi].first); bounded = true; break; }
@@ -174,6 +176,7 @@ std::vector<int32_t> local_maxima(std::span<const float> r, double min_prominenc
       right_min = std::min(right_min, r[static_cast<size_t>(k)]);
       right_any = true;
     }
+    if (!bounded && n - 1 - e <= edge_beams) right_any = false;
     float col;
     if (left_any && right_any) col = std::max(left_min, right_min);
     else if (left_any) col = left_min;
@@ -215,7 +218,7 @@ Profile make_profile(const ScanView& scan, const ProfileConfig& cfg) {
   nearest.sector_mean = false;
   p.ranges = resample(scan, nearest);
   p.profile = gaussian_filter(cfg.sector_mean ? resample(scan, cfg) : p.ranges, cfg.sigma_beams);
-  p.maxima = local_maxima(p.profile, cfg.min_prominence, cfg.tie_margin, cfg.tie_prefers_right);
+  p.maxima = local_maxima(p.profile, cfg.min_prominence, cfg.tie_margin, cfg.tie_prefers_right, cfg.edge_beams);
   return p;
 }
 

@@ -164,6 +164,32 @@ TEST(LocalMaxima, ProminenceFiltersSmallBumps) {
   EXPECT_EQ(sd::local_maxima(r, 0.1), (std::vector<int32_t>{1, 3}));
 }
 
+// A peak on its way to the end of the arc: one beam short of the end, the end beam is nearly as
+// high, so the col on that side is the end beam and the peak's prominence vanishes (0.1 m);
+// at the end it is back (its only side is the inner one). With edge_beams 2 it is judged by its
+// inner side alone while it is within 2 beams of the end and no higher peak lies toward it.
+TEST(LocalMaxima, EdgeBeamsKeepAPeakOnItsWayOutOfTheArc) {
+  std::vector<float> before(24, 1.0f), at_end(24, 1.0f);
+  before[5] = at_end[5] = 4.0f;  // a higher peak inside: bounds the other's prominence on its left
+  before[21] = 2.0f, before[22] = 3.0f, before[23] = 2.9f;
+  at_end[21] = 1.5f, at_end[22] = 2.9f, at_end[23] = 3.0f;
+  EXPECT_EQ(sd::local_maxima(before, 0.3), (std::vector<int32_t>{5}));
+  EXPECT_EQ(sd::local_maxima(at_end, 0.3), (std::vector<int32_t>{5, 23}));
+  EXPECT_EQ(sd::local_maxima(before, 0.3, 0.0, true, 2), (std::vector<int32_t>{5, 22}));
+  EXPECT_EQ(sd::local_maxima(at_end, 0.3, 0.0, true, 2), (std::vector<int32_t>{5, 23}));
+  // Three beams from the end is beyond edge_beams 2: plain prominence.
+  std::vector<float> inside(24, 1.0f);
+  inside[5] = 4.0f, inside[20] = 3.0f, inside[21] = 2.95f, inside[22] = 2.9f, inside[23] = 2.85f;
+  EXPECT_EQ(sd::local_maxima(inside, 0.3, 0.0, true, 2), (std::vector<int32_t>{5}));
+  // The same at the right-hand end (beam 0), mirrored.
+  std::vector<float> mirrored(before.rbegin(), before.rend());
+  EXPECT_EQ(sd::local_maxima(mirrored, 0.3, 0.0, true, 2), (std::vector<int32_t>{1, 18}));
+  // A side bounded by a higher peak is never ignored: the peak between two higher ones keeps
+  // its two-sided prominence however near the end.
+  std::vector<float> bounded{1.0f, 5.0f, 2.9f, 3.0f, 2.9f, 5.0f, 1.0f};
+  EXPECT_EQ(sd::local_maxima(bounded, 0.3, 0.0, true, 2), (std::vector<int32_t>{1, 5}));
+}
+
 TEST(LocalMaxima, FlatProfileHasOneMaximumInTheMiddle) {
   std::vector<float> r(24, 5.0f);
   EXPECT_EQ(sd::local_maxima(r, 0.3), (std::vector<int32_t>{11}));

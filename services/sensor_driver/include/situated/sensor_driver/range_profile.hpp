@@ -22,6 +22,11 @@ struct ProfileConfig {
   // takes is decided by sub-millimetre differences of its approach. 0: plain prominence.
   double tie_margin = 0.2;  // (measured: true-graph transition agreement 0.95 -> 1.0 on t-maze, 0.95 -> 0.98 on paper-room)
   bool tie_prefers_right = true;  // ties go to the right-hand peak (false: the left-hand one)
+  // beams: a peak this close to an end of the arc, with no higher peak between it and that end,
+  // takes its prominence from the other side alone, as it will once it reaches the end; so a
+  // maximum does not vanish for a scan on its way out of (or into) the arc, which the branch
+  // detector would take for a new opening. 0: plain prominence.
+  int edge_beams = 2;  // (measured: paper-room's true graph 22 nodes / 7 uncertain pairs -> 14 / 1, docs/DEFAULTS.md)
   // How the readings of a scan that fall in one profile beam's sector become the profile
   // (maxima, the branch event's image): false, the nearest; true, their mean (beyond the paper:
   // a scan finer than the profile then moves smoothly with the robot, where the nearest reading
@@ -64,7 +69,7 @@ std::vector<float> gaussian_filter(std::span<const float> r, double sigma_beams)
 // Local maxima (plateau centres) whose topographic prominence is at least min_prominence; peaks
 // within tie_margin of each other's height are ordered by side (see ProfileConfig).
 std::vector<int32_t> local_maxima(std::span<const float> r, double min_prominence, double tie_margin = 0.0,
-                                  bool tie_prefers_right = true);
+                                  bool tie_prefers_right = true, int edge_beams = 0);
 // Sub-beam position of a maximum by fitting a parabola through it and its neighbours.
 double refine_peak(std::span<const float> r, int32_t index);
 
