@@ -8,15 +8,15 @@
 search: csd  # csd (eqs. 7-8, the paper), sd (eq. 6), random, annealing, exhaustive
 replan: false  # receding horizon: plan again at every situated event (the paper: plan once)
 goal_tolerance: 0.15  # replan: per-unit |p - p_d| below which the goal is reached
-monitor: false  # plan once, but plan again from an event whose input departs from the plan's prediction by more than surprise
+monitor: true  # plan once, but plan again from an event whose input departs from the plan's prediction by more than surprise
 surprise: 0.3  # monitor: per-unit |p - p-hat| above which an event surprises the plan
-max_replans: 3  # monitor: new plans per goal after the first, at most
+max_replans: 6  # monitor: new plans per goal after the first, at most
 replan_done_at_plan_end: false  # replan: DONE where the latest plan's program ends (false: when p matches the goal)
 max_alternatives: 8  # distinct programs reported beside the chosen one
 cost.tau_max: 15  # steps of the cascade, the longest program (paper: 15)
 cost.distance_unit: 3  # index of the travel distance p^l in p
 cost.goal_distance_weight: 1  # weight of p^l in E_g (1: eq. (4) as written; 0: the goal recognised by what is seen there)
-cost.goal_context_weight: 0  # weight of the squared distance of c_tau from c_d in E_g when the goal carries a context (beyond the paper; 0: p_d alone)
+cost.goal_context_weight: 0.2  # weight of the squared distance of c_tau from c_d in E_g when the goal carries a context (beyond the paper; 0: p_d alone)
 cost.eps: 1  # epsilon of eq. (4), weight of E_g (paper: 1.0)
 cost.gamma: 0.05  # gamma of eq. (4), weight of E_c (paper: 0.05)
 cost.mu: 20  # mu of eq. (4), weight of E_m (paper: 20.0)
@@ -24,7 +24,7 @@ cost.temperature: 0.05  # T of E_m, steepness of the binarisation (paper: 0.05)
 cost.distance: squared  # E_c: squared (paper) or linear
 cost.tau_rule: goal_distance  # tau minimises goal_distance (eps E_g + gamma E_c) or full (the paper, with mu E_m)
 cost.motor_input: clip  # x into the network: clip to [0, 1], squash, or raw (the paper)
-csd.iterations: 2500  # CSD iterations per plan (Fig. 10: 2500)
+csd.iterations: 40000  # CSD iterations per plan (Fig. 10: 2500)
 csd.m: 1  # inertia m of eq. (8) (paper: 1.0)
 csd.d0: 0.1  # d0 of eq. (8) (paper: 0.1)
 csd.d1: -0.11  # d1 of eq. (8) (paper: -0.11)

@@ -9,8 +9,8 @@
 # /train_request) and in state_dir: the situated-state volume of docker-compose.yml.
 
 sizes.p: 5  # sensory units P (paper: 5)
-sizes.c: 4  # context units C (paper: 4)
-sizes.hidden: 12  # hidden units H (paper: 12)
+sizes.c: 6  # context units C (paper: 4)
+sizes.hidden: 20  # hidden units H (paper: 12)
 train.mode: warmup_closed_loop  # closed_loop_free_c0 (the paper), warmup_closed_loop, teacher_forced
 train.window: 15  # samples per sub-sequence (paper: 15)
 train.warmup: 10  # warmup_closed_loop: open-loop steps before the closed loop
@@ -22,7 +22,7 @@ train.learning_rate: 0.01  # gradient step
 train.momentum: 0.9  # momentum of the gradient descent
 train.clip_norm: 1  # global L2 norm the gradient is clipped to
 train.init_scale: 0.1  # initial weights uniform in +-init_scale
-train.weight_decay: 0  # L2 penalty per weight: weight_decay * theta added to each gradient (0: off, the paper)
+train.weight_decay: 0.03  # L2 penalty per weight: weight_decay * theta added to each gradient (0: off, the paper)
 train.input_noise: 0  # std of Gaussian noise on the actual p fed in, fresh every iteration (0: off, the paper)
 train.seed: 1  # seed of the first run (run r uses seed + r)
 target_mse: 0.01  # runs repeat from fresh weights while MSE per output unit exceeds this (paper: 0.01)

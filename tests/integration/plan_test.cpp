@@ -53,7 +53,8 @@ TEST(ChaoticPlanner, PlansFromTheSituatedStateAndTheDetectorExecutesIt) {
     models.write(m);
   }
   std::vector<situated::launch::Process> procs;
-  procs.push_back(start_service("chaotic_planner", out, {"--domain", dom, "--lockstep"}));
+  // Plan once (the paper's policy): the first program is executed whole, which is what is checked.
+  procs.push_back(start_service("chaotic_planner", out, {"--domain", dom, "--lockstep", "--monitor", "false"}));
   procs.push_back(start_service("situator", out, {"--domain", dom, "--lockstep", "--threshold", "10"}));
   procs.push_back(start_service("kohonen_encoder", out, {"--domain", dom, "--lockstep", "--train_after", "10"}));
   procs.push_back(start_service("branch_detector", out, {"--domain", dom, "--lockstep", "--wait_event_subscribers", "2",

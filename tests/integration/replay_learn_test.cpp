@@ -47,8 +47,9 @@ TEST(ReplayLearn, RecordedEventsGiveTheSameModelAsTheLiveRun) {
   auto recorder = start_situated(out, "record.log", {"record", "-o", file.string(), "/branch_event", "--lockstep",
                                                      "--domain", std::to_string(kLiveDomain)});
   auto learn = start_situated(out, "learn.log",
-                              {"experiment", "learn", "--workspace", "t-maze", "--seed", kSeed, "--trials",
-                               std::to_string(kSamples), "--tests", "1", "--iterations", kIterations, "--max-runs", "1",
+                              {"experiment", "learn", "--workspace", "t-maze", "--seed", kSeed, "--recipe", "paper",
+                               "--trials", std::to_string(kSamples), "--tests", "1", "--iterations", kIterations,
+                               "--max-runs", "1",
                                "--domain", std::to_string(kLiveDomain), "--out", live.string(), "--no-plot", "--set",
                                "branch_detector.wait_event_subscribers=2"});
   const auto learned = learn.wait(300s);

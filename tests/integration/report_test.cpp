@@ -127,7 +127,7 @@ TEST(Report, RunsEveryExperimentCollectsAndResumes) {
   const json plan = load(out / "runs" / "plan-csd" / "seed-1" / "planning.json");
   char rate[16];
   std::snprintf(rate, sizeof rate, "%.2f", plan["success_rate"].get<double>());
-  EXPECT_NE(md.find(std::string("| chaotic steepest descent, plan once (the paper) | 1 | ") + rate + " |"), std::string::npos) << md;
+  EXPECT_NE(md.find(std::string("| chaotic steepest descent, the default: 40,000 iterations, plan monitoring, the goal's context (beyond the paper) | 1 | ") + rate + " |"), std::string::npos) << md;
   // The judge: no ratio below 1; a route with a step off the true graph has no ratio and is
   // counted apart; the report's row gives both counts.
   ASSERT_TRUE(plan.contains("optimality_ratios_below_one") && plan.contains("routes_off_graph")) << plan.dump();
@@ -146,7 +146,7 @@ TEST(Report, RunsEveryExperimentCollectsAndResumes) {
   }
   EXPECT_EQ(plan["routes_off_graph"].get<int>(), off_graph);
   {
-    const size_t row = md.find("| chaotic steepest descent, plan once (the paper) | 1 | ");
+    const size_t row = md.find("| chaotic steepest descent, the default: 40,000 iterations, plan monitoring, the goal's context (beyond the paper) | 1 | ");
     ASSERT_NE(row, std::string::npos);
     const std::string line = md.substr(row, md.find('\n', row) - row);
     const std::string cell = " | " + std::to_string(plan["optimality_ratios_below_one"].get<int>()) + " / " +

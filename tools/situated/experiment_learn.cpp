@@ -450,6 +450,7 @@ std::vector<std::string> paper_literal_sets() {
           "branch_detector.stall_fraction=0",     "chaotic_planner.cost.tau_rule=full",
           "chaotic_planner.cost.motor_input=raw", "chaotic_planner.csd.past_tau=none",
           "chaotic_planner.replan=false",         "chaotic_planner.monitor=false",
+          "chaotic_planner.max_replans=3",        "chaotic_planner.csd.iterations=2500",
           "chaotic_planner.cost.goal_context_weight=0"};
 }
 
@@ -463,7 +464,8 @@ void apply_recipe(LearnOptions& o) {
   if (o.recipe == "improved") {
     o.train_mode = "warmup_closed_loop";
     o.set.insert(o.set.begin(), {"model_trainer.train.stride=2", "model_trainer.train.adam=true",
-                                 "model_trainer.train.learning_rate=0.01"});
+                                 "model_trainer.train.learning_rate=0.01", "model_trainer.sizes.hidden=20",
+                                 "model_trainer.sizes.c=6", "model_trainer.train.weight_decay=0.03"});
   } else if (o.recipe != "paper") {
     throw std::invalid_argument("--recipe: '" + o.recipe + "' is not paper or improved");
   }
@@ -543,8 +545,8 @@ void add_experiment_learn_command(CLI::App& experiment) {
   c->add_option("--tests", o->tests, "test travels per trial (paper: 10)")->capture_default_str();
   c->add_option("--lookahead", o->lookahead, "steps of the lookahead compared in each test (paper: 7)")->capture_default_str();
   c->add_option("--max-steps", o->max_steps, "open-loop steps after which a test counts as not situated")->capture_default_str();
-  add_recipe_options(*c, *o, "paper (the paper's training) or improved (warm-up closed loop, "
-                     "overlapping windows, Adam; docs/LEARNING.md)");
+  add_recipe_options(*c, *o, "improved (warm-up closed loop, overlapping windows, Adam, 20 hidden / 6 context "
+                     "units, weight decay 0.03; docs/LEARNING.md) or paper (the paper's training of its 12 / 4 net)");
   c->add_option("--train-mode", o->train_mode, "closed_loop_free_c0 (paper), warmup_closed_loop, teacher_forced")
       ->capture_default_str();
   c->add_option("--iterations", o->iterations, "BPTT iterations per run (paper: 20000)")->capture_default_str();

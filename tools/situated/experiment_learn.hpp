@@ -23,7 +23,7 @@ struct LearnOptions {
   int tests = 10;                        // test travels per trial (paper: 10)
   int lookahead = 7;                     // steps of the test's motor program (paper: 7)
   int max_steps = 40;                    // open-loop steps before a test counts as not situated
-  std::string recipe = "paper";          // paper, or improved (warm-up closed loop, stride 2, Adam 0.01)
+  std::string recipe = "improved";       // improved (warm-up closed loop, stride 2, Adam 0.01, 20 / 6 units, weight decay 0.03) or paper
   bool paper_literal = false;            // the paper's recipe and paper_literal_sets() (docs/DEFAULTS.md)
   std::string train_mode = "closed_loop_free_c0";  // the paper's recipe; or warmup_closed_loop, teacher_forced
   int iterations = 20000;                // BPTT iterations per run (paper: 20,000)

@@ -591,9 +591,11 @@ void add_experiment_plan_command(CLI::App& experiment) {
   c->add_option("--goal-distinct", o->goal_distinct,
                 "a goal node's image must differ from every other node's by more than this in some unit")
       ->capture_default_str();
-  c->add_flag("--ambiguous-goals", o->ambiguous_goals, "also goals whose image another node shares (judged by the node)");
+  c->add_flag("--ambiguous-goals,!--distinct-goals", o->ambiguous_goals,
+              "goals from the whole graph, also those whose image another node shares (judged by the node; the "
+              "default); --distinct-goals: only nodes the robot tells apart");
   c->add_option("--goal-context", o->goal_context,
-                "goals that carry the model's context there (planner: cost.goal_context_weight > 0): lookalike, always, never")
+                "goals that carry the model's context there (planner: cost.goal_context_weight > 0): always, lookalike, never")
       ->check(CLI::IsMember({"lookalike", "always", "never"}))
       ->capture_default_str();
   c->add_option("--set", o->learn.set, "service.param=value for one service (repeatable)");

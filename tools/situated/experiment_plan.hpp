@@ -21,11 +21,11 @@ struct PlanOptions {
   int tau_max = 15;              // longest program (paper: 15)
   double goal_distinct = 0.15;   // a goal's image differs from every other node's by more than this in
                                  // some unit (the situator's threshold: what the robot tells apart)
-  bool ambiguous_goals = false;  // also goals that look like another node (judged by the node)
+  bool ambiguous_goals = true;   // goals from the whole graph, also those that look like another node (judged by the node)
   // Which goals carry the newest model's context there (used by the planner only with
-  // chaotic_planner.cost.goal_context_weight > 0): "lookalike" (goals another node looks
-  // like), "always" or "never".
-  std::string goal_context = "lookalike";
+  // chaotic_planner.cost.goal_context_weight > 0): "always", "lookalike" (goals another node
+  // looks like) or "never".
+  std::string goal_context = "always";
   bool figures = true;           // fig11.png: the programs found for one goal through the true graph
 };
 

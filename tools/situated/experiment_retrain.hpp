@@ -18,7 +18,7 @@ struct RetrainOptions {
   std::string from;                  // learning.json, a run folder, or a sweep folder (seed-*/)
   std::string out = "runs/retrain";
   std::string samples = "49,102,193";  // dataset sizes (paper: Table 1)
-  std::string recipe = "paper";      // paper or improved (as experiment learn)
+  std::string recipe = "improved";   // improved or paper (as experiment learn)
   int iterations = 20000;            // BPTT iterations per run (paper: 20,000)
   int max_runs = 5;                  // runs from fresh weights per training at most
   int ensemble = 1;                  // models trained per size (member m: train.seed + 1000 m);

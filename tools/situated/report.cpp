@@ -122,13 +122,16 @@ struct PlannerVariant {
   std::vector<std::string> args;  // of `situated experiment plan`
 };
 const PlannerVariant kPlanners[] = {
-    {"csd", "chaotic steepest descent, plan once (the paper)", {"--search", "csd"}},
-    {"sd", "steepest descent with momentum, plan once", {"--search", "sd"}},
-    {"csd-monitor", "CSD with plan monitoring (beyond the paper: plan again where the input departs from the prediction)",
-     {"--search", "csd", "--set", "chaotic_planner.monitor=true"}},
-    {"random", "random search over binary programs, plan once", {"--search", "random"}},
-    {"annealing", "simulated annealing, plan once", {"--search", "annealing"}},
-    {"exhaustive", "exhaustive search through the model, plan once", {"--search", "exhaustive"}},
+    {"csd", "chaotic steepest descent, the default: 40,000 iterations, plan monitoring, the goal's context (beyond the paper)",
+     {"--search", "csd"}},
+    {"csd-paper", "chaotic steepest descent as in the paper: 2,500 iterations, plan once, p_d alone",
+     {"--search", "csd", "--goal-context", "never", "--set", "chaotic_planner.csd.iterations=2500", "--set",
+      "chaotic_planner.monitor=false", "--set", "chaotic_planner.cost.goal_context_weight=0"}},
+    {"sd", "steepest descent with momentum, 40,000 iterations, the default policy",
+     {"--search", "sd", "--set", "chaotic_planner.sd.iterations=40000"}},
+    {"random", "random search over binary programs, the default policy", {"--search", "random"}},
+    {"annealing", "simulated annealing, the default policy", {"--search", "annealing"}},
+    {"exhaustive", "exhaustive search through the model, the default policy", {"--search", "exhaustive"}},
 };
 #ifdef NDEBUG
 constexpr const char* kBuild = "optimised";
@@ -152,7 +155,7 @@ std::vector<const PlannerVariant*> chosen_planners(const ReportOptions& o) {
   std::vector<const PlannerVariant*> r;
   for (const PlannerVariant& v : kPlanners)
     if (names.count(v.name)) r.push_back(&v);
-  if (r.empty() || names.count("csd") == 0) throw std::invalid_argument("--planners: csd (the paper's) must be among them");
+  if (r.empty() || names.count("csd") == 0) throw std::invalid_argument("--planners: csd (the default) must be among them");
   return r;
 }
 
@@ -471,8 +474,9 @@ class Report {
              "<= 1.1.\n";
     body_ << "\nOurs: for each of seeds " << o_.plan_seeds << ", learn (improved recipe, " << parse_size_list(o_.trials, "--trials", 2).back() << " samples), then "
           << o_.pairs
-          << " goals drawn from the true graph's distinguishable nodes; plan from the situated state, execute, judge by the true "
-             "graph. Every distinct program the planner found for a goal is walked through the true graph (optimal / "
+          << " goals drawn from the whole true graph (a goal that looks like another node carries the model's context "
+             "there); plan from the situated state, execute, judge by the true graph (arriving at a lookalike of the "
+             "goal is a miss). Every distinct program the planner found for a goal is walked through the true graph (optimal / "
              "redundant / wrong goal). A miss is a model error when a predicted step of the chosen program is nearest to the "
              "image of another node than the one the robot met there, else a cost miss (the model foresaw the route and "
              "that it ends elsewhere: the least cost found was not at the goal).\n\n"
@@ -521,13 +525,13 @@ class Report {
               found.str(1) + " (" + std::to_string(verdicts["optimal"]) + " / " + std::to_string(verdicts["redundant"]) + " / " +
                   std::to_string(verdicts["wrong goal"]) + " over all goals)",
               "measured");
-        claim("Planning: goals reached by CSD (target: >= 0.9, ratio <= 1.1)", "not given",
+        claim("Planning: goals reached by the default planner, CSD (target: >= 0.9, ratio <= 1.1)", "not given",
               success.str(2) + ", ratio " + fixed(ratio.med(), 3), success.med() >= 0.9 && ratio.med() <= 1.1 ? "met" : "not met");
       } else if (search == "sd") {
         claim("Planning: goals reached by steepest descent alone (paper: trapped in local minima)", "not measured",
               success.str(2), "measured");
-      } else if (search == "csd-monitor") {
-        claim("Planning: goals reached by CSD with plan monitoring (beyond the paper)", "-",
+      } else if (search == "csd-paper") {
+        claim("Planning: goals reached by the paper's plan-once CSD of 2,500 iterations", "-",
               success.str(2) + ", ratio " + fixed(ratio.med(), 3), success.med() >= 0.9 && ratio.med() <= 1.1 ? "met" : "not met");
       } else if (search == "exhaustive") {
         claim("Planning: goals reached by exhaustive search through the same model", "-", success.str(2), "measured");
@@ -536,8 +540,10 @@ class Report {
     const std::string first = seeded("plan-csd", first_seed(o_.plan_seeds));
     if (!any) return missing(first);
     command(first);
-    body_ << "(one run per seed and planner; the others with `--search sd|random|annealing|exhaustive`, or `--set "
-             "chaotic_planner.monitor=true`)\n";
+    body_ << "(one run per seed and planner; the others with their options in the table's order: `--goal-context never "
+             "--set chaotic_planner.csd.iterations=2500 --set chaotic_planner.monitor=false --set "
+             "chaotic_planner.cost.goal_context_weight=0` for the paper's CSD, `--search sd --set "
+             "chaotic_planner.sd.iterations=40000`, `--search random|annealing|exhaustive`)\n";
     if (const ReportStep* s = step(first))
       figure(fs::path(s->dir) / "fig11.png", "fig11_programs.png", "Fig. 11: the programs found for one goal, walked through the true graph");
   }

@@ -24,7 +24,7 @@ struct ReportOptions {
   std::string recovery_seeds = "1..3";   // Fig. 8
   std::string attractor_seeds = "1..3";  // Fig. 15, on the learned models of these seeds
   std::string trials = "49,102,193";     // dataset sizes of the learning trials (paper: 49,102,193)
-  std::string planners = "csd,sd,csd-monitor,random,annealing,exhaustive";  // planners of the planning study
+  std::string planners = "csd,csd-paper,sd,random,annealing,exhaustive";  // planners of the planning study
   int tests = 10;                        // test travels per learning trial of the sweeps (paper: 10)
   int iterations = 20000;                // BPTT iterations per training run, every learning step (paper: 20000)
   int max_runs = 5;                      // training runs from fresh weights at most, every learning step

@@ -11,7 +11,17 @@
 
 namespace situated::chaotic_planner {
 
-NodeConfig default_node_config() { return NodeConfig{}; }
+NodeConfig default_node_config() {
+  // The measured best (docs/DEFAULTS.md, docs/PLANNING.md): CSD long enough to sample about 100
+  // programs at the stable phase instead of 6, plan monitoring with up to 6 new plans per goal,
+  // and the goal's context weighed beside p_d. The paper's reading: --paper-literal.
+  NodeConfig c;
+  c.planner.csd.iterations = 40000;
+  c.planner.monitor = true;
+  c.planner.max_replans = 6;
+  c.planner.cost.goal_context_weight = 0.2;
+  return c;
+}
 
 void declare(service::Params& p, NodeConfig& c) {
   PlannerConfig& k = c.planner;
