@@ -259,8 +259,9 @@ TEST(Scenario, DrivesServicesStartedByHand) {
 }
 
 // --paper-literal gives every service the paper's literal reading (docs/DEFAULTS.md): the
-// paper's training, no near-tie rule, no recovery, the paper's planner; a later --set wins, and
-// --recipe together with it is refused.
+// paper's training of its 12 / 4 net, no near-tie rule, no recovery, the paper's planner; a
+// later --set wins, and --recipe together with it is refused. Without it the trainer gets the
+// improved recipe and its 20 / 6 net.
 TEST(Up, PaperLiteralGivesTheServicesThePapersReading) {
   const fs::path out = out_dir("paper_literal");
   const auto services = [&](const std::string& log, std::vector<std::string> extra) {
@@ -274,17 +275,19 @@ TEST(Up, PaperLiteralGivesTheServicesThePapersReading) {
     return line;
   };
   auto plain = services("plain.txt", {});
-  EXPECT_NE(plain["model_trainer"].find("--train.adam true "), std::string::npos) << plain["model_trainer"];
+  for (const char* flag : {"--train.adam true ", "--sizes.hidden 20 ", "--sizes.c 6 ", "--train.weight_decay 0.03 "})
+    EXPECT_NE(plain["model_trainer"].find(flag), std::string::npos) << flag << ' ' << plain["model_trainer"];
   EXPECT_EQ(plain["sensor_driver"].find("--profile.tie_margin"), std::string::npos) << plain["sensor_driver"];
 
   auto literal = services("literal.txt", {"--paper-literal", "--set", "chaotic_planner.monitor=true"});
   EXPECT_NE(literal["model_trainer"].find("--train.mode closed_loop_free_c0 "), std::string::npos) << literal["model_trainer"];
-  EXPECT_EQ(literal["model_trainer"].find("--train.adam"), std::string::npos) << literal["model_trainer"];
+  for (const char* flag : {"--train.adam", "--sizes.hidden", "--sizes.c", "--train.weight_decay"})
+    EXPECT_EQ(literal["model_trainer"].find(flag), std::string::npos) << flag << ' ' << literal["model_trainer"];
   EXPECT_NE(literal["sensor_driver"].find("--profile.tie_margin 0 "), std::string::npos) << literal["sensor_driver"];
   for (const char* flag : {"--contact_distance 0 ", "--stall_fraction 0 "})
     EXPECT_NE(literal["branch_detector"].find(flag), std::string::npos) << flag << ' ' << literal["branch_detector"];
   for (const char* flag : {"--cost.tau_rule full ", "--cost.motor_input raw ", "--csd.past_tau none ", "--replan false ",
-                           "--cost.goal_context_weight 0 ", "--monitor true "})
+                           "--cost.goal_context_weight 0 ", "--csd.iterations 2500 ", "--max_replans 3 ", "--monitor true "})
     EXPECT_NE(literal["chaotic_planner"].find(flag), std::string::npos) << flag << ' ' << literal["chaotic_planner"];
   EXPECT_EQ(literal["chaotic_planner"].find("--monitor false"), std::string::npos) << literal["chaotic_planner"];
 
