@@ -435,13 +435,15 @@ json run_pairs(const PlanOptions& o, const graph::Graph& g, const graph::Reachab
         // Judged on the graph's own metric (graph::travelled_route), where the shortest route
         // is the least: a route with a step the graph does not have (an outcome other than the
         // edge's) has no length on that metric, so it is counted apart and gets no ratio.
-        if (success && best->distance > 0 && travelled.off_graph > 0) {
-          ++off_graph_routes;
-        } else if (success && best->distance > 0) {
-          const double ratio = travelled.distance / best->distance;
-          row["optimality_ratio"] = ratio;
-          ratios.push_back(ratio);
-          if (ratio < 1.0 - 1e-9) ++below_one;
+        if (success && best->distance > 0) {
+          if (travelled.off_graph > 0) {
+            ++off_graph_routes;
+          } else {
+            const double ratio = travelled.distance / best->distance;
+            row["optimality_ratio"] = ratio;
+            ratios.push_back(ratio);
+            if (ratio < 1.0 - 1e-9) ++below_one;
+          }
         }
       }
     }

@@ -13,6 +13,7 @@
 #include <set>
 #include <sstream>
 #include <thread>
+#include <utility>
 
 #include "command.hpp"
 #include "experiment_common.hpp"
@@ -50,11 +51,14 @@ std::optional<json> load_json(const fs::path& file) {
   return j;
 }
 
-std::string command_line(const std::vector<std::string>& args) {
-  std::string s = "situated";
-  for (const std::string& a : args) s += " " + a;
+// The options, separated by spaces.
+std::string joined(const std::vector<std::string>& args) {
+  std::string s;
+  for (const std::string& a : args) s += (s.empty() ? "" : " ") + a;
   return s;
 }
+
+std::string command_line(const std::vector<std::string>& args) { return "situated " + joined(args); }
 
 // The options of a step's command that shape its result: without the places it reads and writes
 // and the DDS domain (--out, --checkpoint, --sequence, --domain and their values), so that runs
@@ -112,6 +116,8 @@ constexpr double kPaperFig8AfterRemoval = 2.0;  // branches from the obstacle's 
 constexpr double kFig8MetWithin = kPaperFig8AfterRemoval + 2.0;  // median events to recovery that still count as met
 constexpr double kFig6GoodError = 0.1;        // the paper's "good" prediction
 constexpr double kGoodLookaheadMspe = 0.01;   // a test travel whose 7-step lookahead we call accurate
+constexpr double kTargetSuccess = 0.9;         // our planning target: share of goals reached
+constexpr double kTargetRatio = 1.1;           // and the median optimality ratio at most
 constexpr int kPaperFig10Programs = 4;        // 101, 01010, 110, 00 in 2,500 iterations
 constexpr double kFig13D2[] = {2.2, 3.8, 5.0};
 
@@ -520,19 +526,21 @@ class Report {
             << found.str(1) << " | " << verdicts["optimal"]
             << " / " << verdicts["redundant"] << " / " << verdicts["wrong goal"] << " | "
             << (judged ? std::to_string(misses["model error"]) + " / " + std::to_string(misses["cost"]) : "-") << " |\n";
+      // The planning target: at least 0.9 of the goals with a median optimality ratio of at most 1.1.
+      const std::string reached = success.str(2) + ", ratio " + fixed(ratio.med(), 3);
+      const char* target = success.med() >= kTargetSuccess && ratio.med() <= kTargetRatio ? "met" : "not met";
       if (search == "csd") {
         claim("Fig. 11: distinct programs found per goal (optimal / redundant / wrong goal)", "4 (2 / 1 / 1), one goal",
               found.str(1) + " (" + std::to_string(verdicts["optimal"]) + " / " + std::to_string(verdicts["redundant"]) + " / " +
                   std::to_string(verdicts["wrong goal"]) + " over all goals)",
               "measured");
-        claim("Planning: goals reached by the default planner, CSD (target: >= 0.9, ratio <= 1.1)", "not given",
-              success.str(2) + ", ratio " + fixed(ratio.med(), 3), success.med() >= 0.9 && ratio.med() <= 1.1 ? "met" : "not met");
+        claim("Planning: goals reached by the default planner, CSD (target: >= 0.9, ratio <= 1.1)", "not given", reached,
+              target);
       } else if (search == "sd") {
         claim("Planning: goals reached by steepest descent alone (paper: trapped in local minima)", "not measured",
               success.str(2), "measured");
       } else if (search == "csd-paper") {
-        claim("Planning: goals reached by the paper's plan-once CSD of 2,500 iterations", "-",
-              success.str(2) + ", ratio " + fixed(ratio.med(), 3), success.med() >= 0.9 && ratio.med() <= 1.1 ? "met" : "not met");
+        claim("Planning: goals reached by the paper's plan-once CSD of 2,500 iterations", "-", reached, target);
       } else if (search == "exhaustive") {
         claim("Planning: goals reached by exhaustive search through the same model", "-", success.str(2), "measured");
       }
@@ -540,10 +548,11 @@ class Report {
     const std::string first = seeded("plan-csd", first_seed(o_.plan_seeds));
     if (!any) return missing(first);
     command(first);
-    body_ << "(one run per seed and planner; the others with their options in the table's order: `--goal-context never "
-             "--set chaotic_planner.csd.iterations=2500 --set chaotic_planner.monitor=false --set "
-             "chaotic_planner.cost.goal_context_weight=0` for the paper's CSD, `--search sd --set "
-             "chaotic_planner.sd.iterations=40000`, `--search random|annealing|exhaustive`)\n";
+    body_ << "(one run per seed and planner; the others with their options instead of `--search csd`";
+    const char* sep = ": ";
+    for (const PlannerVariant* v : chosen_planners(o_))
+      if (std::string(v->name) != "csd") body_ << std::exchange(sep, "; ") << v->name << " `" << joined(v->args) << "`";
+    body_ << ")\n";
     if (const ReportStep* s = step(first))
       figure(fs::path(s->dir) / "fig11.png", "fig11_programs.png", "Fig. 11: the programs found for one goal, walked through the true graph");
   }
