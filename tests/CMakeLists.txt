@@ -74,6 +74,7 @@ situated_add_integration_test(integration_robustness_test SOURCES integration/ro
 
 situated_add_test(record_file_test SOURCES common/store/record_file_test.cpp LIBS situated_store)
 situated_add_test(situator_test SOURCES services/situator/situator_test.cpp LIBS situator_kernel)
+situated_add_test(episodes_test SOURCES services/situator/episodes_test.cpp LIBS situator_kernel)
 situated_add_test(encoding_test SOURCES services/kohonen_encoder/encoding_test.cpp LIBS kohonen_encoder_kernel)
   situated_add_test(codebook_io_test SOURCES services/kohonen_encoder/codebook_io_test.cpp
     LIBS kohonen_encoder_io situated_proto situated_store)

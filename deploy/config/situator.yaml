@@ -10,3 +10,4 @@ successes: 2  # good predictions in succession to be situated (paper: 2)
 context_lo: 0  # the random initial context is uniform in [lo, hi]
 context_hi: 1  # upper end of the random initial context
 seed: 1  # seeds the initial contexts
+history: 20000  # sensory inputs kept for a RESET at an input already passed (events)

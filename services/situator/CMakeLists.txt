@@ -1,1 +1,1 @@
-situated_add_service(situator KERNEL src/situator.cpp NODE src/node.cpp KERNEL_LIBS situated_rnn)
+situated_add_service(situator KERNEL src/situator.cpp src/episodes.cpp NODE src/node.cpp KERNEL_LIBS situated_rnn)

@@ -198,7 +198,7 @@ void to_json(json& j, const situated_msgs_msg_dds__Situation_& m) {
            {"steps", m.steps},           {"model_version", m.model_version},
            {"context", m.context},       {"p", m.p},             {"predicted", m.predicted},
            {"error", m.error},           {"episode", m.episode},
-           {"decision", m.decision}, {"awaiting_plan", m.awaiting_plan}};
+           {"decision", m.decision}, {"awaiting_plan", m.awaiting_plan}, {"replayed", m.replayed}};
 }
 
 void to_json(json& j, const situated_msgs_msg_dds__Codebook_& m) {
@@ -222,7 +222,7 @@ void to_json(json& j, const situated_msgs_msg_dds__TrainRequest_& m) {
 }
 
 void to_json(json& j, const situated_msgs_msg_dds__SituatorCommand_& m) {
-  j = json{{"header", m.header}, {"id", m.id}, {"action", m.action}};
+  j = json{{"header", m.header}, {"id", m.id}, {"action", m.action}, {"from_seq", m.from_seq}};
 }
 
 void to_json(json& j, const situated_msgs_msg_dds__LookaheadRequest_& m) {

@@ -11,6 +11,7 @@
 #include "situated/msgs/model.hpp"
 #include "situated/msgs/topics.hpp"
 #include "situated/msgs/types.hpp"
+#include "situated/situator/episodes.hpp"
 
 namespace situated::situator {
 
@@ -49,6 +50,7 @@ void declare(service::Params& p, NodeConfig& c) {
   p.add("context_lo", &c.situator.context_lo, "the random initial context is uniform in [lo, hi]");
   p.add("context_hi", &c.situator.context_hi, "upper end of the random initial context");
   p.add("seed", &c.situator.seed, "seeds the initial contexts");
+  p.add("history", &c.episodes.history, "sensory inputs kept for a RESET at an input already passed (events)");
 }
 
 int run(service::Context& ctx, const NodeConfig& cfg) {
@@ -56,12 +58,37 @@ int run(service::Context& ctx, const NodeConfig& cfg) {
   const bool ls = ctx.lockstep;
   dds::Writer<msgs::Situation> out(ctx.participant, ctx.topic(t::kSituation), t::qos(t::kSituation, ls));
   std::mutex mu;
-  std::optional<Situator> situator;
-  uint32_t model_version = 0;
-  uint32_t episode = 0;            // id of the last reset command
+  Episodes episodes(cfg.situator, cfg.episodes);
   uint64_t dropped = 0;
   dds::Writer<msgs::LookaheadReply> replies(ctx.participant, ctx.topic(t::kLookaheadReply),
                                             t::qos(t::kLookaheadReply, ls));
+  auto publish = [&](const Step& st) {
+    const Observation& o = st.observation;
+    msgs::Situation s{};
+    s.header.stamp.sec = st.input.stamp_sec;
+    s.header.stamp.nanosec = st.input.stamp_nanosec;
+    s.header.frame_id = const_cast<char*>(st.input.frame.c_str());
+    s.seq = st.input.seq;
+    s.situated = o.situated;
+    s.steps = static_cast<uint32_t>(o.steps);
+    s.model_version = st.model_version;
+    s.episode = st.episode;
+    s.decision = st.input.decision;
+    s.awaiting_plan = st.input.awaiting_plan;
+    s.replayed = st.replayed;
+    std::vector<float> c(o.context.data(), o.context.data() + o.context.size());
+    std::vector<float> pv(st.input.p.data(), st.input.p.data() + st.input.p.size());
+    std::vector<float> pred, err;
+    if (o.predicted) {
+      pred.assign(o.predicted->data(), o.predicted->data() + o.predicted->size());
+      err.assign(o.error.data(), o.error.data() + o.error.size());
+    }
+    msgs::borrow(s.context, c);
+    msgs::borrow(s.p, pv);
+    msgs::borrow(s.predicted, pred);
+    msgs::borrow(s.error, err);
+    out.write(s);
+  };
 
   dds::Reader<msgs::Model> models(ctx.participant, ctx.topic(t::kModel), t::qos(t::kModel, ls));
   dds::Reader<msgs::SensoryInput> inputs(ctx.participant, ctx.topic(t::kSensoryInput), t::qos(t::kSensoryInput, ls));
@@ -69,9 +96,8 @@ int run(service::Context& ctx, const NodeConfig& cfg) {
     std::lock_guard<std::mutex> lock(mu);
     models.take_each([&](const msgs::Model& m) {
       try {
-        situator.emplace(msgs::forward_model(m), cfg.situator);
-        const rnn::Sizes& s = situator->model().sizes();
-        model_version = m.version;
+        episodes.set_model(msgs::forward_model(m), m.version);
+        const rnn::Sizes& s = episodes.situator()->model().sizes();
         ctx.log->info("model v{} ({}-{}-{}): situating from a random context", m.version, s.p + 1 + s.c, s.hidden,
                       s.p + s.c);
       } catch (const std::exception& e) {
@@ -83,40 +109,29 @@ int run(service::Context& ctx, const NodeConfig& cfg) {
   auto on_inputs = [&] {
     std::lock_guard<std::mutex> lock(mu);
     inputs.take_each([&](const msgs::SensoryInput& m) {
-      if (!situator) return;  // nothing to predict with yet
-      Eigen::VectorXd p(m.p._length);
-      for (uint32_t i = 0; i < m.p._length; ++i) p[i] = m.p._buffer[i];
-      if (p.size() != situator->model().sizes().p || !p.allFinite() || m.decision > 1) {
+      Input in;
+      in.seq = m.seq;
+      in.p.resize(m.p._length);
+      for (uint32_t i = 0; i < m.p._length; ++i) in.p[i] = m.p._buffer[i];
+      in.decision = m.decision;
+      in.awaiting_plan = m.awaiting_plan;
+      in.stamp_sec = m.header.stamp.sec;
+      in.stamp_nanosec = m.header.stamp.nanosec;
+      in.frame = m.header.frame_id != nullptr ? m.header.frame_id : "";
+      const bool was = episodes.situator() != nullptr && episodes.situator()->situated();
+      std::optional<Step> st;
+      try {
+        st = episodes.input(in);
+      } catch (const std::exception& e) {
         ++dropped;
-        ctx.log->warn("dropped sensory input {}: {} units (model {}), finite {}, decision {}", m.seq, p.size(),
-                      situator->model().sizes().p, p.allFinite(), m.decision);
+        ctx.log->warn("dropped sensory input {}: {}", m.seq, e.what());
         return;
       }
-      const bool was = situator->situated();
-      const Observation o = situator->observe(p, m.decision);
-      if (o.situated != was)
-        ctx.log->info("event {}: {} after {} steps", m.seq, o.situated ? "situated" : "lost the situation", o.steps);
-      msgs::Situation s{};
-      s.header = m.header;
-      s.seq = m.seq;
-      s.situated = o.situated;
-      s.steps = static_cast<uint32_t>(o.steps);
-      s.model_version = model_version;
-      s.episode = episode;
-      s.decision = m.decision;
-      s.awaiting_plan = m.awaiting_plan;
-      std::vector<float> c(o.context.data(), o.context.data() + o.context.size());
-      std::vector<float> pv(p.data(), p.data() + p.size());
-      std::vector<float> pred, err;
-      if (o.predicted) {
-        pred.assign(o.predicted->data(), o.predicted->data() + o.predicted->size());
-        err.assign(o.error.data(), o.error.data() + o.error.size());
-      }
-      msgs::borrow(s.context, c);
-      msgs::borrow(s.p, pv);
-      msgs::borrow(s.predicted, pred);
-      msgs::borrow(s.error, err);
-      out.write(s);
+      if (!st) return;  // nothing to predict with yet
+      if (st->observation.situated != was)
+        ctx.log->info("event {}: {} after {} steps", m.seq, st->observation.situated ? "situated" : "lost the situation",
+                      st->observation.steps);
+      publish(*st);
     });
   };
   dds::Reader<msgs::SituatorCommand> commands(ctx.participant, ctx.topic(t::kSituatorCommand),
@@ -129,9 +144,16 @@ int run(service::Context& ctx, const NodeConfig& cfg) {
         ctx.log->warn("dropped situator command {}: unknown action {} or id 0", m.id, m.action);
         return;
       }
-      episode = m.id;
-      if (situator) situator->restart();
-      ctx.log->debug("episode {}: situating again from a random context", episode);
+      const ResetResult r = episodes.reset(m.id, m.from_seq);
+      if (r.truncated)
+        ctx.log->warn("episode {}: input {} is no longer kept (history {}), starting at the oldest kept", m.id,
+                      m.from_seq, cfg.episodes.history);
+      for (const Step& st : r.replayed) publish(st);
+      ctx.log->debug("episode {}: situating again from a random context {}", m.id,
+                     r.pending ? fmt::format("at input {}", m.from_seq)
+                               : m.from_seq == 0 ? std::string("at the next input")
+                                                 : fmt::format("from input {} ({} replayed)", m.from_seq,
+                                                               r.replayed.size()));
     });
   };
   dds::Reader<msgs::LookaheadRequest> lookahead_in(ctx.participant, ctx.topic(t::kLookaheadRequest),
@@ -142,12 +164,13 @@ int run(service::Context& ctx, const NodeConfig& cfg) {
       msgs::LookaheadReply r{};
       r.header = m.header;
       r.id = m.id;
-      r.model_version = model_version;
+      r.model_version = episodes.model_version();
       std::string error;
       std::vector<float> pred, ctxs;
       try {
         const std::vector<double> program = lookahead_program(m);
-        if (!situator) throw std::invalid_argument("no model yet");
+        const Situator* situator = episodes.situator();
+        if (situator == nullptr) throw std::invalid_argument("no model yet");
         const rnn::Sizes& s = situator->model().sizes();
         rnn::Rollout roll;
         if (m.context._length == 0 && m.p0._length == 0) {
@@ -186,7 +209,7 @@ int run(service::Context& ctx, const NodeConfig& cfg) {
   commands.on_data_available([] {});
   lookahead_in.on_data_available([] {});
   std::lock_guard<std::mutex> lock(mu);
-  ctx.log->info("stopped with model v{}, {} messages dropped", model_version, dropped);
+  ctx.log->info("stopped with model v{}, {} messages dropped", episodes.model_version(), dropped);
   return 0;
 }
 
