@@ -72,6 +72,43 @@ TEST(LearnExperiment, RunsTheProtocolWithEveryServiceOverDds) {
       EXPECT_TRUE(std::isfinite(t["mspe"].get<double>()));
       EXPECT_GT(t["mspe_mean_baseline"].get<double>(), 0.0);
     }
+    // The test travels follow one another from the first input after the training set.
+    uint32_t next = j["sequence"][sizes[k] - 1]["seq"].get<uint32_t>() + 1;
+    for (const nlohmann::json& tr : t["test_travels"]) {
+      EXPECT_EQ(tr["start_seq"].get<uint32_t>(), next);
+      next = tr["end_seq"].get<uint32_t>() + 1;
+    }
+  }
+
+  // The same Table 1 offline, from the recorded sequence: the same models (a seeded training on
+  // the same samples) on the same travels give the same numbers, whatever the robot met while
+  // the services trained and situated.
+  situated::launch::Process r = situated::test::start_situated(
+      out, "retrain.log",
+      {"experiment", "retrain", "--from", out.string(), "--samples", "30,60", "--tests", "3", "--iterations", "3000",
+       "--out", (out / "retrain").string(), "--no-plot", "--set", "model_trainer.train.mode=warmup_closed_loop"});
+  const std::optional<int> rrc = r.wait(200s);
+  ASSERT_TRUE(rrc.has_value()) << "retrain timed out";
+  ASSERT_EQ(*rrc, 0) << read_file(out / "retrain.log");
+  std::ifstream rin(out / "retrain" / "retrain.json");
+  const nlohmann::json offline = nlohmann::json::parse(rin)["runs"][0]["trials"];
+  ASSERT_EQ(offline.size(), 2u);
+  for (size_t k = 0; k < 2; ++k) {
+    const nlohmann::json& live = j["trials"][k];
+    const nlohmann::json& off = offline[k];
+    EXPECT_NEAR(off["mse_per_output_unit"].get<double>(), live["mse_per_output_unit"].get<double>(), 1e-9)
+        << "trial " << k + 1 << ": the trainer and the offline training made different models";
+    ASSERT_EQ(off["test_travels"].size(), 3u);
+    for (size_t i = 0; i < 3; ++i) {
+      const nlohmann::json& a = live["test_travels"][i];
+      const nlohmann::json& b = off["test_travels"][i];
+      EXPECT_EQ(a["start_seq"].get<size_t>(), b["start"].get<size_t>()) << "trial " << k + 1 << " travel " << i;
+      EXPECT_EQ(a["situated"], b["situated"]) << "trial " << k + 1 << " travel " << i;
+      EXPECT_EQ(a["steps"], b["steps"]) << "trial " << k + 1 << " travel " << i;
+      if (a["situated"].get<bool>() && b["situated"].get<bool>()) {
+        EXPECT_NEAR(a["mspe"].get<double>(), b["mspe"].get<double>(), 1e-5) << "trial " << k + 1 << " travel " << i;
+      }
+    }
   }
 }
 

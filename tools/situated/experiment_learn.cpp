@@ -72,9 +72,10 @@ double mean_of(const std::vector<double>& v) {
 // One test travel (section 5.1): situate in open loop from a random context, then the
 // lookahead for the next `lookahead` decisions against what the robot meets.
 json run_test(Observer& obs, ServiceSet& services, dds::Writer<msgs::SituatorCommand>& cmd,
-              dds::Writer<msgs::LookaheadRequest>& look, uint32_t episode, uint32_t model_version,
+              dds::Writer<msgs::LookaheadRequest>& look, uint32_t episode, uint32_t from_seq, uint32_t model_version,
               const LearnOptions& o, const Vec& mean, const learn_eval::Memoryless& memoryless) {
   const size_t k = static_cast<size_t>(o.lookahead);
+  const size_t max_steps = static_cast<size_t>(o.max_steps);
   // The situations of this episode, collected as they arrive (the list of all of them grows
   // with every event the robot meets).
   std::vector<const Sit*> es;
@@ -84,29 +85,32 @@ json run_test(Observer& obs, ServiceSet& services, dds::Writer<msgs::SituatorCom
       if (obs.sits[scanned].episode == episode) es.push_back(&obs.sits[scanned]);
   };
   long situated_at = -1;  // index in es of the first situated step
-  // A RESET that is not answered within a generous number of events is sent again.
+  // A RESET that is not answered within a generous number of situations is sent again.
   constexpr int kResets = 3;
-  const size_t budget = static_cast<size_t>(o.max_steps + o.lookahead) + 100;  // events
+  const size_t budget = max_steps + k + 100;  // situations, beyond the replayed ones
   bool complete = false;
   for (int attempt = 0; attempt < kResets && !complete; ++attempt) {
+    // The travel starts at input from_seq wherever the robot is now: the situator waits for
+    // it, or replays it from the inputs it kept.
     msgs::SituatorCommand c{};
     c.id = episode;
     c.action = msgs::situator_command::kReset;
+    c.from_seq = from_seq;
     cmd.write(c);
     scanned = obs.sits.size();
-    // Counted in the situator's answers, not in events: under load it may lag far behind the
-    // robot, and the RESET takes effect at the input it handles next.
     const size_t sits_at_reset = obs.sits.size();
+    const uint32_t passed = obs.inputs.empty() ? 0 : obs.inputs.back().seq;
     obs.pump_until(services, [&] {
       collect();
-      for (size_t i = 0; situated_at < 0 && i < es.size(); ++i)
+      for (size_t i = 0; situated_at < 0 && i < es.size() && i < max_steps; ++i)
         if (es[i]->situated) situated_at = static_cast<long>(i);
       if (situated_at >= 0)
         complete = es.size() >= static_cast<size_t>(situated_at) + k + 1 &&
                    obs.input(es[static_cast<size_t>(situated_at) + k - 1]->seq) != nullptr;
       else
-        complete = es.size() >= static_cast<size_t>(o.max_steps);
-      return complete || obs.sits.size() > sits_at_reset + budget;
+        complete = es.size() >= max_steps;
+      const size_t replayed = passed >= from_seq ? passed - from_seq + 1 : 0;
+      return complete || obs.sits.size() > sits_at_reset + replayed + budget;
     });
     if (!complete) {
       std::cerr << "  episode " << episode << ": no answer to the RESET after " << budget << " situations"
@@ -118,8 +122,18 @@ json run_test(Observer& obs, ServiceSet& services, dds::Writer<msgs::SituatorCom
   if (!complete) throw std::runtime_error("the situator did not answer RESET " + std::to_string(episode));
   for (const Sit* s : es)
     if (s->model_version != model_version) throw std::runtime_error("the situator changed its model during a test");
+  if (es.front()->seq < from_seq || (obs.input(from_seq) != nullptr && es.front()->seq != from_seq))
+    throw std::runtime_error("episode " + std::to_string(episode) + " started at input " +
+                             std::to_string(es.front()->seq) + ", not at " + std::to_string(from_seq) +
+                             " (is it beyond the situator's history?)");
+  if (situated_at < 0) es.resize(max_steps);
+  else es.resize(static_cast<size_t>(situated_at) + k + 1);
 
-  json t{{"episode", episode}, {"start_seq", es.front()->seq}, {"situated", situated_at >= 0}};
+  // The last input this travel used: the next one starts after it.
+  json t{{"episode", episode},
+         {"start_seq", es.front()->seq},
+         {"end_seq", es.back()->seq},
+         {"situated", situated_at >= 0}};
   // The memoryless predictor situated by the same rule on the same travel.
   std::vector<learn_eval::Step> travel;
   for (const Sit* s : es) {
@@ -188,9 +202,10 @@ json learn::sequence_json(const Observer& obs) {
   json sequence = json::array();
   for (const Input& in : obs.inputs) {
     const auto pose = obs.poses.find(in.seq);
+    // p unrounded: `experiment retrain` trains on exactly what the trainer did.
     sequence.push_back({{"seq", in.seq},
                         {"x", in.x},
-                        {"p", vec_json(in.p)},
+                        {"p", in.p},
                         {"pose", pose == obs.poses.end()
                                      ? json(nullptr)
                                      : json{{"x", pose->second.x}, {"y", pose->second.y}, {"yaw", pose->second.yaw}}}});
@@ -309,9 +324,13 @@ json learn::run_seed(const LearnOptions& o, uint64_t seed, const fs::path& dir, 
     json tests = json::array();
     std::vector<double> steps, mspe, base_mean, base_ml, one_step, ml_steps;
     int situated = 0;
+    // The test travels follow one another from the first input after the training set, so
+    // they are the same whatever the robot met while the model trained.
+    uint32_t from_seq = obs.inputs[n - 1].seq + 1;
     for (int i = 0; i < o.tests; ++i) {
       const uint32_t episode = request * 1000 + static_cast<uint32_t>(i + 1);
-      json tr = run_test(obs, services, cmd_out, look_out, episode, m.version, o, mean, memoryless);
+      json tr = run_test(obs, services, cmd_out, look_out, episode, from_seq, m.version, o, mean, memoryless);
+      from_seq = tr["end_seq"].get<uint32_t>() + 1;
       steps.push_back(tr["steps"].get<double>());
       if (!tr["memoryless_steps"].is_null()) ml_steps.push_back(tr["memoryless_steps"].get<double>());
       if (tr["situated"].get<bool>()) {

@@ -235,13 +235,14 @@ json run_pairs(const PlanOptions& o, const graph::Graph& g, const graph::Reachab
     return node_means(items);
   };
   // The goal contexts (beyond the paper): the mean context the situator had at each node's
-  // situated events under the newest model (a context of an older model means nothing to it).
+  // situated events under the newest model (a context of an older model means nothing to it),
+  // each event once: as the robot met it, not as a test travel replayed it.
   auto goal_contexts = [&] {
     uint32_t newest = 0;
     for (const auto& [request, m] : obs.models) newest = std::max(newest, m.version);
     std::vector<std::pair<uint32_t, const learn_eval::Vec*>> items;
     for (const learn::Sit& s : obs.sits)
-      if (s.situated && s.model_version == newest) items.emplace_back(s.seq, &s.context);
+      if (s.situated && !s.replayed && s.model_version == newest) items.emplace_back(s.seq, &s.context);
     return node_means(items);
   };
 

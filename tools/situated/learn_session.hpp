@@ -43,6 +43,7 @@ struct Input {
 struct Sit {
   uint32_t seq, episode, model_version, steps;
   bool situated;
+  bool replayed;  // situated again for a RESET at an input already passed (the robot met it once)
   Vec context, p, predicted, error;
 };
 struct ModelInfo {
@@ -83,7 +84,7 @@ class Observer {
       inputs.push_back({m.seq, m.decision, to_vec(m.p)});
     });
     sits_in_->take_each([&](const msgs::Situation& m) {
-      sits.push_back({m.seq, m.episode, m.model_version, m.steps, m.situated, to_vec(m.context), to_vec(m.p),
+      sits.push_back({m.seq, m.episode, m.model_version, m.steps, m.situated, m.replayed, to_vec(m.context), to_vec(m.p),
                       to_vec(m.predicted), to_vec(m.error)});
     });
     models_in_->take_each([&](const msgs::Model& m) {
