@@ -248,6 +248,8 @@ double median(std::vector<double> v) {
   return n % 2 == 1 ? v[n / 2] : 0.5 * (v[n / 2 - 1] + v[n / 2]);
 }
 
+double number_or_nan(const nlohmann::json& v) { return v.is_number() ? v.get<double>() : NAN; }
+
 std::string fixed(double v, int digits) {
   if (!std::isfinite(v)) return "-";
   std::ostringstream s;

@@ -1,6 +1,8 @@
 #pragma once
 // What the experiments share: their own DDS domain, the services as child processes with one
 // log each, and a check that none has died.
+#include <nlohmann/json.hpp>
+
 #include <filesystem>
 #include <functional>
 #include <optional>
@@ -84,6 +86,8 @@ std::vector<uint64_t> parse_seed_range(const std::string& text);
 double median(std::vector<double> v);
 // v with `digits` digits after the point ("-" when not finite), for the experiments' tables.
 std::string fixed(double v, int digits);
+// A result's number, NaN when it is null or not a number (fixed() then prints "-").
+double number_or_nan(const nlohmann::json& v);
 
 // One --set entry "service.param=value"; throws std::invalid_argument for another shape.
 struct SetEntry {

@@ -250,9 +250,18 @@ json run_pairs(const PlanOptions& o, const graph::Graph& g, const graph::Reachab
   const std::vector<LocatedInput> located = locate_inputs(obs.inputs, node_of);
   json inputs = input_spread(located);
   inputs["training_coverage"] = edge_coverage(located, parse_size_list(o.learn.trials, "--trials", 2).back(), g);
-  std::cerr << "  training set coverage of the true graph: " << inputs["training_coverage"].dump() << "\n";
-  std::cerr << "  input spread (mean square deviation per unit from each edge's mean input): " << inputs["per_edge"].dump()
-            << " over " << inputs["events"] << " events, " << inputs["edges_seen"] << " edges\n";
+  const json& cov = inputs["training_coverage"];
+  std::cerr << "  training set coverage of the true graph: " << cov["transitions_seen"] << " of "
+            << cov["graph_transitions"] << " transitions in the first " << cov["samples"] << " samples ("
+            << cov["transitions_seen_once"] << " seen once, " << cov["transitions_seen_at_most_twice"]
+            << " at most twice, " << cov["transitions_not_in_the_graph"] << " not in the graph)\n";
+  std::string per_unit;
+  for (const json& v : inputs["per_edge"]["per_unit"])
+    per_unit += (per_unit.empty() ? "" : " ") + fixed(number_or_nan(v), 4);
+  std::cerr << "  input spread (mean square deviation per unit from each edge's mean input): "
+            << fixed(number_or_nan(inputs["per_edge"]["mean"]), 4)
+            << " (units " << per_unit << ") over " << inputs["events"] << " events, " << inputs["edges_seen"]
+            << " edges\n";
   json rows = json::array();
   std::vector<double> ratios, plan_ms;
   int successes = 0, reached_any = 0, lookalikes = 0, below_one = 0, off_graph_routes = 0;
@@ -542,8 +551,7 @@ int run_plan(const PlanOptions& o, const PlanExtras& extras) {
   hooks.after_trials = [&](learn::Observer& obs, ServiceSet& services) {
     json r = run_pairs(o, probe.graph, reach, obs, services, truth, goal_out, o.learn.seed);
     if (extras.after_goals) {
-      std::cout << "goals " << r["goals"] << ", success rate " << r["success_rate"] << ", median optimality ratio "
-                << r["median_optimality_ratio"] << ", median plan " << r["median_plan_ms"] << " ms" << std::endl;
+      std::cout << planning_line(r) << std::endl;
       std::ofstream(out / "planning.json") << r.dump(1) << "\n";  // completed once the services stop
       extras.after_goals(obs, services);
     }
@@ -566,10 +574,16 @@ int run_plan(const PlanOptions& o, const PlanExtras& extras) {
   // The robot's whole travel, for `situated goal --point` and the analysis scripts.
   std::ofstream(out / "sequence.json") << learn::sequence_document(run["sequence"], ws_path, lo.set).dump() << "\n";
   if (o.figures) plot_fig11(result, probe.graph, ws, out);
-  std::cout << "goals " << result["goals"] << ", success rate " << result["success_rate"] << ", median optimality ratio "
-            << result["median_optimality_ratio"] << ", median plan " << result["median_plan_ms"] << " ms\n"
+  std::cout << planning_line(result) << "\n"
             << "wrote " << (out / "planning.json").string() << " and " << (out / "sequence.json").string() << "\n";
   return 0;
+}
+
+std::string planning_line(const json& r) {
+  auto number = [&](const char* key) { return r.contains(key) ? number_or_nan(r[key]) : NAN; };
+  return "goals " + r.value("goals", json(0)).dump() + ", success rate " + fixed(number("success_rate"), 2) +
+         ", median optimality ratio " + fixed(number("median_optimality_ratio"), 3) + ", median plan " +
+         fixed(number("median_plan_ms"), 0) + " ms";
 }
 
 void add_experiment_plan_command(CLI::App& experiment) {

@@ -1,4 +1,5 @@
 #pragma once
+#include <nlohmann/json.hpp>
 // situated experiment plan: the learning protocol, then K goals taken from the true graph of
 // the workspace (situated map graph), each given to the chaotic planner as the sensory image
 // the robot met at that node; the robot stops at the next situated event, plans, executes the
@@ -43,6 +44,9 @@ struct PlanExtras {
 };
 
 int run_plan(const PlanOptions& o, const PlanExtras& extras = {});
+// "goals 3, success rate 0.67, median optimality ratio 1.000, median plan 312 ms" from a
+// planning.json (its numbers to the precision they have).
+std::string planning_line(const nlohmann::json& planning);
 // The chaotic planner's parameters in a planning run (started with the learning services).
 std::vector<std::string> planner_args(const PlanOptions& o);
 void add_experiment_plan_command(CLI::App& experiment);

@@ -207,6 +207,23 @@ json summarise(const json& rows) {
               {"median_steps_lost", lost_steps.empty() ? json(nullptr) : json(median(lost_steps))},
               {"range_steps_lost", range(lost_steps)}};
 }
+// "6 placed of 6, 6 lost the situation, 6 regained it; events lost 7.5 [6, 11], events to
+// recover after the removal 6.5 [5, 10]" (medians [min, max]) from a summary.
+std::string summary_line(const json& s) {
+  auto spread = [&](const char* median_key, const char* range_key) {
+    const json& m = s[median_key];
+    const json& r = s[range_key];
+    if (!m.is_number()) return std::string("-");
+    std::string out = fixed(m.get<double>(), 1);
+    if (r.is_array() && r.size() == 2 && r[0].is_number() && r[1].is_number())
+      out += " [" + fixed(r[0].get<double>(), 0) + ", " + fixed(r[1].get<double>(), 0) + "]";
+    return out;
+  };
+  return s["placed"].dump() + " placed of " + s["disturbances"].dump() + ", " + s["lost"].dump() +
+         " lost the situation, " + s["recovered"].dump() + " regained it; events lost " +
+         spread("median_steps_lost", "range_steps_lost") + ", events to recover after the removal " +
+         spread("median_steps_to_recover_after_removal", "range_steps_to_recover_after_removal");
+}
 
 }  // namespace
 
@@ -259,12 +276,12 @@ int run_recovery(const RecoveryOptions& options) {
     if (o.figures) run_plot("recovery_plot.py", {(dir / "recovery.json").string(), (dir / "recovery_fig8.png").string()});
     for (const json& r : rows) all_rows.push_back(r);
     per_seed.push_back({{"seed", seed}, {"summary", result["summary"]}});
-    std::cout << "seed " << seed << ": " << result["summary"].dump() << "\n";
+    std::cout << "seed " << seed << ": " << summary_line(result["summary"]) << "\n";
   }
   if (!o.learn.seeds.empty()) {
     const json s{{"workspace", ws.name}, {"seeds", o.learn.seeds}, {"summary", summarise(all_rows)}, {"per_seed", per_seed}};
     std::ofstream(out / "summary.json") << s.dump(1) << "\n";
-    std::cout << "all seeds: " << s["summary"].dump() << "\nwrote " << (out / "summary.json").string() << "\n";
+    std::cout << "all seeds: " << summary_line(s["summary"]) << "\nwrote " << (out / "summary.json").string() << "\n";
   }
   return 0;
 }

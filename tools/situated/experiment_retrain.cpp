@@ -308,9 +308,8 @@ int run_retrain(const RetrainOptions& o) {
       const size_t d = ++done;
       std::cerr << "retrain: " << d << "/" << jobs.size() << " " << sources[jobs[j].source].name << " "
                 << jobs[j].samples << " samples: "
-                << (errors[j].empty() ? "MSPE " + fixed(results[j]["mspe"].is_number() ? results[j]["mspe"].get<double>() : NAN, 4) +
-                                            ", steps " + fixed(results[j]["avg_steps_to_situate"].is_number()
-                                                                   ? results[j]["avg_steps_to_situate"].get<double>() : NAN, 1)
+                << (errors[j].empty() ? "MSPE " + fixed(number_or_nan(results[j]["mspe"]), 4) +
+                                            ", steps " + fixed(number_or_nan(results[j]["avg_steps_to_situate"]), 1)
                                       : errors[j])
                 << "\n";
     }

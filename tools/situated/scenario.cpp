@@ -268,11 +268,11 @@ int run_scenario(ScenarioOptions o, const std::optional<launch::RestartPolicy>& 
       if (r.is_discarded() || !r.contains("goals"))
         throw std::runtime_error(done.string() + ": not the planning.json of a finished scenario (remove it to run again)");
       for (const json& t : r.value("learning", json::array()))
-        std::cout << who << ": earlier run: trial at " << t["samples"] << " samples, MSPE " << t["mspe"]
-                  << ", steps to situate " << t["avg_steps_to_situate"] << "\n";
-      std::cout << who << ": earlier run: goals " << r["goals"] << ", success rate " << r["success_rate"]
-                << ", median optimality ratio " << r["median_optimality_ratio"] << ", median plan " << r["median_plan_ms"]
-                << " ms (" << done.string() << "; remove it to run the scenario again)" << std::endl;
+        std::cout << who << ": earlier run: trial at " << t["samples"] << " samples, MSPE "
+                  << fixed(number_or_nan(t["mspe"]), 4) << ", steps to situate "
+                  << fixed(number_or_nan(t["avg_steps_to_situate"]), 1)
+                  << "\n";
+      std::cout << who << ": earlier run: " << planning_line(r) << " (" << done.string() << "; remove it to run the scenario again)" << std::endl;
       // A lock-step branch detector holds the robot until a reader besides the encoder hears
       // /branch_event: this one lets it go (kept, and drained, while serving).
       namespace t = msgs::topics;

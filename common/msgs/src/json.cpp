@@ -149,8 +149,10 @@ void to_json(json& j, const situated_msgs_msg_dds__BranchEvent_& m) {
   j = json{{"header", m.header},
            {"seq", m.seq},
            {"kind", m.kind},
+           {"kind_name", situated::msgs::branch_event::kind_name(m.kind)},
            {"decision", m.decision},
            {"decision_source", m.decision_source},
+           {"decision_source_name", situated::msgs::branch_event::source_name(m.decision_source)},
            {"travel_distance", json_number(m.travel_distance)},
            {"profile", m.profile},
            {"awaiting_plan", m.awaiting_plan}};
@@ -178,7 +180,9 @@ void to_json(json& j, const situated_msgs_msg_dds__Obstacle_& m) {
   j = json{{"header", m.header},
            {"id", m.id},
            {"action", m.action},
+           {"action_name", situated::msgs::obstacle::action_name(m.action)},
            {"shape", m.shape},
+           {"shape_name", situated::msgs::obstacle::shape_name(m.shape)},
            {"x", json_number(m.x)},
            {"y", json_number(m.y)},
            {"radius", json_number(m.radius)},
@@ -222,7 +226,11 @@ void to_json(json& j, const situated_msgs_msg_dds__TrainRequest_& m) {
 }
 
 void to_json(json& j, const situated_msgs_msg_dds__SituatorCommand_& m) {
-  j = json{{"header", m.header}, {"id", m.id}, {"action", m.action}, {"from_seq", m.from_seq}};
+  j = json{{"header", m.header},
+           {"id", m.id},
+           {"action", m.action},
+           {"action_name", situated::msgs::situator_command::action_name(m.action)},
+           {"from_seq", m.from_seq}};
 }
 
 void to_json(json& j, const situated_msgs_msg_dds__LookaheadRequest_& m) {
@@ -239,6 +247,7 @@ void to_json(json& j, const situated_msgs_msg_dds__Plan_& m) {
   j = json{{"header", m.header},
            {"id", m.id},
            {"status", m.status},
+           {"status_name", situated::msgs::plan_status::name(m.status)},
            {"goal_id", m.goal_id},
            {"model_version", m.model_version},
            {"situation_seq", m.situation_seq},
@@ -270,6 +279,58 @@ void to_json(json& j, const situated_msgs_msg_dds__Goal_& m) {
   j = json{{"header", m.header}, {"id", m.id},         {"active", m.active},
            {"p", m.p},           {"source", str(m.source)}, {"context", m.context}};
 }
+
+// The IDL constants' names, for people reading `situated echo` (the numbers stay beside them).
+namespace situated::msgs {
+namespace branch_event {
+const char* kind_name(uint8_t kind) {
+  switch (kind) {
+    case kBranch: return "branch";
+    case kTerminal: return "terminal";
+    default: return "unknown";
+  }
+}
+const char* source_name(uint8_t source) {
+  switch (source) {
+    case kSourceRandom: return "random";
+    case kSourcePlan: return "plan";
+    case kSourceNone: return "none";
+    default: return "unknown";
+  }
+}
+}  // namespace branch_event
+namespace situator_command {
+const char* action_name(uint8_t action) { return action == kReset ? "reset" : "unknown"; }
+}  // namespace situator_command
+namespace plan_status {
+const char* name(uint8_t status) {
+  switch (status) {
+    case kNew: return "new";
+    case kContinue: return "continue";
+    case kNone: return "none";
+    case kDone: return "done";
+    default: return "unknown";
+  }
+}
+}  // namespace plan_status
+namespace obstacle {
+const char* action_name(uint8_t action) {
+  switch (action) {
+    case kAdd: return "add";
+    case kRemove: return "remove";
+    case kClear: return "clear";
+    default: return "unknown";
+  }
+}
+const char* shape_name(uint8_t shape) {
+  switch (shape) {
+    case kCircle: return "circle";
+    case kBox: return "box";
+    default: return "unknown";
+  }
+}
+}  // namespace obstacle
+}  // namespace situated::msgs
 
 namespace situated::msgs::health {
 const char* state_name(uint8_t state) {

@@ -1,5 +1,7 @@
 #include "situated/service/params.hpp"
 
+#include <cctype>
+
 #include <CLI/CLI.hpp>
 #include <yaml-cpp/yaml.h>
 
@@ -99,8 +101,11 @@ void Params::load_yaml_file(const std::string& path) {
 void Params::add_flags(CLI::App& app) {
   for (const std::string& name : order_) {
     const Entry& e = entries_.at(name);
+    std::string type = e.type;
+    for (char& ch : type) ch = static_cast<char>(std::toupper(static_cast<unsigned char>(ch)));
     app.add_option_function<std::string>("--" + name, [this, name](const std::string& v) { cli_values_[name] = v; },
                                          e.help + " [" + e.type + ", default " + e.get() + "]")
+        ->type_name(type)
         ->group("Parameters");
   }
 }

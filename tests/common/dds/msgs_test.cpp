@@ -12,6 +12,7 @@
 #include <array>
 #include <cmath>
 #include <limits>
+#include <utility>
 #include <set>
 #include <string>
 #include <vector>
@@ -173,6 +174,8 @@ TEST(MsgsJson, BranchEventWithNaN) {
   EXPECT_TRUE(j["kind"].is_number_unsigned()) << "uint8 is a number, not a character";
   EXPECT_EQ(j["decision"], 1);
   EXPECT_EQ(j["decision_source"], 2);
+  EXPECT_EQ(j["kind_name"], "terminal") << "the constant's name beside its number";
+  EXPECT_EQ(j["decision_source_name"], "none");
   EXPECT_EQ(j["travel_distance"], 2.5);
   ASSERT_TRUE(j["profile"].is_array());
   ASSERT_EQ(j["profile"].size(), 5u);
@@ -181,10 +184,11 @@ TEST(MsgsJson, BranchEventWithNaN) {
   EXPECT_TRUE(j["profile"][2].is_null());
   EXPECT_TRUE(j["profile"][3].is_null());
   EXPECT_EQ(j["profile"][4], 1.5);
-  EXPECT_EQ(j.size(), 8u);
+  EXPECT_EQ(j.size(), 10u);
   EXPECT_EQ(j.dump(),
-            R"({"awaiting_plan":false,"decision":1,"decision_source":2,"header":{"frame_id":"odom","stamp":{"nanosec":345,"sec":12}},)"
-            R"("kind":1,"profile":[0.1,null,null,null,1.5],"seq":4,"travel_distance":2.5})");
+            R"({"awaiting_plan":false,"decision":1,"decision_source":2,"decision_source_name":"none",)"
+            R"("header":{"frame_id":"odom","stamp":{"nanosec":345,"sec":12}},)"
+            R"("kind":1,"kind_name":"terminal","profile":[0.1,null,null,null,1.5],"seq":4,"travel_distance":2.5})");
 }
 
 TEST(MsgsJson, LaserScanWithNaNAndNullStrings) {
@@ -257,7 +261,9 @@ TEST(MsgsJson, OdometryTwistCollisionObstacleRangeProfile) {
   const json job = ob;
   EXPECT_EQ(job["id"], 9);
   EXPECT_EQ(job["action"], 1);
+  EXPECT_EQ(job["action_name"], "remove");
   EXPECT_EQ(job["shape"], 1);
+  EXPECT_EQ(job["shape_name"], "box");
   EXPECT_EQ(job["size_x"], 0.5);
   EXPECT_EQ(job["yaw"], 0.25);
   for (const char* field : {"header", "x", "y", "radius", "size_y"}) EXPECT_TRUE(job.contains(field));
@@ -376,4 +382,31 @@ TEST(MsgsAnyTopicReader, UnknownTopicThrowsListingTheKnownOnes) {
     EXPECT_NE(what.find("/branch_event"), std::string::npos) << what;
     EXPECT_NE(what.find("/scan"), std::string::npos) << what;
   }
+}
+
+TEST(MsgsJson, ConstantsCarryTheirNames) {
+  msgs::Plan plan{};
+  const std::pair<uint8_t, const char*> statuses[] = {{msgs::plan_status::kNew, "new"},
+                                                      {msgs::plan_status::kContinue, "continue"},
+                                                      {msgs::plan_status::kNone, "none"},
+                                                      {msgs::plan_status::kDone, "done"},
+                                                      {9, "unknown"}};
+  for (const auto& [status, name] : statuses) {
+    plan.status = status;
+    const json j = plan;
+    EXPECT_EQ(j["status"], status);
+    EXPECT_EQ(j["status_name"], name);
+  }
+  msgs::SituatorCommand c{};
+  c.action = msgs::situator_command::kReset;
+  c.from_seq = 42;
+  const json jc = c;
+  EXPECT_EQ(jc["action_name"], "reset");
+  EXPECT_EQ(jc["from_seq"], 42);
+  msgs::Obstacle ob{};
+  ob.action = msgs::obstacle::kClear;
+  ob.shape = 7;
+  const json job = ob;
+  EXPECT_EQ(job["action_name"], "clear");
+  EXPECT_EQ(job["shape_name"], "unknown");
 }

@@ -50,15 +50,19 @@ inline constexpr uint8_t kTerminal = situated_msgs_msg_dds__TERMINAL;
 inline constexpr uint8_t kSourceRandom = situated_msgs_msg_dds__SOURCE_RANDOM;
 inline constexpr uint8_t kSourcePlan = situated_msgs_msg_dds__SOURCE_PLAN;
 inline constexpr uint8_t kSourceNone = situated_msgs_msg_dds__SOURCE_NONE;
+const char* kind_name(uint8_t kind);      // "branch", "terminal", "unknown"
+const char* source_name(uint8_t source);  // "random", "plan", "none", "unknown"
 }  // namespace branch_event
 namespace situator_command {
 inline constexpr uint8_t kReset = situated_msgs_msg_dds__SITUATOR_RESET;
+const char* action_name(uint8_t action);  // "reset", "unknown"
 }  // namespace situator_command
 namespace plan_status {
 inline constexpr uint8_t kNew = situated_msgs_msg_dds__PLAN_NEW;
 inline constexpr uint8_t kContinue = situated_msgs_msg_dds__PLAN_CONTINUE;
 inline constexpr uint8_t kNone = situated_msgs_msg_dds__PLAN_NONE;
 inline constexpr uint8_t kDone = situated_msgs_msg_dds__PLAN_DONE;
+const char* name(uint8_t status);  // "new", "continue", "none", "done", "unknown"
 }  // namespace plan_status
 namespace health {
 inline constexpr uint8_t kStarting = situated_msgs_msg_dds__HEALTH_STARTING;
@@ -73,6 +77,8 @@ inline constexpr uint8_t kRemove = situated_msgs_msg_dds__OBSTACLE_REMOVE;
 inline constexpr uint8_t kClear = situated_msgs_msg_dds__OBSTACLE_CLEAR;
 inline constexpr uint8_t kCircle = situated_msgs_msg_dds__SHAPE_CIRCLE;
 inline constexpr uint8_t kBox = situated_msgs_msg_dds__SHAPE_BOX;
+const char* action_name(uint8_t action);  // "add", "remove", "clear", "unknown"
+const char* shape_name(uint8_t shape);    // "circle", "box", "unknown"
 }  // namespace obstacle
 
 }  // namespace situated::msgs
