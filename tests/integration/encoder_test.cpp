@@ -21,6 +21,7 @@ namespace fs = std::filesystem;
 using situated::test::out_dir;
 using situated::test::read_file;
 using situated::test::start_service;
+using situated::test::wait_for;
 
 TEST(KohonenEncoder, TrainsPublishesAndEncodesEveryEvent) {
   const int domain = 42;
@@ -127,9 +128,11 @@ TEST(ModelTrainer, TrainsAtTheListedSizesPublishesAndPersists) {
   EXPECT_NE(trials.find("\"samples\":60"), std::string::npos) << trials;
 
   auto again = start_service("model_trainer", out / "restart", {"--domain", dom, "--state_dir", state});
-  std::this_thread::sleep_for(1s);
+  // It reports the state it loaded once it has read it.
+  const auto restarted = [&] { return read_file(out / "restart" / "model_trainer.log"); };
+  EXPECT_TRUE(wait_for([&] { return restarted().find("state in") != std::string::npos; }, 30s)) << restarted();
   EXPECT_EQ(again.stop(), 0);
-  const std::string log = read_file(out / "restart" / "model_trainer.log");
+  const std::string log = restarted();
   EXPECT_NE(log.find("model v2"), std::string::npos) << log;
   EXPECT_EQ(log.find(": 0 samples"), std::string::npos) << log;
 }

@@ -93,7 +93,7 @@ TEST(ReplayLearn, RecordedEventsGiveTheSameModelAsTheLiveRun) {
     return seen >= static_cast<size_t>(kSamples);
   }, 60s, 20ms);
   ASSERT_GE(seen, static_cast<size_t>(kSamples)) << "the encoder did not encode the replayed events";
-  std::this_thread::sleep_for(500ms);  // the trainer has them too (same writer, reliable)
+  // The trainer may not have them all yet: a request waits until the dataset holds its samples.
   msgs::TrainRequest req{};
   req.id = 1;
   req.samples = kSamples;

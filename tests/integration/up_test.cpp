@@ -165,7 +165,9 @@ TEST(Up, ScenarioServeRestartAndCleanStop) {
 TEST(Up, ReadersDoNotBlockTheDomainServicesDo) {
   const fs::path out = out_dir("up_domain");
   auto echo = start_situated(out, "echo.log", {"echo", "/plan", "--domain", "54", "--timeout", "120"});
-  std::this_thread::sleep_for(1s);  // it is on the domain before up looks
+  // It is on the domain before up looks.
+  ASSERT_TRUE(wait_for([&] { return read_file(out / "echo.log").find("listening on /plan") != std::string::npos; }, 30s))
+      << read_file(out / "echo.log");
   {
     auto up = start_situated(out, "up_reader.log",
                              {"up", "--workspace", "t-maze", "--domain", "54", "--run-dir", (out / "run").string(),

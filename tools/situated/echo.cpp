@@ -59,6 +59,9 @@ int run_echo(const EchoOptions& o) {
     msgs::AnyTopicReader reader(participant, o.topic, o.ns, o.lockstep);
     dds::WaitSet waitset(participant, &guard);
     reader.attach_to(waitset);
+    // On stderr, so stdout stays one message per line: the reader is on the domain now.
+    std::cerr << "situated echo: listening on " << reader.ros_name() << " (DDS topic " << reader.dds_name()
+              << ", domain " << o.domain << ")" << std::endl;
 
     const bool has_timeout = o.timeout_s > 0.0;
     const auto deadline =
