@@ -30,10 +30,11 @@ TEST(Recovery, DisturbancesAreConsistent) {
   const json r = json::parse(in);
   ASSERT_EQ(r["disturbances"].size(), 2u);
   EXPECT_EQ(r["summary"]["disturbances"], 2);
-  int placed = 0;
+  int placed = 0, lost = 0;
   for (const json& d : r["disturbances"]) {
     if (!d["placed"].get<bool>()) continue;
     ++placed;
+    lost += d["lost"].get<bool>() ? 1 : 0;
     const int first = d["situated_at"], place = d["placed_after"], remove = d["removed_at"];
     EXPECT_EQ(place, first + 1);   // the 2nd stop
     EXPECT_EQ(remove, first + 3);  // the 4th
@@ -54,4 +55,7 @@ TEST(Recovery, DisturbancesAreConsistent) {
   }
   EXPECT_GE(placed, 1) << log;
   EXPECT_EQ(r["summary"]["placed"], placed);
+  // A disc on the route ahead makes the inputs unexpected: what the test is about.
+  EXPECT_GE(lost, 1) << "no disturbance made the robot lose its situation";
+  EXPECT_EQ(r["summary"]["lost"], lost);
 }

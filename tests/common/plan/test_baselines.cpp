@@ -87,8 +87,8 @@ TEST(planBaselines, ExhaustiveFindsAKnownGoal) {
   }
 }
 
-// Every (start, goal) pair of the toy workspace: the exhaustive optimum is a shortest route, on
-// the hand-built model (every build) and on a trained one (Release).
+// Every (start, goal) pair of the toy workspace: the exhaustive optimum is a shortest route on
+// the hand-built model.
 TEST(planBaselines, ExhaustiveFindsTheShortestRouteOnTheToyWorkspace) {
   const test::ToyEnv env = test::make_toy_env();
   const rnn::ForwardModel hand = test::hand_model(env);
@@ -102,7 +102,14 @@ TEST(planBaselines, ExhaustiveFindsTheShortestRouteOnTheToyWorkspace) {
       EXPECT_EQ(test::run_program(env, start, e.program), goal) << start << " -> " << goal << ": " << e.program;
       EXPECT_EQ(e.tau, test::shortest_steps(env, start, goal)) << start << " -> " << goal << ": " << e.program;
     }
-  if (!test::kOptimisedBuild) return;
+}
+
+// The same on a model trained on the toy workspace's travels.
+TEST(planBaselines, ExhaustiveFindsTheShortestRouteThroughATrainedModel) {
+  if (!test::kOptimisedBuild) GTEST_SKIP() << "rnn::train is too slow unoptimised; runs in Release";
+  const test::ToyEnv env = test::make_toy_env();
+  ExhaustiveConfig ex = exhaustive_config_defaults();
+  ex.max_length = 15;
   const rnn::ForwardModel trained = test::train_toy_model(env, 4000, 1);
   for (const int goal : {1, 2, 3, 4}) {
     CostFunction cost(trained, test::situated_problem(trained, env, 0, goal, 7), cost_config_defaults());
