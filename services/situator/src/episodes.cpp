@@ -65,6 +65,36 @@ std::optional<Step> Episodes::input(const Input& in) {
   return observe(in, false);
 }
 
+namespace {
+Eigen::VectorXd finite_vector(const std::vector<float>& v, int n, const char* field) {
+  if (static_cast<int>(v.size()) != n)
+    throw std::invalid_argument(std::string(field) + ": " + std::to_string(v.size()) + " units, the model has " +
+                                std::to_string(n));
+  Eigen::VectorXd out(n);
+  for (int i = 0; i < n; ++i) out[i] = v[static_cast<std::size_t>(i)];
+  if (!out.allFinite()) throw std::invalid_argument(std::string(field) + ": NaN or infinity");
+  return out;
+}
+}  // namespace
+
+rnn::Rollout Episodes::lookahead(const LookaheadQuery& q) const {
+  if (q.program.empty() || q.program.size() > kMaxLookahead)
+    throw std::invalid_argument("program: " + std::to_string(q.program.size()) + " steps (1.." +
+                                std::to_string(kMaxLookahead) + ")");
+  std::vector<double> x(q.program.size());
+  for (std::size_t k = 0; k < q.program.size(); ++k) {
+    if (q.program[k] > 1) throw std::invalid_argument("program[" + std::to_string(k) + "] is not 0 or 1");
+    x[k] = q.program[k];
+  }
+  if (!situator_) throw std::invalid_argument("no model yet");
+  if (q.context.empty() && q.p0.empty()) return situator_->lookahead(x);
+  const rnn::Sizes& s = situator_->model().sizes();
+  const Eigen::VectorXd c0 = finite_vector(q.context, s.c, "context");
+  const Eigen::VectorXd p0 = finite_vector(q.p0, s.p, "p0");
+  // eq. (2) in closed loop from the given state.
+  return rnn::lookahead(situator_->model(), p0, c0, Eigen::Map<const Eigen::VectorXd>(x.data(), static_cast<Eigen::Index>(x.size())));
+}
+
 Step Episodes::observe(const Input& in, bool replayed) {
   Step s;
   s.observation = situator_->observe(in.p, in.decision);

@@ -17,31 +17,6 @@ namespace situated::situator {
 
 using namespace std::chrono_literals;
 
-namespace {
-// A request's motor program: each unit 0 or 1, at most kMaxLookahead steps.
-constexpr uint32_t kMaxLookahead = 1000;  // steps; a bound on the reply's size, far above tau_max = 15
-std::vector<double> lookahead_program(const msgs::LookaheadRequest& m) {
-  if (m.program._length == 0 || m.program._length > kMaxLookahead)
-    throw std::invalid_argument("program: " + std::to_string(m.program._length) + " steps (1.." +
-                                std::to_string(kMaxLookahead) + ")");
-  std::vector<double> x(m.program._length);
-  for (uint32_t k = 0; k < m.program._length; ++k) {
-    if (m.program._buffer[k] > 1) throw std::invalid_argument("program[" + std::to_string(k) + "] is not 0 or 1");
-    x[k] = m.program._buffer[k];
-  }
-  return x;
-}
-Eigen::VectorXd finite_vector(const dds_sequence_float& s, int n, const char* field) {
-  if (static_cast<int>(s._length) != n)
-    throw std::invalid_argument(std::string(field) + ": " + std::to_string(s._length) + " units, the model has " +
-                                std::to_string(n));
-  Eigen::VectorXd v(n);
-  for (int i = 0; i < n; ++i) v[i] = s._buffer[i];
-  if (!v.allFinite()) throw std::invalid_argument(std::string(field) + ": NaN or infinity");
-  return v;
-}
-}  // namespace
-
 NodeConfig default_node_config() { return NodeConfig{}; }
 
 void declare(service::Params& p, NodeConfig& c) {
@@ -168,21 +143,13 @@ int run(service::Context& ctx, const NodeConfig& cfg) {
       std::string error;
       std::vector<float> pred, ctxs;
       try {
-        const std::vector<double> program = lookahead_program(m);
-        const Situator* situator = episodes.situator();
-        if (situator == nullptr) throw std::invalid_argument("no model yet");
-        const rnn::Sizes& s = situator->model().sizes();
-        rnn::Rollout roll;
-        if (m.context._length == 0 && m.p0._length == 0) {
-          roll = situator->lookahead(program);
-        } else {
-          const Eigen::VectorXd c0 = finite_vector(m.context, s.c, "context");
-          const Eigen::VectorXd p0 = finite_vector(m.p0, s.p, "p0");
-          const Eigen::Map<const Eigen::VectorXd> x(program.data(), static_cast<Eigen::Index>(program.size()));
-          roll = rnn::lookahead(situator->model(), p0, c0, x);
-        }
-        r.p_dim = static_cast<uint32_t>(s.p);
-        r.steps = static_cast<uint32_t>(program.size());
+        LookaheadQuery q;
+        q.program.assign(m.program._buffer, m.program._buffer + m.program._length);
+        q.context.assign(m.context._buffer, m.context._buffer + m.context._length);
+        q.p0.assign(m.p0._buffer, m.p0._buffer + m.p0._length);
+        const rnn::Rollout roll = episodes.lookahead(q);
+        r.p_dim = static_cast<uint32_t>(roll.p.rows());
+        r.steps = static_cast<uint32_t>(roll.p.cols());
         for (Eigen::Index k = 0; k < roll.p.cols(); ++k) {
           for (Eigen::Index i = 0; i < roll.p.rows(); ++i) pred.push_back(static_cast<float>(roll.p(i, k)));
           for (Eigen::Index i = 0; i < roll.c.rows(); ++i) ctxs.push_back(static_cast<float>(roll.c(i, k)));

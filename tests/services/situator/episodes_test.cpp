@@ -4,6 +4,7 @@
 
 #include <cmath>
 #include <stdexcept>
+#include <string>
 #include <vector>
 
 namespace sit = situated::situator;
@@ -124,4 +125,57 @@ TEST(Episodes, BadInputsAreRefusedAndNotKept) {
   sit::EpisodesConfig cfg;
   cfg.history = 0;
   EXPECT_THROW(sit::Episodes(sit::default_situator_config(), cfg), std::invalid_argument);
+}
+
+TEST(Episodes, LookaheadFromAGivenStateOrTheCurrentOne) {
+  sit::Episodes e = with_model();
+  sit::LookaheadQuery q;
+  q.program = {1, 0, 1};
+  EXPECT_THROW(sit::Episodes(sit::default_situator_config(), sit::default_episodes_config()).lookahead(q),
+               std::invalid_argument)
+      << "no model yet";
+  for (uint32_t s = 0; s < 4; ++s) e.input(input(s));
+  // The current state: the situator's own lookahead.
+  const rnn::Rollout now = e.lookahead(q);
+  const rnn::Rollout own = e.situator()->lookahead({1.0, 0.0, 1.0});
+  ASSERT_EQ(now.p.cols(), 3);
+  EXPECT_EQ(now.p, own.p);
+  EXPECT_EQ(now.c, own.c);
+  // A given state: eq. (2) in closed loop from it.
+  q.context = {0.2f, 0.4f, 0.6f, 0.8f};
+  q.p0 = {0.1f, 0.9f, 0.5f, 0.3f, 0.1f};
+  Eigen::VectorXd c0(4), p0(5), x(3);
+  c0 << 0.2f, 0.4f, 0.6f, 0.8f;
+  p0 << 0.1f, 0.9f, 0.5f, 0.3f, 0.1f;
+  x << 1, 0, 1;
+  const rnn::Rollout given = e.lookahead(q);
+  const rnn::Rollout direct = rnn::lookahead(e.situator()->model(), p0, c0, x);
+  EXPECT_EQ(given.p, direct.p);
+  EXPECT_EQ(given.c, direct.c);
+}
+
+TEST(Episodes, BadLookaheadQueriesNameTheField) {
+  sit::Episodes e = with_model();
+  e.input(input(0));
+  auto message = [&](const sit::LookaheadQuery& q) {
+    try {
+      e.lookahead(q);
+    } catch (const std::invalid_argument& ex) {
+      return std::string(ex.what());
+    }
+    return std::string("no error");
+  };
+  sit::LookaheadQuery q;
+  EXPECT_NE(message(q).find("program: 0 steps"), std::string::npos);
+  q.program.assign(sit::kMaxLookahead + 1, 0);
+  EXPECT_NE(message(q).find("program:"), std::string::npos);
+  q.program = {0, 2};
+  EXPECT_NE(message(q).find("program[1]"), std::string::npos);
+  q.program = {0, 1};
+  q.context = {0.5f};
+  q.p0 = {0.1f, 0.1f, 0.1f, 0.1f, 0.1f};
+  EXPECT_NE(message(q).find("context: 1 units"), std::string::npos);
+  q.context = {0.5f, 0.5f, 0.5f, 0.5f};
+  q.p0[2] = std::nanf("");
+  EXPECT_NE(message(q).find("p0: NaN"), std::string::npos);
 }

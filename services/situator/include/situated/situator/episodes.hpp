@@ -51,6 +51,15 @@ struct ResetResult {
   bool truncated = false;      // from_seq is older than every kept input: started at the oldest
 };
 
+// A lookahead request (section 4.1, the closed loop): the motor program, and the state to start
+// from (both empty: the situator's current state).
+struct LookaheadQuery {
+  std::vector<uint8_t> program;  // each 0 or 1, 1..kMaxLookahead steps
+  std::vector<float> context;    // c_0, C units
+  std::vector<float> p0;         // p_0, P units
+};
+inline constexpr std::size_t kMaxLookahead = 1000;  // steps: a bound on a reply's size, far above tau_max = 15
+
 class Episodes {
  public:
   Episodes(const SituatorConfig& situator, const EpisodesConfig& cfg);
@@ -63,6 +72,9 @@ class Episodes {
   // A sensory input in the robot's order. Kept, and situated when there is a model. Throws
   // std::invalid_argument (nothing kept) when p does not fit the model or is not finite.
   std::optional<Step> input(const Input& in);
+  // eq. (2) in closed loop for the query; throws std::invalid_argument naming the field when the
+  // program or the state is bad, or when there is no model yet.
+  rnn::Rollout lookahead(const LookaheadQuery& q) const;
 
   const Situator* situator() const { return situator_ ? &*situator_ : nullptr; }
   uint32_t model_version() const { return model_version_; }
