@@ -86,8 +86,9 @@ int run(service::Context& ctx, const NodeConfig& cfg) {
     inputs.take_each([&](const msgs::SensoryInput& m) {
       Input in;
       in.seq = m.seq;
-      in.p.resize(m.p._length);
-      for (uint32_t i = 0; i < m.p._length; ++i) in.p[i] = m.p._buffer[i];
+      const auto p = msgs::as_span(m.p);
+      in.p.resize(static_cast<Eigen::Index>(p.size()));
+      for (size_t i = 0; i < p.size(); ++i) in.p[static_cast<Eigen::Index>(i)] = p[i];
       in.decision = m.decision;
       in.awaiting_plan = m.awaiting_plan;
       in.stamp_sec = m.header.stamp.sec;
@@ -144,9 +145,9 @@ int run(service::Context& ctx, const NodeConfig& cfg) {
       std::vector<float> pred, ctxs;
       try {
         LookaheadQuery q;
-        q.program.assign(m.program._buffer, m.program._buffer + m.program._length);
-        q.context.assign(m.context._buffer, m.context._buffer + m.context._length);
-        q.p0.assign(m.p0._buffer, m.p0._buffer + m.p0._length);
+        q.program = msgs::to_vector(m.program);
+        q.context = msgs::to_vector(m.context);
+        q.p0 = msgs::to_vector(m.p0);
         const rnn::Rollout roll = episodes.lookahead(q);
         r.p_dim = static_cast<uint32_t>(roll.p.rows());
         r.steps = static_cast<uint32_t>(roll.p.cols());
