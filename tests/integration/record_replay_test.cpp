@@ -214,6 +214,15 @@ bool same_as_floats(const json& a, const json& b) {
   return a == b;
 }
 
+// The message as it is on the wire: without the names that situated's JSON adds beside the
+// IDL constants (msgs/json.cpp), which a reader of the CDR bytes does not have.
+json wire_fields(json j) {
+  for (const char* derived : {"status_name", "kind_name", "decision_source_name", "action_name", "shape_name",
+                              "state_name"})
+    j.erase(derived);
+  return j;
+}
+
 void write_bytes(const fs::path& p, const std::vector<uint8_t>& b) {
   std::ofstream out(p, std::ios::binary | std::ios::trunc);
   out.write(reinterpret_cast<const char*>(b.data()), static_cast<std::streamsize>(b.size()));
@@ -389,7 +398,7 @@ TEST(McapCheck, ReferenceReaderAgreesOnChannelsCountsAndBytes) {
     SCOPED_TRACE(topic);
     const json& c = j.at("indexed").at("channels").at(ns + topic);
     EXPECT_EQ(c.at("decoded"), originals.size());
-    EXPECT_TRUE(same_as_floats(c.at("last"), originals.back()))
+    EXPECT_TRUE(same_as_floats(c.at("last"), wire_fields(originals.back())))
         << "decoded: " << c.at("last").dump() << "\npublished: " << originals.back().dump();
   }
   EXPECT_EQ(j.at("indexed").at("statistics").at("message_count"), count(published));
