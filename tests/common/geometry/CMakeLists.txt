@@ -1,8 +1,8 @@
-situated_add_test(test_geometry
+situated_add_test(geometry_test
   SOURCES
-    test_raycast.cpp
-    test_clearance.cpp
-    test_obstacles.cpp
-    test_rasterize.cpp
-    test_free_pose.cpp
+    raycast_test.cpp
+    clearance_test.cpp
+    obstacles_test.cpp
+    rasterize_test.cpp
+    free_pose_test.cpp
   LIBS situated_geometry)

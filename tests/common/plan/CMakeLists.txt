@@ -1,14 +1,14 @@
-situated_add_test(test_plan
+situated_add_test(plan_test
   SOURCES
-    test_cost.cpp
-    test_search.cpp
-    test_baselines.cpp
+    cost_test.cpp
+    search_test.cpp
+    baselines_test.cpp
   LIBS situated_plan)
 
 # The kernel alone, compiled with Eigen's runtime allocation check: the planner's iteration must
 # not allocate. Links nothing else built with Eigen (the check changes Eigen's inline functions).
-situated_add_test(test_plan_no_alloc SOURCES test_plan_no_alloc.cpp LIBS Eigen3::Eigen situated_core)
-target_include_directories(test_plan_no_alloc PRIVATE ${SITUATED_SOURCE_DIR}/common/plan/include)
+situated_add_test(plan_no_alloc_test SOURCES plan_no_alloc_test.cpp LIBS Eigen3::Eigen situated_core)
+target_include_directories(plan_no_alloc_test PRIVATE ${SITUATED_SOURCE_DIR}/common/plan/include)
 
 # Measurements behind the planner's defaults (a tool, not a test).
 add_executable(plan_tool plan_tool.cpp)

@@ -1,14 +1,14 @@
-situated_add_test(test_rnn
+situated_add_test(rnn_test
   SOURCES
-    test_model.cpp
-    test_gradient.cpp
-    test_train.cpp
+    model_test.cpp
+    gradient_test.cpp
+    train_test.cpp
   LIBS situated_rnn)
 
 # The kernel alone, compiled with Eigen's runtime allocation check: its iteration loop must not
 # allocate. Links nothing else built with Eigen (the check changes Eigen's inline functions).
-situated_add_test(test_rnn_no_alloc SOURCES test_no_alloc.cpp LIBS Eigen3::Eigen situated_core)
-target_include_directories(test_rnn_no_alloc PRIVATE ${SITUATED_SOURCE_DIR}/common/rnn/include)
+situated_add_test(rnn_no_alloc_test SOURCES no_alloc_test.cpp LIBS Eigen3::Eigen situated_core)
+target_include_directories(rnn_no_alloc_test PRIVATE ${SITUATED_SOURCE_DIR}/common/rnn/include)
 
 # Speed and quality on the synthetic environment (a tool, not a test).
 add_executable(rnn_train_tool rnn_train_tool.cpp)

@@ -1,11 +1,11 @@
-situated_add_test(test_som
+situated_add_test(som_test
   SOURCES
-    test_lattice.cpp
-    test_topology.cpp
-    test_clusters.cpp
-    test_determinism.cpp
-    test_address.cpp
-    test_validation.cpp
+    lattice_test.cpp
+    topology_test.cpp
+    clusters_test.cpp
+    determinism_test.cpp
+    address_test.cpp
+    validation_test.cpp
   LIBS situated_som)
 
 # The measurement behind the training defaults (see train.hpp); not a test, built on demand:

@@ -1,6 +1,6 @@
-situated_add_test(test_workspace
+situated_add_test(workspace_test
   SOURCES
-    test_map_server.cpp
-    test_polygon_workspace.cpp
-    test_real_maps.cpp
+    map_server_test.cpp
+    polygon_workspace_test.cpp
+    real_maps_test.cpp
   LIBS situated_workspace situated_proto PNG::PNG)

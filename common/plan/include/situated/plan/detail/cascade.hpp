@@ -1,7 +1,7 @@
 // The planner's kernel (not an API): the forward model unrolled into a cascade of tau_max steps in
 // closed-loop mode (section 4.2), its forward and backward passes, and the cost of eq. (4) on it.
 // All buffers are allocated in the constructors; forward(), select_tau(), gradient() and terms()
-// allocate nothing. Header-only so that tests/common/plan/test_plan_no_alloc.cpp can compile it
+// allocate nothing. Header-only so that tests/common/plan/plan_no_alloc_test.cpp can compile it
 // under Eigen's run-time allocation check; it depends on nothing but Eigen and config.hpp.
 //
 // The paper's net (P = 5, C = 4, H = 12) gets compile-time sizes (unrolled lazy products); any
