@@ -1,5 +1,7 @@
 #include "experiment_common.hpp"
 
+#include <nlohmann/json.hpp>
+
 #include "situated/branch_detector/node.hpp"
 #include "situated/sensor_driver/node.hpp"
 #include "situated/service/params.hpp"
@@ -249,6 +251,9 @@ double median(std::vector<double> v) {
 }
 
 double number_or_nan(const nlohmann::json& v) { return v.is_number() ? v.get<double>() : NAN; }
+double number_or_nan(const nlohmann::json& object, const char* key) {
+  return object.contains(key) ? number_or_nan(object[key]) : NAN;
+}
 
 std::string fixed(double v, int digits) {
   if (!std::isfinite(v)) return "-";

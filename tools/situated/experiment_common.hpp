@@ -1,7 +1,7 @@
 #pragma once
 // What the experiments share: their own DDS domain, the services as child processes with one
 // log each, and a check that none has died.
-#include <nlohmann/json.hpp>
+#include <nlohmann/json_fwd.hpp>
 
 #include <filesystem>
 #include <functional>
@@ -86,8 +86,10 @@ std::vector<uint64_t> parse_seed_range(const std::string& text);
 double median(std::vector<double> v);
 // v with `digits` digits after the point ("-" when not finite), for the experiments' tables.
 std::string fixed(double v, int digits);
-// A result's number, NaN when it is null or not a number (fixed() then prints "-").
+// A result's number, NaN when it is null or not a number (fixed() then prints "-"); with a key,
+// NaN also when the object has no such member.
 double number_or_nan(const nlohmann::json& v);
+double number_or_nan(const nlohmann::json& object, const char* key);
 
 // One --set entry "service.param=value"; throws std::invalid_argument for another shape.
 struct SetEntry {

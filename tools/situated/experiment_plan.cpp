@@ -580,10 +580,9 @@ int run_plan(const PlanOptions& o, const PlanExtras& extras) {
 }
 
 std::string planning_line(const json& r) {
-  auto number = [&](const char* key) { return r.contains(key) ? number_or_nan(r[key]) : NAN; };
-  return "goals " + r.value("goals", json(0)).dump() + ", success rate " + fixed(number("success_rate"), 2) +
-         ", median optimality ratio " + fixed(number("median_optimality_ratio"), 3) + ", median plan " +
-         fixed(number("median_plan_ms"), 0) + " ms";
+  return "goals " + r.value("goals", json(0)).dump() + ", success rate " + fixed(number_or_nan(r, "success_rate"), 2) +
+         ", median optimality ratio " + fixed(number_or_nan(r, "median_optimality_ratio"), 3) + ", median plan " +
+         fixed(number_or_nan(r, "median_plan_ms"), 0) + " ms";
 }
 
 void add_experiment_plan_command(CLI::App& experiment) {

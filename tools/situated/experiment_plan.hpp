@@ -1,9 +1,10 @@
 #pragma once
-#include <nlohmann/json.hpp>
 // situated experiment plan: the learning protocol, then K goals taken from the true graph of
 // the workspace (situated map graph), each given to the chaotic planner as the sensory image
 // the robot met at that node; the robot stops at the next situated event, plans, executes the
 // program, and the true graph judges the route. Writes DIR/planning.json.
+#include <nlohmann/json_fwd.hpp>
+
 #include <functional>
 #include <string>
 #include <vector>

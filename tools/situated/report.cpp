@@ -105,10 +105,6 @@ struct Spread {
   double med() const { return median(v); }
 };
 
-double num(const json& j, const char* key) {
-  return j.contains(key) && j[key].is_number() ? j[key].get<double>() : std::nan("");
-}
-
 // The paper's results (sections 5.1-5.3 and 6), one run each.
 // Table 1: kPaperTable1 (experiment_common.hpp).
 constexpr double kPaperFig6GoodShare = 0.70;  // "more than 70 percent" of unit errors below 0.1
@@ -191,7 +187,7 @@ class Report {
       const std::optional<json>& rec = file(fs::path(s.dir) / kStepRecord);
       const bool done = fs::exists(fs::path(s.dir) / s.result);
       all << "| " << s.name << " | `" << s.dir << "` | " << (done ? (rec ? "run by the report" : "collected") : "not run") << " | "
-          << (rec ? fixed(num(*rec, "seconds"), 0) : "-") << " |\n";
+          << (rec ? fixed(number_or_nan(*rec, "seconds"), 0) : "-") << " |\n";
     }
     return all.str();
   }
@@ -283,10 +279,10 @@ class Report {
     int collisions = 0;
     for (const auto& [seed, run] : runs) {
       const json& w = *run;
-      branches.add(num(w, "branch_events"));
-      terminals.add(num(w, "terminal_events"));
-      path.add(num(w, "path_m"));
-      sim.add(num(w, "sim_seconds"));
+      branches.add(number_or_nan(w, "branch_events"));
+      terminals.add(number_or_nan(w, "terminal_events"));
+      path.add(number_or_nan(w, "path_m"));
+      sim.add(number_or_nan(w, "sim_seconds"));
       collisions += w.value("collisions", 0);
     }
     body_ << "\nOurs (seeds " << o_.learn_seeds << ", " << runs.size() << " runs of " << (*runs.front().second)["events"] << " events): " << branches.str(0)
@@ -320,10 +316,10 @@ class Report {
         const auto cell = [&](const char* key, int digits) {
           if (!row.contains(key)) return std::string("-");
           const json& c = row[key];
-          return fixed(num(c, "median"), digits) + " [" + fixed(num(c, "min"), digits) + ", " + fixed(num(c, "max"), digits) + "]";
+          return fixed(number_or_nan(c, "median"), digits) + " [" + fixed(number_or_nan(c, "min"), digits) + ", " + fixed(number_or_nan(c, "max"), digits) + "]";
         };
         const int trial = row["trial"].get<int>();
-        body_ << "| " << trial << " | " << fixed(num(row["samples"], "median"), 0) << " | " << cell("iterations", 0) << " | "
+        body_ << "| " << trial << " | " << fixed(number_or_nan(row["samples"], "median"), 0) << " | " << cell("iterations", 0) << " | "
               << cell("avg_steps_to_situate", 1) << " | " << cell("mspe", 4) << " | " << cell("mspe_mean_baseline", 4) << " | "
               << cell("mspe_memoryless", 4) << " | ";
         // MSPE and steps are over the tests that situated; those that never did are counted here.
@@ -339,11 +335,11 @@ class Report {
         body_ << " |\n";
       }
       const json& last = (*s)["table"].back();
-      const double mspe = num(last["mspe"], "median"), steps = num(last["avg_steps_to_situate"], "median");
+      const double mspe = number_or_nan(last["mspe"], "median"), steps = number_or_nan(last["avg_steps_to_situate"], "median");
       const PaperTrial& p3 = kPaperTable1[2];
       const bool met = mspe <= p3.mspe && steps <= p3.steps;
       claim("Table 1, final trial (" + recipe + " recipe): MSPE, steps to situate", fixed(p3.mspe, 3) + ", " + fixed(p3.steps, 1),
-            fixed(mspe, 4) + ", " + fixed(steps, 1) + " (median of " + fixed(num(last["mspe"], "n"), 0) + " seeds)",
+            fixed(mspe, 4) + ", " + fixed(steps, 1) + " (median of " + fixed(number_or_nan(last["mspe"], "n"), 0) + " seeds)",
             met ? "met" : "not met");
       command(name);
     }
@@ -364,7 +360,7 @@ class Report {
       const std::optional<json> l = load_json(dir / "learning.json");
       if (!l || !l->contains("trials") || (*l)["trials"].empty()) continue;
       final_trials_.emplace_back(seed, (*l)["trials"].back());
-      const double mspe = num(final_trials_.back().second, "mspe");
+      const double mspe = number_or_nan(final_trials_.back().second, "mspe");
       if (std::isfinite(mspe) && fs::exists(dir / kCheckpoint)) by_mspe.emplace_back(mspe, seed);
     }
     if (by_mspe.empty()) return;
@@ -384,7 +380,7 @@ class Report {
       for (const json& tr : t["test_travels"]) {
         if (!tr.value("situated", false)) continue;
         ++travels;
-        if (num(tr, "mspe") < kGoodLookaheadMspe) ++ok;
+        if (number_or_nan(tr, "mspe") < kGoodLookaheadMspe) ++ok;
         const json& a = tr["actual"];
         const json& p = tr["predicted"];
         for (size_t i = 0; i < std::min(a.size(), p.size()); ++i)
@@ -425,9 +421,9 @@ class Report {
         if (d.value("lost", false)) ++lost;
         if (d.value("recovered", false)) {
           ++recovered;
-          after.add(num(d, "steps_to_recover_after_removal"));
+          after.add(number_or_nan(d, "steps_to_recover_after_removal"));
         }
-        lost_steps.add(num(d, "steps_lost"));
+        lost_steps.add(number_or_nan(d, "steps_lost"));
       }
     }
     body_ << "\nOurs (seeds " << o_.recovery_seeds << ", " << placed << " disturbances): situatedness lost in " << lost << ", regained in "
@@ -457,7 +453,7 @@ class Report {
     for (const auto& [seed, run] : runs) {
       const json& r = *run;
       distinct.add(static_cast<double>(r["fig10"]["programs"].size()));
-      ms.add(num(r["fig10"], "ms"));
+      ms.add(number_or_nan(r["fig10"], "ms"));
       best_is_optimum += r["fig10"]["best"] == r["optimum"]["program"] ? 1 : 0;
     }
     const json& f = (*c)["fig10"];
@@ -506,9 +502,9 @@ class Report {
       for (const auto& [seed, p] : runs) {
         below_one += p->value("optimality_ratios_below_one", 0);
         off_graph += p->value("routes_off_graph", 0);
-        success.add(num(*p, "success_rate"));
-        ratio.add(num(*p, "median_optimality_ratio"));
-        ms.add(num(*p, "median_plan_ms"));
+        success.add(number_or_nan(*p, "success_rate"));
+        ratio.add(number_or_nan(*p, "median_optimality_ratio"));
+        ms.add(number_or_nan(*p, "median_plan_ms"));
         if (p->contains("misses")) {
           judged = true;
           for (const auto& [why, count] : (*p)["misses"].items()) misses[why] += count.get<int>();
@@ -570,16 +566,16 @@ class Report {
     Spread seconds;
     for (const auto& [seed, run] : runs) {
       const json& c = *run;
-      seconds.add(num(c["d2_study"], "seconds"));
+      seconds.add(number_or_nan(c["d2_study"], "seconds"));
       for (const json& r : c["d2_study"]["runs"]) {
-        const double d2 = std::round(num(r, "d2") * 10.0) / 10.0;
+        const double d2 = std::round(number_or_nan(r, "d2") * 10.0) / 10.0;
         std::vector<double> costs;
         int most = 0;
         for (const json& p : r["programs"]) {
-          for (int i = 0; i < p["count"].get<int>(); ++i) costs.push_back(num(p, "cost"));
+          for (int i = 0; i < p["count"].get<int>(); ++i) costs.push_back(number_or_nan(p, "cost"));
           most = std::max(most, p["count"].get<int>());
         }
-        distinct[d2].add(num(r, "distinct"));
+        distinct[d2].add(number_or_nan(r, "distinct"));
         cost[d2].add(median(costs));
         repeat[d2].add(most);
         optimum[d2] += r.value("found_optimum", false) ? 1 : 0;
@@ -617,9 +613,9 @@ class Report {
     for (const auto& [seed, a] : per_seed("attractor", o_.attractor_seeds)) {
       ++runs;
       if ((*a)["between"].value("same_invariant_set", false)) ++same;
-      dim.add(num((*a)["pooled"]["correlation"], "dimension"));
-      ratio.add(num((*a)["between"], "ratio_to_floor"));
-      if (a->contains("comparison")) real.add(num((*a)["comparison"], "share_orbit_steps_near_true_p"));
+      dim.add(number_or_nan((*a)["pooled"]["correlation"], "dimension"));
+      ratio.add(number_or_nan((*a)["between"], "ratio_to_floor"));
+      if (a->contains("comparison")) real.add(number_or_nan((*a)["comparison"], "share_orbit_steps_near_true_p"));
     }
     const std::string first = seeded("attractor", first_seed(o_.attractor_seeds));
     if (runs == 0) return missing(first);
@@ -652,9 +648,9 @@ class Report {
         if (!problems.count(name)) methods.push_back(name);
         optimal[name] += m["optimal_cost"].get<int>();
         problems[name] += m["problems"].get<int>();
-        excess[name].add(num(m, "median_excess_cost"));
-        worst[name].add(num(m, "max_excess_cost"));
-        ms[name].add(num(m, "median_ms"));
+        excess[name].add(number_or_nan(m, "median_excess_cost"));
+        worst[name].add(number_or_nan(m, "max_excess_cost"));
+        ms[name].add(number_or_nan(m, "median_ms"));
       }
     }
     if (methods.empty()) return;
