@@ -54,9 +54,10 @@ situated_add_test(restart_test SOURCES common/launch/restart_test.cpp LIBS situa
 situated_add_test(params_test SOURCES common/service/params_test.cpp LIBS situated_service)
 situated_add_test(range_profile_test SOURCES services/sensor_driver/range_profile_test.cpp LIBS sensor_driver_kernel)
 situated_add_test(detector_test SOURCES services/branch_detector/detector_test.cpp LIBS branch_detector_kernel)
+situated_add_test(gate_test SOURCES services/branch_detector/gate_test.cpp LIBS branch_detector_kernel)
 situated_add_test(sim_test SOURCES services/world_simulator/sim_test.cpp LIBS world_simulator_kernel)
 
-# Integration over loopback DDS: real processes, each test on domains of its own (30-55, 60-69).
+# Integration over loopback DDS: real processes, each test on domains of its own (30-57, 60-69).
 situated_add_integration_test(integration_wander_test SOURCES integration/wander_test.cpp TIMEOUT 400
   LIBS situated_dds situated_launch nlohmann_json::nlohmann_json
   DEPENDS situated world_simulator sensor_driver branch_detector)
@@ -102,6 +103,10 @@ situated_add_integration_test(integration_plan_test SOURCES integration/plan_tes
   DEPENDS situated chaotic_planner kohonen_encoder situator world_simulator sensor_driver branch_detector)
 
 situated_add_integration_test(integration_up_test SOURCES integration/up_test.cpp TIMEOUT 600 E2E
+  LIBS situated_launch nlohmann_json::nlohmann_json
+  DEPENDS situated chaotic_planner kohonen_encoder model_trainer situator world_simulator sensor_driver branch_detector)
+
+situated_add_integration_test(integration_plan_experiment_test SOURCES integration/plan_experiment_test.cpp TIMEOUT 900 E2E
   LIBS situated_launch nlohmann_json::nlohmann_json
   DEPENDS situated chaotic_planner kohonen_encoder model_trainer situator world_simulator sensor_driver branch_detector)
 

@@ -69,6 +69,26 @@ double mean_of(const std::vector<double>& v) {
   return v.empty() ? NAN : std::accumulate(v.begin(), v.end(), 0.0) / static_cast<double>(v.size());
 }
 
+// Until the situator has model `version`: a one-step lookahead from its current state is
+// answered with its model's version, so no input is needed (the robot may be held).
+void wait_for_situator_model(Observer& obs, ServiceSet& services, dds::Writer<msgs::LookaheadRequest>& look,
+                             uint32_t request, uint32_t version) {
+  constexpr uint32_t kProbeIds = 1u << 30;  // apart from the test travels' episode ids
+  constexpr uint32_t kAttempts = 1000;
+  for (uint32_t attempt = 0; attempt < kAttempts; ++attempt) {
+    const uint32_t id = kProbeIds + request * kAttempts + attempt;
+    msgs::LookaheadRequest r{};
+    r.id = id;
+    std::vector<uint8_t> program{0};
+    msgs::borrow(r.program, program);
+    look.write(r);
+    obs.pump_until(services, [&] { return obs.replies.count(id) > 0; });
+    if (obs.replies.at(id).model_version == version) return;
+    obs.pump(services);  // the model is on its way: ask again after a wait
+  }
+  throw std::runtime_error("the situator did not take model v" + std::to_string(version));
+}
+
 // One test travel (section 5.1): situate in open loop from a random context, then the
 // lookahead for the next `lookahead` decisions against what the robot meets.
 json run_test(Observer& obs, ServiceSet& services, dds::Writer<msgs::SituatorCommand>& cmd,
@@ -314,7 +334,7 @@ json learn::run_seed(const LearnOptions& o, uint64_t seed, const fs::path& dir, 
     std::cerr << "  trial " << k + 1 << ": training on " << n << " samples\n";
     obs.pump_until(services, [&] { return obs.models.count(request) > 0; });
     const ModelInfo m = obs.models.at(request);
-    obs.pump_until(services, [&] { return !obs.sits.empty() && obs.sits.back().model_version == m.version; });
+    wait_for_situator_model(obs, services, look_out, request, m.version);
 
     std::vector<learn_eval::Step> training;
     for (uint32_t i = 0; i < n; ++i) training.push_back({obs.inputs[i].p, obs.inputs[i].x});

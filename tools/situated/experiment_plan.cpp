@@ -8,6 +8,7 @@
 #include <nlohmann/json.hpp>
 
 #include <algorithm>
+#include <chrono>
 #include <cmath>
 #include <deque>
 #include <filesystem>
@@ -16,6 +17,7 @@
 #include <iostream>
 #include <map>
 #include <memory>
+#include <optional>
 #include <set>
 
 #include "command.hpp"
@@ -123,11 +125,12 @@ struct LocatedInput {
   const learn::Input* in;
   std::optional<int> node, from;
 };
-std::vector<LocatedInput> locate_inputs(const std::deque<learn::Input>& inputs,
+std::vector<LocatedInput> locate_inputs(const std::deque<learn::Input>& inputs, uint32_t last_seq,
                                         const std::function<std::optional<int>(uint32_t)>& node_of) {
   std::vector<LocatedInput> r;
   r.reserve(inputs.size());
   for (const learn::Input& in : inputs) {
+    if (in.seq > last_seq) break;
     const std::optional<int> node = node_of(in.seq);
     const bool follows = !r.empty() && in.seq == r.back().in->seq + 1;
     r.push_back({&in, node, node && follows ? r.back().node : std::nullopt});
@@ -200,9 +203,59 @@ json input_spread(const std::vector<LocatedInput>& located) {
   return json{{"per_edge", spread(by_edge)}, {"per_node", spread(by_node)}, {"edges_seen", by_edge.size()}, {"events", events}};
 }
 
+// The robot held at events (/detector_gate): every goal is given at an event, and each event of
+// its travel is let go once its plan is in, so where the robot is when a goal comes and what it
+// does then depend on the seed alone, not on how long the training or the search took.
+class HeldRobot {
+ public:
+  HeldRobot(learn::Observer& obs, ServiceSet& services, TruePoses& truth, dds::Writer<msgs::DetectorGate>& out,
+            uint32_t through)
+      : obs_(obs), services_(services), truth_(truth), out_(out), through_(through) {}
+  ~HeldRobot() { write(false, 0, 0); }
+
+  // The event the robot is held at, once its true pose, its sensory input and its situation are
+  // in (what the goals are drawn from is then the same in every run).
+  uint32_t held() {
+    obs_.pump_until(services_, [&] {
+      const std::optional<uint32_t> at = waiting_at();
+      return at && !obs_.inputs.empty() && obs_.inputs.back().seq >= *at && !obs_.sits.empty() &&
+             obs_.sits.back().seq >= *at;
+    });
+    return *waiting_at();
+  }
+  // The robot at an event beyond the release, if it is there yet.
+  std::optional<uint32_t> waiting_at() const {
+    if (truth_.events.empty() || truth_.events.rbegin()->first <= through_ || !truth_.events.rbegin()->second.pose)
+      return std::nullopt;
+    return truth_.events.rbegin()->first;
+  }
+  // Let it go through `events` more events, once goal `goal_id` is active at the detector (0:
+  // once none is).
+  void go_on(uint32_t events, uint32_t goal_id = 0) {
+    through_ = truth_.events.rbegin()->first + events - 1;
+    write(true, through_, goal_id);
+  }
+
+ private:
+  void write(bool enabled, uint32_t through, uint32_t goal_id) {
+    msgs::DetectorGate m{};
+    m.enabled = enabled;
+    m.through_seq = through;
+    m.goal_id = goal_id;
+    out_.write(m);
+  }
+  learn::Observer& obs_;
+  ServiceSet& services_;
+  TruePoses& truth_;
+  dds::Writer<msgs::DetectorGate>& out_;
+  uint32_t through_;
+};
+
 json run_pairs(const PlanOptions& o, const graph::Graph& g, const graph::Reachability& reach, learn::Observer& obs,
-               ServiceSet& services, TruePoses& truth, dds::Writer<msgs::Goal>& goal_out, uint64_t seed) {
+               ServiceSet& services, TruePoses& truth, dds::Writer<msgs::Goal>& goal_out,
+               dds::Writer<msgs::DetectorGate>& gate_out, uint32_t held_through, uint64_t seed) {
   Rng rng(seed * 7919 + 13);
+  HeldRobot robot(obs, services, truth, gate_out, held_through);
   auto node_of = [&](uint32_t seq) -> std::optional<int> {
     auto it = truth.events.find(seq);
     if (it == truth.events.end() || !it->second.pose) return std::nullopt;
@@ -235,19 +288,26 @@ json run_pairs(const PlanOptions& o, const graph::Graph& g, const graph::Reachab
     return node_means(items);
   };
   // The goal contexts (beyond the paper): the mean context the situator had at each node's
-  // situated events under the newest model (a context of an older model means nothing to it),
-  // each event once: as the robot met it, not as a test travel replayed it.
+  // situated events under the newest model (a context of an older model means nothing to it), in
+  // its last episode, which began at a named input (the last test travel's RESET) and so is the
+  // same whenever the model came; each event once.
   auto goal_contexts = [&] {
-    uint32_t newest = 0;
+    uint32_t newest = 0, episode = 0;
     for (const auto& [request, m] : obs.models) newest = std::max(newest, m.version);
-    std::vector<std::pair<uint32_t, const learn_eval::Vec*>> items;
     for (const learn::Sit& s : obs.sits)
-      if (s.situated && !s.replayed && s.model_version == newest) items.emplace_back(s.seq, &s.context);
+      if (s.model_version == newest) episode = std::max(episode, s.episode);
+    std::vector<std::pair<uint32_t, const learn_eval::Vec*>> items;
+    std::set<uint32_t> seen;
+    for (const learn::Sit& s : obs.sits)
+      if (s.situated && s.model_version == newest && s.episode == episode && seen.insert(s.seq).second)
+        items.emplace_back(s.seq, &s.context);
     return node_means(items);
   };
 
 
-  const std::vector<LocatedInput> located = locate_inputs(obs.inputs, node_of);
+  // The inputs up to the event the robot is held at for the first goal (and all of them in).
+  const uint32_t first_held = robot.held();
+  const std::vector<LocatedInput> located = locate_inputs(obs.inputs, first_held, node_of);
   json inputs = input_spread(located);
   inputs["training_coverage"] = edge_coverage(located, parse_size_list(o.learn.trials, "--trials", 2).back(), g);
   const json& cov = inputs["training_coverage"];
@@ -270,13 +330,8 @@ json run_pairs(const PlanOptions& o, const graph::Graph& g, const graph::Reachab
   constexpr int kMaxRedraws = 3;  // per goal asked for, at most
   for (int k = 0; k < o.pairs; ++k) {
     const uint32_t goal_id = static_cast<uint32_t>(k + 1);
-    // Where the robot is: the node of the last event with a known pose.
-    std::optional<int> here;
-    obs.pump_until(services, [&] {
-      if (truth.events.empty()) return false;
-      here = node_of(truth.events.rbegin()->first);
-      return here.has_value();
-    });
+    // Where the robot is: the node of the event it is held at.
+    const std::optional<int> here = node_of(robot.held());
     // A goal the robot can tell apart: no other node's image within the situator's threshold
     // in every unit (two nodes that look alike are one goal to the robot; --ambiguous-goals
     // allows them, judged by the node).
@@ -308,7 +363,8 @@ json run_pairs(const PlanOptions& o, const graph::Graph& g, const graph::Reachab
                 << o.goal_distinct << " of\n";
     }
     if (candidates.empty()) {
-      obs.pump_until(services, [&, e = truth.events.rbegin()->first] { return truth.events.rbegin()->first > e; });
+      robot.go_on(1);
+      robot.held();
       if (++empty_draws > kMaxRedraws * o.pairs) break;
       --k;
       continue;
@@ -329,18 +385,39 @@ json run_pairs(const PlanOptions& o, const graph::Graph& g, const graph::Reachab
     std::string src = "node " + std::to_string(goal);
     m.source = src.data();
     goal_out.write(m);
-    // The planner's program for this goal, then its DONE (or give up after many events).
+    // The planner's program for this goal, then its DONE (or give up after many events). The
+    // robot goes on from each event once the planner has answered it.
     const uint32_t first_seq = truth.events.rbegin()->first;
+    robot.go_on(1, goal_id);
     const TruePoses::PlanMsg* made = nullptr;
     const TruePoses::PlanMsg* done = nullptr;
     const uint32_t budget = static_cast<uint32_t>(o.tau_max) * 3 + 40;  // events
+    size_t plans_seen = 0;
+    std::optional<uint32_t> answered;  // the last event the planner answered for this goal
+    auto held_since = std::chrono::steady_clock::now();
+    std::optional<uint32_t> held_at;
     obs.pump_until(services, [&] {
-      for (const auto& p : truth.plans) {
+      for (; plans_seen < truth.plans.size(); ++plans_seen) {
+        const TruePoses::PlanMsg& p = truth.plans[plans_seen];
         if (p.goal_id != goal_id) continue;
         if (!made && p.status == msgs::plan_status::kNew) made = &p;
         if (p.status == msgs::plan_status::kDone) done = &p;
+        answered = p.situation_seq;
       }
-      return done != nullptr || (!truth.events.empty() && truth.events.rbegin()->first > first_seq + budget);
+      if (done != nullptr) return true;
+      const std::optional<uint32_t> at = robot.waiting_at();
+      if (!at) return false;
+      if (*at > first_seq + budget) return true;
+      if (at != held_at) {
+        held_at = at;
+        held_since = std::chrono::steady_clock::now();
+      }
+      // Its answer is in (or, should it never come, after a generous wait): go on.
+      constexpr auto kNoAnswer = std::chrono::seconds(20);
+      const bool late = std::chrono::steady_clock::now() - held_since > kNoAnswer;
+      if (late) std::cerr << "  goal " << goal_id << ": no plan for event " << *at << ", going on\n";
+      if ((answered && *answered == *at) || late) robot.go_on(1, goal_id);
+      return false;
     });
     json row{{"goal_id", goal_id}, {"goal_node", goal}, {"robot_node_when_given", *here},
              {"goal_has_lookalike", has_lookalike},
@@ -362,14 +439,13 @@ json run_pairs(const PlanOptions& o, const graph::Graph& g, const graph::Reachab
     }
     const uint32_t n = made_v->situation_seq, d = done_v->situation_seq;
     if (d < n || d - n > budget) throw std::runtime_error("plan answers out of order for goal " + std::to_string(goal_id));
-    obs.pump_until(services, [&] { return truth.events.count(d) > 0; });
+    obs.pump_until(services, [&] { return truth.events.count(d) > 0 && !obs.inputs.empty() && obs.inputs.back().seq >= d; });
     const std::optional<int> start = node_of(n + 1), arrived = node_of(d);
     if (start && *start == goal && redraws < kMaxRedraws * o.pairs) {
       // The robot moved on to the goal itself before it planned: no route to judge; draw again.
       ++redraws;
       --k;
-      const uint32_t next = truth.events.rbegin()->first + 3;
-      obs.pump_until(services, [&] { return truth.events.rbegin()->first >= next; });
+      robot.go_on(3);
       continue;
     }
     // The route from the event after the plan's to the last: its nodes, the decision taken at
@@ -465,8 +541,7 @@ json run_pairs(const PlanOptions& o, const graph::Graph& g, const graph::Reachab
               << "\n";
     rows.push_back(row);
     // Let the robot wander a few events before the next goal (a new start).
-    const uint32_t after = truth.events.rbegin()->first + 3;
-    obs.pump_until(services, [&] { return truth.events.rbegin()->first >= after; });
+    robot.go_on(3);
   }
   const int given = static_cast<int>(rows.size());
   return json{{"pairs", rows},
@@ -541,15 +616,28 @@ int run_plan(const PlanOptions& o, const PlanExtras& extras) {
   TruePoses truth(participant, extras.lockstep, !extras.attach);
   dds::Writer<msgs::Goal> goal_out(participant, dds::ros_topic_name("", msgs::topics::kGoal),
                                    msgs::topics::qos(msgs::topics::kGoal, true));
+  dds::Writer<msgs::DetectorGate> gate_out(participant, dds::ros_topic_name("", msgs::topics::kDetectorGate),
+                                           msgs::topics::qos(msgs::topics::kDetectorGate, true));
+  // The robot wanders freely through the training set and the test travels of the last trial
+  // (each at most max_steps + lookahead inputs), and is held at the next event, where the first
+  // goal is given.
+  const uint32_t held_through = parse_size_list(o.learn.trials, "--trials", 2).back() +
+                                static_cast<uint32_t>(o.learn.tests * (o.learn.max_steps + o.learn.lookahead + 1)) + 10;
   learn::Hooks hooks;
   hooks.extra_services.emplace_back("chaotic_planner", planner_args(o));
   hooks.on_services = extras.on_services;
   hooks.truth = &truth;  // pumped with every Observer::pump
   hooks.on_pump = extras.on_pump;
   hooks.attach = extras.attach;
-  hooks.before_robot = [&truth] { truth.listen(); };
+  hooks.before_robot = [&] {
+    truth.listen();
+    msgs::DetectorGate m{};
+    m.enabled = true;
+    m.through_seq = held_through;
+    gate_out.write(m);
+  };
   hooks.after_trials = [&](learn::Observer& obs, ServiceSet& services) {
-    json r = run_pairs(o, probe.graph, reach, obs, services, truth, goal_out, o.learn.seed);
+    json r = run_pairs(o, probe.graph, reach, obs, services, truth, goal_out, gate_out, held_through, o.learn.seed);
     if (extras.after_goals) {
       std::cout << planning_line(r) << std::endl;
       std::ofstream(out / "planning.json") << r.dump(1) << "\n";  // completed once the services stop

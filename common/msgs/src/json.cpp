@@ -233,6 +233,10 @@ void to_json(json& j, const situated_msgs_msg_dds__SituatorCommand_& m) {
            {"from_seq", m.from_seq}};
 }
 
+void to_json(json& j, const situated_msgs_msg_dds__DetectorGate_& m) {
+  j = json{{"header", m.header}, {"enabled", m.enabled}, {"through_seq", m.through_seq}, {"goal_id", m.goal_id}};
+}
+
 void to_json(json& j, const situated_msgs_msg_dds__LookaheadRequest_& m) {
   j = json{{"header", m.header}, {"id", m.id}, {"context", m.context}, {"p0", m.p0}, {"program", m.program}};
 }

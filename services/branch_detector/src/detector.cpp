@@ -424,7 +424,12 @@ StepResult Detector::step(const ProfileView& p, const Odometry& odom) {
     for (Track& t : tracks_) t.known = true;  // pending ones too: one decision per branch point
     DecisionSource source = DecisionSource::Random;
     const uint8_t x = decide(source);
-    if (x == 1) focus_ = chosen;
+    if (cfg_.decision_by_side && focus_ >= 0) {
+      const bool chosen_left = tracks_[static_cast<size_t>(chosen)].angle > tracks_[static_cast<size_t>(focus_)].angle;
+      if ((x == 1) == chosen_left) focus_ = chosen;
+    } else if (x == 1) {
+      focus_ = chosen;
+    }
     out.event = make_event(EventKind::Branch, x, source, p, place);
   }
 

@@ -9,6 +9,7 @@
 #include <mutex>
 #include <optional>
 
+#include "situated/branch_detector/gate.hpp"
 #include "situated/msgs/stamp.hpp"
 #include "situated/msgs/borrow.hpp"
 #include "situated/msgs/motion.hpp"
@@ -43,6 +44,7 @@ void declare(service::Params& p, NodeConfig& c) {
   p.add("max_wall_skew", &d.max_wall_skew, "rad, a fitted end wall more oblique than this is ignored (the turn is pi)");
   p.add("turn_tolerance", &d.turn_tolerance, "rad, the turn ends this close to pi");
   p.add("prefer_rightmost", &d.prefer_rightmost, "with several new maxima at once take the right-most (false: left-most)");
+  p.add("decision_by_side", &d.decision_by_side, "x = 1 takes the left of the focus and the new maximum, x = 0 the right (false: x = 1 transfers the focus, the paper)");
   p.add("safety_distance", &d.safety_distance, "m, beams closer than this push the robot away");
   p.add("k_repulse", &d.k_repulse, "rad/s per 1/m, gain of the potential-field push");
   p.add("robot_radius", &d.robot_radius, "m, robot radius for the clear-path test of a heading");
@@ -125,12 +127,10 @@ int run(service::Context& ctx, const NodeConfig& cfg) {
 
   double last_stamp = -std::numeric_limits<double>::infinity();
   uint64_t duplicates = 0;
-  // Planning (section 5.2: "the robot was stopped at the branch A ... Then the robot performed
-  // its planning"): while a goal is active the robot stops after each event until the planner
-  // answers that event on /plan, or plan_wait passes.
-  bool goal_active = false;
-  std::optional<uint32_t> hold_seq;
-  std::chrono::steady_clock::time_point hold_deadline;
+  // Where the robot stops at an event: for the planner's answer, or held by an experiment's gate.
+  EventGate gate(cfg.plan_wait);
+  const auto t0 = std::chrono::steady_clock::now();
+  auto now = [&] { return std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count(); };
   uint32_t last_event_seq = 0;
   bool any_event = false;
   uint64_t plans_applied = 0, plan_timeouts = 0;
@@ -149,7 +149,7 @@ int run(service::Context& ctx, const NodeConfig& cfg) {
       throw std::invalid_argument("unknown status " + std::to_string(m.status));
     }
     ++plans_applied;
-    if (hold_seq && m.situation_seq == *hold_seq) hold_seq.reset();
+    gate.on_plan(m.situation_seq);
   };
   // The set-point on /cmd_motion for a base that tracks it, the same command as a twist on
   // /cmd_vel for one that holds it until the next scan (a ROS 2 robot).
@@ -172,20 +172,17 @@ int run(service::Context& ctx, const NodeConfig& cfg) {
       return;
     }
     last_stamp = p.stamp;
-    if (hold_seq && (!goal_active || std::chrono::steady_clock::now() > hold_deadline)) {
-      if (goal_active) {
-        ++plan_timeouts;
-        ctx.log->warn("no plan for event {} within {:.1f}s: going on", *hold_seq, cfg.plan_wait);
-      }
-      hold_seq.reset();
+    const EventGate::Check c = gate.check(now());
+    if (c.plan_timed_out) {
+      ++plan_timeouts;
+      ctx.log->warn("no plan for event {} within {:.1f}s: going on", last_event_seq, cfg.plan_wait);
     }
-    if (hold_seq) {  // stopped at the branch while the planner works
+    if (c.hold) {  // stopped at the event while the planner works or the gate holds
       send_command(p, MotionSetpoint{});
       return;
     }
     ProfileView v{p.stamp, p.angle_min, p.angle_increment, p.ranges, p.profile, p.maxima};
     const StepResult r = det.step(v, o);
-    send_command(p, r.command);
     if (r.event) {
       const Event& e = *r.event;
       msgs::BranchEvent m{};
@@ -198,18 +195,15 @@ int run(service::Context& ctx, const NodeConfig& cfg) {
       m.travel_distance = static_cast<float>(e.travel_distance);
       std::vector<float> prof = e.profile;
       msgs::borrow(m.profile, prof);
-      m.awaiting_plan = goal_active && cfg.plan_wait > 0.0;
+      m.awaiting_plan = gate.on_event(e.seq, now());
       events.write(m);
       ++n_events;
       last_event_seq = e.seq;
       any_event = true;
-      if (m.awaiting_plan) {
-        hold_seq = e.seq;
-        hold_deadline = std::chrono::steady_clock::now() +
-                        std::chrono::duration_cast<std::chrono::steady_clock::duration>(std::chrono::duration<double>(cfg.plan_wait));
-      }
       ctx.log->debug("event {} kind {} x={} d={:.2f}", e.seq, m.kind, e.decision, e.travel_distance);
     }
+    // A robot that stops at this event stops at its own scan: how long it then waits changes nothing.
+    send_command(p, gate.holding() ? MotionSetpoint{} : r.command);
   };
 
   std::mutex mu;  // one cycle at a time, whichever thread delivers the data
@@ -273,7 +267,7 @@ int run(service::Context& ctx, const NodeConfig& cfg) {
   auto on_goal = [&] {
     std::lock_guard<std::mutex> lock(mu);
     goal_in.take_each([&](const msgs::Goal& m) {
-      goal_active = m.active;
+      gate.on_goal(m.id, m.active);
       ctx.log->info("goal {} {}", m.id, m.active ? "active: stopping after each event for the plan" : "cancelled");
       if (!m.active) det.set_plan({});
     });
@@ -290,6 +284,16 @@ int run(service::Context& ctx, const NodeConfig& cfg) {
       }
     });
   };
+  dds::Reader<msgs::DetectorGate> gate_in(ctx.participant, ctx.topic(msgs::topics::kDetectorGate),
+                                          dds::QosProfile::reader_for(msgs::topics::qos(msgs::topics::kDetectorGate, ls)));
+  auto on_gate = [&] {
+    std::lock_guard<std::mutex> lock(mu);
+    gate_in.take_each([&](const msgs::DetectorGate& m) {
+      gate.on_gate(m.enabled, m.through_seq, m.goal_id);
+      ctx.log->debug("gate {}: through event {}, goal {}", m.enabled ? "on" : "off", m.through_seq, m.goal_id);
+    });
+  };
+  gate_in.on_data_available(on_gate);
   goal_in.on_data_available(on_goal);
   plan_in.on_data_available(on_plan);
   // Profiles and odometry are handled in Cyclone's delivery thread as they arrive; the main
@@ -302,6 +306,7 @@ int run(service::Context& ctx, const NodeConfig& cfg) {
   odom_in.on_data_available([] {});
   prof_in.on_data_available([] {});
   goal_in.on_data_available([] {});
+  gate_in.on_data_available([] {});
   plan_in.on_data_available([] {});
   std::lock_guard<std::mutex> lock(mu);
   ctx.log->info("published {} events, dropped {} messages, ignored {} repeated profiles, {} plans applied, {} plan waits timed out",

@@ -55,6 +55,7 @@ TEST(MsgsTopics, RegistryHasEveryProjectTopicWithItsTypeAndQos) {
       {"/model", &situated_msgs_msg_dds__Model__desc, topics::QosClass::Latched},
       {"/train_request", &situated_msgs_msg_dds__TrainRequest__desc, topics::QosClass::Event},
       {"/situator_command", &situated_msgs_msg_dds__SituatorCommand__desc, topics::QosClass::Event},
+      {"/detector_gate", &situated_msgs_msg_dds__DetectorGate__desc, topics::QosClass::Latched},
       {"/lookahead_request", &situated_msgs_msg_dds__LookaheadRequest__desc, topics::QosClass::Event},
       {"/lookahead_reply", &situated_msgs_msg_dds__LookaheadReply__desc, topics::QosClass::Event},
       {"/plan", &situated_msgs_msg_dds__Plan__desc, topics::QosClass::Latched},
@@ -102,7 +103,7 @@ TEST(MsgsTopics, LookupIsSlashInsensitiveAndUnknownTopicsListTheKnownOnes) {
   EXPECT_EQ(topics::known_names(),
             "/scan, /cmd_vel, /cmd_motion, /odom, /ground_truth, /range_profile, /branch_event, /collision, "
             "/obstacles, /sensory_input, /situation, /codebook, /model, /train_request, /situator_command, "
-            "/lookahead_request, /lookahead_reply, /plan, /health, /goal");
+            "/detector_gate, /lookahead_request, /lookahead_reply, /plan, /health, /goal");
 }
 
 TEST(MsgsTopics, TypedEndpointsUseTheRegistry) {

@@ -137,6 +137,26 @@ TEST(Detector, PlannedDecisionsTransferOrKeepTheFocus) {
   EXPECT_EQ(run.det.plan_remaining(), 0u);
 }
 
+TEST(Detector, ByTheSideADecisionNamesTheSameOpeningWhicheverTheFocusWasOn) {
+  // Two openings, at beams 8 (right) and 15 (left); the focus on either of them when the other
+  // is born. x = 1 takes the left one and x = 0 the right one both times.
+  auto cfg = config();
+  cfg.decision_by_side = true;
+  for (uint8_t x : {uint8_t{0}, uint8_t{1}}) {
+    for (int focus : {8, 15}) {
+      Runner run(cfg);
+      std::vector<uint8_t> plan{x};
+      run.det.set_plan(plan);
+      run.step(scene({focus}));
+      bd::StepResult r;
+      for (int k = 0; k < 5 && !r.event; ++k) r = run.step(scene({8, 15}));
+      ASSERT_TRUE(r.event);
+      EXPECT_EQ(r.event->decision, x);
+      EXPECT_NEAR(run.det.focus_angle(), beam_angle(x == 1 ? 15 : 8), 1e-9) << "focus at " << focus << ", x " << int(x);
+    }
+  }
+}
+
 TEST(Detector, SeveralNewMaximaAtOnceTakeTheRightMostOrLeftMost) {
   for (bool rightmost : {true, false}) {
     auto cfg = config();

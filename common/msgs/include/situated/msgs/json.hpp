@@ -51,6 +51,7 @@ void to_json(nlohmann::json& j, const situated_msgs_msg_dds__Codebook_& m);
 void to_json(nlohmann::json& j, const situated_msgs_msg_dds__Model_& m);
 void to_json(nlohmann::json& j, const situated_msgs_msg_dds__TrainRequest_& m);
 void to_json(nlohmann::json& j, const situated_msgs_msg_dds__SituatorCommand_& m);
+void to_json(nlohmann::json& j, const situated_msgs_msg_dds__DetectorGate_& m);
 void to_json(nlohmann::json& j, const situated_msgs_msg_dds__LookaheadRequest_& m);
 void to_json(nlohmann::json& j, const situated_msgs_msg_dds__LookaheadReply_& m);
 void to_json(nlohmann::json& j, const situated_msgs_msg_dds__Plan_& m);

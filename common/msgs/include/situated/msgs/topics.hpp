@@ -41,6 +41,7 @@ inline constexpr std::string_view kCodebook = "/codebook";
 inline constexpr std::string_view kModel = "/model";
 inline constexpr std::string_view kTrainRequest = "/train_request";
 inline constexpr std::string_view kSituatorCommand = "/situator_command";
+inline constexpr std::string_view kDetectorGate = "/detector_gate";
 inline constexpr std::string_view kLookaheadRequest = "/lookahead_request";
 inline constexpr std::string_view kLookaheadReply = "/lookahead_reply";
 inline constexpr std::string_view kPlan = "/plan";
@@ -85,6 +86,7 @@ inline constexpr std::tuple kRegistry{
     Spec<Model>{kModel, QosClass::Latched, 1},
     Spec<TrainRequest>{kTrainRequest, QosClass::Event},
     Spec<SituatorCommand>{kSituatorCommand, QosClass::Event},
+    Spec<DetectorGate>{kDetectorGate, QosClass::Latched, 1},
     Spec<LookaheadRequest>{kLookaheadRequest, QosClass::Event},
     Spec<LookaheadReply>{kLookaheadReply, QosClass::Event},
     Spec<Plan>{kPlan, QosClass::Latched, 1},

@@ -37,6 +37,7 @@ using Codebook = ::situated_msgs_msg_dds__Codebook_;
 using Model = ::situated_msgs_msg_dds__Model_;
 using TrainRequest = ::situated_msgs_msg_dds__TrainRequest_;
 using SituatorCommand = ::situated_msgs_msg_dds__SituatorCommand_;
+using DetectorGate = ::situated_msgs_msg_dds__DetectorGate_;
 using LookaheadRequest = ::situated_msgs_msg_dds__LookaheadRequest_;
 using LookaheadReply = ::situated_msgs_msg_dds__LookaheadReply_;
 using Plan = ::situated_msgs_msg_dds__Plan_;
@@ -107,6 +108,7 @@ SITUATED_DDS_TYPE(situated_msgs_msg_dds__Codebook_, situated_msgs_msg_dds__Codeb
 SITUATED_DDS_TYPE(situated_msgs_msg_dds__Model_, situated_msgs_msg_dds__Model__desc);
 SITUATED_DDS_TYPE(situated_msgs_msg_dds__TrainRequest_, situated_msgs_msg_dds__TrainRequest__desc);
 SITUATED_DDS_TYPE(situated_msgs_msg_dds__SituatorCommand_, situated_msgs_msg_dds__SituatorCommand__desc);
+SITUATED_DDS_TYPE(situated_msgs_msg_dds__DetectorGate_, situated_msgs_msg_dds__DetectorGate__desc);
 SITUATED_DDS_TYPE(situated_msgs_msg_dds__LookaheadRequest_, situated_msgs_msg_dds__LookaheadRequest__desc);
 SITUATED_DDS_TYPE(situated_msgs_msg_dds__LookaheadReply_, situated_msgs_msg_dds__LookaheadReply__desc);
 SITUATED_DDS_TYPE(situated_msgs_msg_dds__Plan_, situated_msgs_msg_dds__Plan__desc);

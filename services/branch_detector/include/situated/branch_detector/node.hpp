@@ -1,7 +1,8 @@
 #pragma once
 // The branch_detector service: /range_profile + /odom -> /cmd_motion (situated_msgs/MotionCommand,
 // the set-point the base tracks until the next scan), /cmd_vel (geometry_msgs/Twist, the same
-// command held) and /branch_event (situated_msgs/BranchEvent). Parameters: docs/services/branch_detector.md.
+// command held) and /branch_event (situated_msgs/BranchEvent); /goal, /plan and /detector_gate stop
+// the robot at events (situated/branch_detector/gate.hpp). Parameters: docs/services/branch_detector.md.
 #include "situated/branch_detector/detector.hpp"
 #include "situated/service/service.hpp"
 
