@@ -124,7 +124,14 @@ int run(service::Context& ctx, const NodeConfig& cfg) {
       if (r.truncated)
         ctx.log->warn("episode {}: input {} is no longer kept (history {}), starting at the oldest kept", m.id,
                       m.from_seq, cfg.episodes.history);
-      for (const Step& st : r.replayed) publish(st);
+      // A replay may be thousands of situations: in batches the readers have taken, so a
+      // keep-last history never drops one before it is read.
+      constexpr size_t kBatch = 128;
+      for (size_t i = 0; i < r.replayed.size(); ++i) {
+        publish(r.replayed[i]);
+        if ((i + 1) % kBatch == 0 && !out.wait_for_acks(std::chrono::seconds(5)))
+          ctx.log->warn("episode {}: a reader of {} did not acknowledge a replayed batch within 5 s", m.id, out.topic_name());
+      }
       ctx.log->debug("episode {}: situating again from a random context {}", m.id,
                      r.pending ? fmt::format("at input {}", m.from_seq)
                                : m.from_seq == 0 ? std::string("at the next input")
