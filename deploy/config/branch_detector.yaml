@@ -27,7 +27,7 @@ wall_fit_half_angle: 0.45  # rad, beams of the end wall's line fit
 max_wall_skew: 0.5  # rad, a fitted end wall more oblique than this is ignored (the turn is pi)
 turn_tolerance: 0.05  # rad, the turn ends this close to pi
 prefer_rightmost: true  # with several new maxima at once take the right-most (false: left-most)
-decision_by_side: false  # x = 1 takes the left of the focus and the new maximum, x = 0 the right (false: x = 1 transfers the focus, the paper)
+side_tie: 0  # rad, where the new maximum and the focus are this close to equally far off the heading (a fork), x = 1 takes the left one and x = 0 the right (0: x = 1 transfers, the paper)
 safety_distance: 0.45  # m, beams closer than this push the robot away
 k_repulse: 0.12  # rad/s per 1/m, gain of the potential-field push
 robot_radius: 0.18  # m, robot radius for the clear-path test of a heading

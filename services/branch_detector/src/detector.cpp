@@ -39,6 +39,7 @@ void validate(const DetectorConfig& c) {
   require(c.terminal_refractory >= 0.0, "terminal_refractory", "must be >= 0 m");
   require(c.turning_gate > 0.0, "turning_gate", "must be > 0 rad");
   require(c.focus_tie >= 0.0, "focus_tie", "must be >= 0 rad");
+  require(c.side_tie >= 0.0, "side_tie", "must be >= 0 rad");
   require(c.terminal_range > 0.0, "terminal_range", "must be > 0 m");
   require(c.terminal_half_angle > 0.0, "terminal_half_angle", "must be > 0 rad");
   require(c.turn_rate > 0.0, "turn_rate", "must be > 0 rad/s");
@@ -424,9 +425,10 @@ StepResult Detector::step(const ProfileView& p, const Odometry& odom) {
     for (Track& t : tracks_) t.known = true;  // pending ones too: one decision per branch point
     DecisionSource source = DecisionSource::Random;
     const uint8_t x = decide(source);
-    if (cfg_.decision_by_side && focus_ >= 0) {
-      const bool chosen_left = tracks_[static_cast<size_t>(chosen)].angle > tracks_[static_cast<size_t>(focus_)].angle;
-      if ((x == 1) == chosen_left) focus_ = chosen;
+    const double a_new = tracks_[static_cast<size_t>(chosen)].angle;
+    const double a_focus = focus_ >= 0 ? tracks_[static_cast<size_t>(focus_)].angle : 0.0;
+    if (focus_ >= 0 && std::abs(std::abs(a_new) - std::abs(a_focus)) < cfg_.side_tie) {
+      if ((x == 1) == (a_new > a_focus)) focus_ = chosen;  // a fork: x names the side
     } else if (x == 1) {
       focus_ = chosen;
     }

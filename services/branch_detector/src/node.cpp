@@ -44,7 +44,7 @@ void declare(service::Params& p, NodeConfig& c) {
   p.add("max_wall_skew", &d.max_wall_skew, "rad, a fitted end wall more oblique than this is ignored (the turn is pi)");
   p.add("turn_tolerance", &d.turn_tolerance, "rad, the turn ends this close to pi");
   p.add("prefer_rightmost", &d.prefer_rightmost, "with several new maxima at once take the right-most (false: left-most)");
-  p.add("decision_by_side", &d.decision_by_side, "x = 1 takes the left of the focus and the new maximum, x = 0 the right (false: x = 1 transfers the focus, the paper)");
+  p.add("side_tie", &d.side_tie, "rad, where the new maximum and the focus are this close to equally far off the heading (a fork), x = 1 takes the left one and x = 0 the right (0: x = 1 transfers, the paper)");
   p.add("safety_distance", &d.safety_distance, "m, beams closer than this push the robot away");
   p.add("k_repulse", &d.k_repulse, "rad/s per 1/m, gain of the potential-field push");
   p.add("robot_radius", &d.robot_radius, "m, robot radius for the clear-path test of a heading");

@@ -137,11 +137,12 @@ TEST(Detector, PlannedDecisionsTransferOrKeepTheFocus) {
   EXPECT_EQ(run.det.plan_remaining(), 0u);
 }
 
-TEST(Detector, ByTheSideADecisionNamesTheSameOpeningWhicheverTheFocusWasOn) {
-  // Two openings, at beams 8 (right) and 15 (left); the focus on either of them when the other
-  // is born. x = 1 takes the left one and x = 0 the right one both times.
+TEST(Detector, AtAForkADecisionNamesTheSameOpeningWhicheverTheFocusWasOn) {
+  // Two openings about equally far off the heading, at beams 8 (right) and 15 (left); the focus
+  // on either of them when the other is born. x = 1 takes the left one and x = 0 the right one
+  // both times.
   auto cfg = config();
-  cfg.decision_by_side = true;
+  cfg.side_tie = 0.5;
   for (uint8_t x : {uint8_t{0}, uint8_t{1}}) {
     for (int focus : {8, 15}) {
       Runner run(cfg);
@@ -154,6 +155,18 @@ TEST(Detector, ByTheSideADecisionNamesTheSameOpeningWhicheverTheFocusWasOn) {
       EXPECT_EQ(r.event->decision, x);
       EXPECT_NEAR(run.det.focus_angle(), beam_angle(x == 1 ? 15 : 8), 1e-9) << "focus at " << focus << ", x " << int(x);
     }
+  }
+  // A side branch (the focus ahead, the new one far off the heading) keeps the paper's meaning:
+  // x = 0 keeps the focus, on the right of the new one here as in the mirrored case.
+  for (int side : {2, 21}) {
+    Runner run(cfg);
+    std::vector<uint8_t> plan{0};
+    run.det.set_plan(plan);
+    run.step(scene({11}));
+    bd::StepResult r;
+    for (int k = 0; k < 5 && !r.event; ++k) r = run.step(scene({11, side}));
+    ASSERT_TRUE(r.event);
+    EXPECT_NEAR(run.det.focus_angle(), beam_angle(11), 1e-9) << "new maximum at " << side;
   }
 }
 

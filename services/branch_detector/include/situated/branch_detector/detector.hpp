@@ -50,10 +50,11 @@ struct DetectorConfig {
   double wall_fit_half_angle = 0.45;  // rad, beams of the end wall's line fit
   double max_wall_skew = 0.5;         // rad, a fitted wall more oblique than this is ignored (turn pi)
   bool prefer_rightmost = true;       // with several new maxima at once take the right-most (else left-most)
-  // What x names at a branch. false (the paper): x = 1 transfers the focus to the new maximum,
-  // x = 0 keeps it. true: x = 1 takes the left one of the two (the more counter-clockwise),
-  // x = 0 the right one, so x names the same opening whichever of them the focus was on.
-  bool decision_by_side = false;
+  // What x names at a branch. The paper: x = 1 transfers the focus to the new maximum, x = 0
+  // keeps it. Where the two are about equally far off the heading (a fork: |theta_new| and
+  // |theta_focus| within side_tie), which of them the focus was on changes from visit to visit,
+  // so there x = 1 takes the left one (the more counter-clockwise) and x = 0 the right one.
+  double side_tie = 0.0;              // rad (0: always the paper's transfer; >= pi: always by side)
   double safety_distance = 0.45;      // m, beams closer than this push the robot away
   double k_repulse = 0.12;            // rad/s per 1/m, gain of that push
   double robot_radius = 0.18;         // m, for the clear-path test of a heading
