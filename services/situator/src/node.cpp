@@ -2,6 +2,7 @@
 
 #include <spdlog/spdlog.h>
 
+#include <algorithm>
 #include <chrono>
 #include <cmath>
 #include <mutex>
@@ -31,7 +32,12 @@ void declare(service::Params& p, NodeConfig& c) {
 int run(service::Context& ctx, const NodeConfig& cfg) {
   namespace t = msgs::topics;
   const bool ls = ctx.lockstep;
-  dds::Writer<msgs::Situation> out(ctx.participant, ctx.topic(t::kSituation), t::qos(t::kSituation, ls));
+  // A replay publishes up to `history` situations at once, inside a DDS callback (where waiting
+  // for acknowledgements would block the thread that receives them): the writer's keep-last
+  // history holds a whole replay, so none is dropped before the readers have it.
+  dds::QosProfile out_qos = t::qos(t::kSituation, ls);
+  out_qos.depth = std::max<int32_t>(out_qos.depth, static_cast<int32_t>(std::min<size_t>(cfg.episodes.history, 1u << 20)) + 256);
+  dds::Writer<msgs::Situation> out(ctx.participant, ctx.topic(t::kSituation), out_qos);
   std::mutex mu;
   Episodes episodes(cfg.situator, cfg.episodes);
   uint64_t dropped = 0;
@@ -124,14 +130,7 @@ int run(service::Context& ctx, const NodeConfig& cfg) {
       if (r.truncated)
         ctx.log->warn("episode {}: input {} is no longer kept (history {}), starting at the oldest kept", m.id,
                       m.from_seq, cfg.episodes.history);
-      // A replay may be thousands of situations: in batches the readers have taken, so a
-      // keep-last history never drops one before it is read.
-      constexpr size_t kBatch = 128;
-      for (size_t i = 0; i < r.replayed.size(); ++i) {
-        publish(r.replayed[i]);
-        if ((i + 1) % kBatch == 0 && !out.wait_for_acks(std::chrono::seconds(5)))
-          ctx.log->warn("episode {}: a reader of {} did not acknowledge a replayed batch within 5 s", m.id, out.topic_name());
-      }
+      for (const Step& st : r.replayed) publish(st);
       ctx.log->debug("episode {}: situating again from a random context {}", m.id,
                      r.pending ? fmt::format("at input {}", m.from_seq)
                                : m.from_seq == 0 ? std::string("at the next input")
