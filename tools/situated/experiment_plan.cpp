@@ -203,6 +203,16 @@ json input_spread(const std::vector<LocatedInput>& located) {
   return json{{"per_edge", spread(by_edge)}, {"per_node", spread(by_node)}, {"edges_seen", by_edge.size()}, {"events", events}};
 }
 
+// A /detector_gate command: the robot stops after every event beyond `through` while `enabled`;
+// the release takes effect once goal `goal_id` is the active one (0: once none is).
+void write_gate(dds::Writer<msgs::DetectorGate>& out, bool enabled, uint32_t through, uint32_t goal_id) {
+  msgs::DetectorGate m{};
+  m.enabled = enabled;
+  m.through_seq = through;
+  m.goal_id = goal_id;
+  out.write(m);
+}
+
 // The robot held at events (/detector_gate): every goal is given at an event, and each event of
 // its travel is let go once its plan is in, so where the robot is when a goal comes and what it
 // does then depend on the seed alone, not on how long the training or the search took.
@@ -211,7 +221,7 @@ class HeldRobot {
   HeldRobot(learn::Observer& obs, ServiceSet& services, TruePoses& truth, dds::Writer<msgs::DetectorGate>& out,
             uint32_t through)
       : obs_(obs), services_(services), truth_(truth), out_(out), through_(through) {}
-  ~HeldRobot() { write(false, 0, 0); }
+  ~HeldRobot() { write_gate(out_, false, 0, 0); }
 
   // The event the robot is held at, once its true pose, its sensory input and its situation are
   // in (what the goals are drawn from is then the same in every run).
@@ -233,17 +243,10 @@ class HeldRobot {
   // once none is).
   void go_on(uint32_t events, uint32_t goal_id = 0) {
     through_ = truth_.events.rbegin()->first + events - 1;
-    write(true, through_, goal_id);
+    write_gate(out_, true, through_, goal_id);
   }
 
  private:
-  void write(bool enabled, uint32_t through, uint32_t goal_id) {
-    msgs::DetectorGate m{};
-    m.enabled = enabled;
-    m.through_seq = through;
-    m.goal_id = goal_id;
-    out_.write(m);
-  }
   learn::Observer& obs_;
   ServiceSet& services_;
   TruePoses& truth_;
@@ -631,10 +634,7 @@ int run_plan(const PlanOptions& o, const PlanExtras& extras) {
   hooks.attach = extras.attach;
   hooks.before_robot = [&] {
     truth.listen();
-    msgs::DetectorGate m{};
-    m.enabled = true;
-    m.through_seq = held_through;
-    gate_out.write(m);
+    write_gate(gate_out, true, held_through, 0);
   };
   hooks.after_trials = [&](learn::Observer& obs, ServiceSet& services) {
     json r = run_pairs(o, probe.graph, reach, obs, services, truth, goal_out, gate_out, held_through, o.learn.seed);

@@ -56,8 +56,6 @@ bool EventGate::on_event(uint32_t seq, double now) {
 
 bool EventGate::expected(uint32_t goal_id) const { return goal_id == 0 ? !goal_active_ : goal_active_ && goal_id_ == goal_id; }
 
-bool EventGate::gated() const { return enabled_ && held_at_.has_value(); }
-
 EventGate::Check EventGate::check(double now) {
   Check c;
   if (awaiting_ && now > deadline_) {

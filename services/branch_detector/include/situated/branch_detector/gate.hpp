@@ -34,11 +34,7 @@ class EventGate {
   // At a scan, before the detector steps.
   Check check(double now);
   bool holding() const { return awaiting_.has_value() || gated(); }
-
-  bool goal_active() const { return goal_active_; }
-  uint32_t goal_id() const { return goal_id_; }
-  std::optional<uint32_t> awaiting() const { return awaiting_; }  // the event whose plan the robot waits for
-  bool gated() const;                                            // held by the gate at its last event
+  bool gated() const { return held_at_.has_value(); }  // held by the gate at its last event
 
  private:
   struct Release {
