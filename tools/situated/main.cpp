@@ -22,6 +22,7 @@
 #include "report.hpp"
 #include "scenario.hpp"
 #include "up.hpp"
+#include "view.hpp"
 
 #include <exception>
 #include <iostream>
@@ -37,6 +38,7 @@ int main(int argc, char** argv) {
   situated::tools::add_scenario_command(app);
   situated::tools::add_record_command(app);
   situated::tools::add_replay_command(app);
+  situated::tools::add_view_command(app);
   CLI::App& map = situated::tools::add_group(app, "map", "Workspaces and maps");
   situated::tools::add_map_show_command(map);
   CLI::App& experiment = situated::tools::add_group(app, "experiment", "Experiments with the services as processes");

@@ -2,3 +2,11 @@
 add_library(situated_view_core STATIC src/protocol.cpp)
 target_include_directories(situated_view_core PUBLIC ${CMAKE_CURRENT_SOURCE_DIR}/include)
 target_link_libraries(situated_view_core PUBLIC nlohmann_json::nlohmann_json PRIVATE situated_warnings)
+
+# situated_view_ws: the WebSocket + HTTP endpoint (websocketpp, standalone asio). websocketpp
+# 0.8 does not compile as C++20, so this one target is C++17 behind a C++17 header.
+add_library(situated_view_ws STATIC src/ws_endpoint.cpp)
+target_include_directories(situated_view_ws PUBLIC ${CMAKE_CURRENT_SOURCE_DIR}/include)
+set_target_properties(situated_view_ws PROPERTIES CXX_STANDARD 17)
+find_package(Threads REQUIRED)
+target_link_libraries(situated_view_ws PRIVATE Threads::Threads situated_warnings)

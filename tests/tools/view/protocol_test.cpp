@@ -113,12 +113,5 @@ TEST(ViewProtocol, ClientsPublishOnlyWhatIsAllowedAndAdvertised) {
   EXPECT_TRUE(std::holds_alternative<std::string>(s.on_binary(frame)));
 }
 
-TEST(ViewProtocol, ASlowClientsMessagesAreDroppedBeyondItsBudget) {
-  const SendBudget budget{.max_buffered = 100};
-  EXPECT_TRUE(budget.admits(0, 100));
-  EXPECT_TRUE(budget.admits(60, 40));
-  EXPECT_FALSE(budget.admits(61, 40));
-}
-
 }  // namespace
 }  // namespace situated::view

@@ -99,11 +99,4 @@ class Session {
   std::map<uint32_t, std::string> client_channels_;    // client channel id -> topic
 };
 
-// A client that does not read: a message is dropped, not queued, once the bytes waiting for it
-// would exceed max_buffered, so memory stays bounded and the others are not held up.
-struct SendBudget {
-  size_t max_buffered = 8u << 20;  // bytes
-  bool admits(size_t buffered, size_t size) const { return buffered + size <= max_buffered; }
-};
-
 }  // namespace situated::view

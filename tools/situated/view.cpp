@@ -1,0 +1,316 @@
+// `situated view`: a Foxglove WebSocket server (foxglove.websocket.v1) bridging every registered
+// topic of one domain and namespace, as the CDR bytes DDS carries with the project's IDL as the
+// omgidl schema (the same channels as `situated record`'s MCAP files); clients may publish
+// /goal. The page served at http://HOST:PORT/ reads the same WebSocket.
+//
+// One thread: the WebSocket endpoint is polled between waits on the DDS readers, so sessions
+// need no locks. The protocol itself (messages and sessions) is situated/view/protocol.hpp,
+// tested without sockets; a client that does not read has its messages dropped beyond
+// --max-buffered bytes (situated/view/ws_endpoint.hpp).
+#include "view.hpp"
+
+#include "command.hpp"
+
+#include "situated/dds/config.hpp"
+#include "situated/dds/participant.hpp"
+#include "situated/dds/serialized.hpp"
+#include "situated/dds/shutdown.hpp"
+#include "situated/dds/waitset.hpp"
+#include "situated/msgs/idl.hpp"
+#include "situated/msgs/topics.hpp"
+#include "situated/view/protocol.hpp"
+#include "situated/view/ws_endpoint.hpp"
+
+#include <algorithm>
+#include <chrono>
+#include <iostream>
+#include <map>
+#include <memory>
+#include <random>
+#include <string>
+#include <thread>
+#include <vector>
+
+namespace situated::tools {
+namespace {
+
+namespace topics = msgs::topics;
+using Clock = std::chrono::steady_clock;
+
+struct ViewOptions {
+  uint16_t port = 8765;
+  std::string bind = "127.0.0.1";
+  dds_domainid_t domain = 0;
+  std::string ns;
+  bool lockstep = false;
+  double duration_s = 0.0;  // 0: until SIGINT/SIGTERM
+  size_t max_clients = 16;
+  size_t max_buffered = 8u << 20;  // bytes waiting for one client before its messages are dropped
+};
+
+// One bridged topic: its reader, and its channel while a writer is matched.
+struct Bridged {
+  view::Channel channel;
+  dds::SerializedReader reader;
+  bool advertised = false;
+  uint64_t messages = 0;
+};
+
+struct Client {
+  view::Session session;
+  uint64_t dropped = 0;  // messages over the send budget
+};
+
+const char* const kPage = R"html(<!doctype html>
+<html><head><meta charset="utf-8"><title>situated view</title>
+<style>body{font-family:sans-serif;margin:2em}td,th{padding:2px 12px;text-align:left}
+td.n{text-align:right;font-variant-numeric:tabular-nums}</style></head>
+<body><h1>situated view</h1>
+<p id="state">connecting...</p>
+<table><thead><tr><th>topic</th><th>schema</th><th>messages</th><th>per second</th></tr></thead>
+<tbody id="channels"></tbody></table>
+<p>Foxglove or Lichtblick: open a connection, Foxglove WebSocket, to <code id="url"></code>.</p>
+<script>
+"use strict";
+const url = "ws://" + location.host + "/";
+document.getElementById("url").textContent = url;
+const rows = new Map();  // channel id -> {row, count, last, rate}
+const ws = new WebSocket(url, "foxglove.websocket.v1");
+ws.binaryType = "arraybuffer";
+let nextSub = 1;
+const subs = new Map();  // subscription id -> channel id
+function row(ch) {
+  const tr = document.createElement("tr");
+  tr.dataset.topic = ch.topic;
+  for (const v of [ch.topic, ch.schemaName, "0", "0.0"]) {
+    const td = document.createElement("td"); td.textContent = v; tr.appendChild(td);
+  }
+  tr.children[2].className = tr.children[3].className = "n";
+  document.getElementById("channels").appendChild(tr);
+  return {row: tr, count: 0, last: 0, rate: 0};
+}
+ws.onopen = () => { document.getElementById("state").textContent = "connected to " + url; };
+ws.onclose = () => { document.getElementById("state").textContent = "disconnected"; };
+ws.onmessage = (m) => {
+  if (typeof m.data === "string") {
+    const op = JSON.parse(m.data);
+    if (op.op === "advertise") {
+      const list = [];
+      for (const ch of op.channels) {
+        if (!rows.has(ch.id)) rows.set(ch.id, row(ch));
+        subs.set(nextSub, ch.id); list.push({id: nextSub++, channelId: ch.id});
+      }
+      ws.send(JSON.stringify({op: "subscribe", subscriptions: list}));
+    } else if (op.op === "unadvertise") {
+      for (const id of op.channelIds) { const r = rows.get(id); if (r) { r.row.remove(); rows.delete(id); } }
+    }
+    return;
+  }
+  const view = new DataView(m.data);
+  if (view.getUint8(0) !== 1) return;
+  const r = rows.get(subs.get(view.getUint32(1, true)));
+  if (r) r.count++;
+};
+setInterval(() => {
+  for (const r of rows.values()) {
+    r.rate = r.count - r.last; r.last = r.count;
+    r.row.children[2].textContent = String(r.count);
+    r.row.children[3].textContent = r.rate.toFixed(1);
+  }
+}, 1000);
+</script></body></html>
+)html";
+
+uint64_t now_ns() {
+  return static_cast<uint64_t>(
+      std::chrono::duration_cast<std::chrono::nanoseconds>(std::chrono::system_clock::now().time_since_epoch()).count());
+}
+
+std::string session_id() {
+  std::random_device rd;
+  return std::to_string(now_ns()) + "-" + std::to_string(rd());
+}
+
+class ViewServer {
+ public:
+  ViewServer(const ViewOptions& o, dds::ShutdownGuard& guard)
+      : o_(o), participant_(o.domain), waitset_(participant_, &guard), guard_(guard) {
+    const std::string idl(msgs::idl_text());
+    uint32_t id = 0;
+    for (const topics::Info& info : topics::all()) {
+      const std::string dds_name = dds::ros_topic_name(o.ns, info.name);
+      const std::string ros_name = dds_name.substr(2);  // "rt/robot1/scan" -> "/robot1/scan"
+      view::Channel ch{++id, ros_name, "cdr", std::string(info.type_name), idl, "omgidl"};
+      bridged_.push_back(std::make_unique<Bridged>(Bridged{
+          std::move(ch), dds::SerializedReader(participant_, info.descriptor, dds_name,
+                                               dds::QosProfile::reader_for(info.qos(o.lockstep)))}));
+      waitset_.attach_reader(bridged_.back()->reader.handle());
+      if (info.name == topics::kGoal) {
+        publishable_.push_back({ros_name, std::string(info.type_name)});
+        goal_ = std::make_unique<dds::SerializedWriter>(participant_, info.descriptor, dds_name, info.qos(false));
+      }
+    }
+    endpoint_ = std::make_unique<view::WsEndpoint>(
+        o.bind, o.port, std::string(view::kSubprotocol), kPage,
+        view::WsEndpoint::Handlers{[this] { return clients_.size() < o_.max_clients; },
+                                   [this](uint64_t c) { open(c); },
+                                   [this](uint64_t c) { clients_.erase(c); },
+                                   [this](uint64_t c, const std::string& m, bool binary) { message(c, m, binary); }});
+  }
+
+  uint16_t port() const { return endpoint_->port(); }
+
+  void run() {
+    const auto start = Clock::now();
+    const auto deadline = o_.duration_s > 0.0 ? start + std::chrono::duration_cast<Clock::duration>(
+                                                            std::chrono::duration<double>(o_.duration_s))
+                                              : Clock::time_point::max();
+    auto next_check = start;
+    while (!guard_.requested() && Clock::now() < deadline) {
+      endpoint_->poll();
+      if (Clock::now() >= next_check) {
+        update_channels();
+        next_check = Clock::now() + std::chrono::milliseconds(100);
+      }
+      forward();
+      endpoint_->poll();
+      if (!waitset_.wait(std::chrono::milliseconds(5))) break;
+    }
+    endpoint_->close_all("server stopping");
+    for (int i = 0; i < 100 && endpoint_->clients() > 0; ++i) {
+      endpoint_->poll();
+      std::this_thread::sleep_for(std::chrono::milliseconds(5));
+    }
+    uint64_t total = 0, dropped = 0;
+    for (const auto& b : bridged_) total += b->messages;
+    for (const auto& [c, client] : clients_) dropped += client.dropped;
+    std::cerr << "situated view: stopped; " << total << " messages bridged, " << dropped
+              << " dropped for slow clients\n";
+  }
+
+ private:
+  void open(uint64_t c) {
+    clients_.emplace(c, Client{view::Session(publishable_)});
+    endpoint_->send_text(c, view::server_info_message({"situated view", {"clientPublish"}, {"cdr"}, session_}));
+    std::vector<view::Channel> now;
+    for (const auto& b : bridged_)
+      if (b->advertised) now.push_back(b->channel);
+    if (!now.empty()) endpoint_->send_text(c, view::advertise_message(now));
+  }
+
+  void message(uint64_t c, const std::string& payload, bool binary) {
+    const auto it = clients_.find(c);
+    if (it == clients_.end()) return;
+    view::Session& s = it->second.session;
+    if (!binary) {
+      const auto exists = [this](uint32_t id) {
+        return std::any_of(bridged_.begin(), bridged_.end(),
+                           [&](const auto& b) { return b->channel.id == id && b->advertised; });
+      };
+      for (const std::string& status : s.on_text(payload, exists)) endpoint_->send_text(c, status);
+      return;
+    }
+    const auto result = s.on_binary({reinterpret_cast<const uint8_t*>(payload.data()), payload.size()});
+    if (const std::string* status = std::get_if<std::string>(&result)) {
+      endpoint_->send_text(c, *status);
+      return;
+    }
+    const view::ClientMessage& cm = std::get<view::ClientMessage>(result);
+    try {
+      goal_->write(cm.payload);  // /goal is the one publishable topic
+    } catch (const std::exception& e) {
+      endpoint_->send_text(c, view::status_message(view::StatusLevel::Error, cm.topic + ": " + e.what()));
+    }
+  }
+
+  // Channels appear while a writer of their topic is matched, and disappear with the last one.
+  void update_channels() {
+    std::vector<view::Channel> added;
+    std::vector<uint32_t> removed;
+    for (auto& b : bridged_) {
+      const bool live = b->reader.matched() > 0;
+      if (live == b->advertised) continue;
+      b->advertised = live;
+      if (live) added.push_back(b->channel);
+      else removed.push_back(b->channel.id);
+    }
+    for (auto& [c, client] : clients_) {
+      for (uint32_t id : removed) client.session.channel_removed(id);
+      if (!added.empty()) endpoint_->send_text(c, view::advertise_message(added));
+      if (!removed.empty()) endpoint_->send_text(c, view::unadvertise_message(removed));
+    }
+  }
+
+  void forward() {
+    for (auto& b : bridged_) {
+      b->reader.take_each([&](std::span<const uint8_t> cdr, const dds_sample_info_t& info) {
+        ++b->messages;
+        const uint64_t stamp = info.source_timestamp > 0 ? static_cast<uint64_t>(info.source_timestamp) : now_ns();
+        for (auto& [c, client] : clients_)
+          for (uint32_t sub : client.session.subscriptions(b->channel.id)) {
+            const std::vector<uint8_t> frame = view::message_data(sub, stamp, cdr);
+            if (!endpoint_->send_binary(c, frame.data(), frame.size(), o_.max_buffered)) ++client.dropped;
+          }
+      });
+    }
+  }
+
+  ViewOptions o_;
+  dds::Participant participant_;
+  dds::WaitSet waitset_;
+  dds::ShutdownGuard& guard_;
+  std::vector<std::unique_ptr<Bridged>> bridged_;
+  std::vector<view::Publishable> publishable_;
+  std::unique_ptr<dds::SerializedWriter> goal_;
+  std::map<uint64_t, Client> clients_;
+  std::string session_ = session_id();
+  std::unique_ptr<view::WsEndpoint> endpoint_;  // last: its handlers use the members above
+};
+
+int run_view(const ViewOptions& o) {
+  try {
+    dds::ShutdownGuard guard;  // first, before DDS starts any thread
+    ViewServer server(o, guard);
+    std::cout << "situated view: ws://" << o.bind << ':' << server.port() << "/ (Foxglove WebSocket), page http://"
+              << o.bind << ':' << server.port() << "/, domain " << o.domain
+              << (o.ns.empty() ? "" : ", namespace " + o.ns) << std::endl;
+    server.run();
+    return 0;
+  } catch (const std::exception& e) {
+    std::cerr << "situated view: " << e.what() << '\n';
+    return kExitFailure;
+  }
+}
+
+}  // namespace
+
+void add_view_command(CLI::App& app) {
+  auto o = std::make_shared<ViewOptions>();
+  CLI::App* c = app.add_subcommand(
+      "view", "Watch the robot live: a Foxglove WebSocket server of every topic, and a page at http://BIND:PORT/");
+  c->add_option("--port", o->port, "TCP port (0: any free one, printed at start)")->capture_default_str();
+  c->add_option("--bind", o->bind,
+                "address to listen on (default loopback; another address opens the robot's topics and /goal to that network)")
+      ->capture_default_str();
+  add_domain_option(*c, o->domain);
+  c->add_option("--namespace", o->ns, "ROS namespace of the topics, e.g. /robot1");
+  c->add_flag("--lockstep", o->lockstep, "use the sensor topics' lock-step QoS (reliable) instead of real-time");
+  c->add_option("-d,--duration", o->duration_s, "stop after S seconds (default 0: until SIGINT/SIGTERM)")
+      ->check(CLI::NonNegativeNumber);
+  c->add_option("--max-clients", o->max_clients, "clients at once; more are refused")->capture_default_str()->check(CLI::PositiveNumber);
+  c->add_option("--max-buffered", o->max_buffered, "bytes waiting for one client beyond which its messages are dropped")
+      ->capture_default_str()
+      ->check(CLI::PositiveNumber);
+  c->footer(
+      "Channels: every registered topic of the domain and namespace while a writer of it is matched, as\n"
+      "message encoding cdr with the project's IDL as an omgidl schema (the channels of `situated record`).\n"
+      "Clients may publish /goal (capability clientPublish, encoding cdr, schema situated_msgs::msg::dds_::Goal_);\n"
+      "a payload that is not a valid Goal gets an error status and is not published.\n"
+      "\n"
+      "Exit status:\n"
+      "  0  stopped at the end of --duration or on SIGINT/SIGTERM\n"
+      "  1  cannot listen on the address, or a DDS error");
+  set_action(*c, [o] { return run_view(*o); });
+}
+
+}  // namespace situated::tools

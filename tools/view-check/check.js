@@ -1,0 +1,126 @@
+#!/usr/bin/env node
+// Connects to a `situated view` server with the reference Foxglove WebSocket client
+// (@foxglove/ws-protocol over the `ws` package), subscribes to the topics named, decodes each
+// message with the channel's advertised omgidl schema (@foxglove/omgidl-parser +
+// @foxglove/omgidl-serialization, as Foxglove does) and prints one JSON object on stdout:
+//
+//   {"server": {"name", "capabilities", "supportedEncodings"},
+//    "channels": {TOPIC: {"schema_name", "schema_encoding", "encoding"}},   (every advertised one)
+//    "received": {TOPIC: [MESSAGE, ...]},  (decoded, as JSON: 64-bit integers and typed arrays plain)
+//    "statuses": [{"level", "message"}, ...],
+//    "published": N}                       (goals sent, with --goal)
+//
+// It stops once every topic has --count messages (or at --timeout, exit 1). With --goal JSON it
+// first advertises TOPIC_OF_GOAL (encoding cdr) and publishes that Goal (the IDL's field names;
+// header defaults to zero) --goal-repeat times, --goal-every ms apart, counting as soon as
+// the server advertises the goal's channel.
+//
+//   node check.js ws://127.0.0.1:PORT/ --topics /ns/branch_event,/ns/plan [--count 5] [--timeout 30]
+//                 [--goal '{"id":7,"active":true,"p":[0.1,0.2],"source":"view","context":[]}' --goal-topic /ns/goal]
+"use strict";
+const { FoxgloveClient } = require("@foxglove/ws-protocol");
+const WebSocket = require("ws");
+const { parseIDL } = require("@foxglove/omgidl-parser");
+const { MessageReader, MessageWriter } = require("@foxglove/omgidl-serialization");
+
+function plain(value) {
+  if (typeof value === "bigint") return Number(value);
+  if (typeof value === "number") return Number.isFinite(value) ? value : null;
+  if (ArrayBuffer.isView(value)) return Array.from(value, plain);
+  if (Array.isArray(value)) return value.map(plain);
+  if (value && typeof value === "object") {
+    return Object.fromEntries(Object.entries(value).map(([k, v]) => [k, plain(v)]));
+  }
+  return value;
+}
+
+function parseArgs(argv) {
+  const o = { url: null, topics: [], count: 1, timeout: 30, goal: null, goalTopic: null, goalRepeat: 3, goalEvery: 200 };
+  for (let i = 0; i < argv.length; ++i) {
+    const a = argv[i];
+    const next = () => {
+      if (i + 1 >= argv.length) throw new Error(a + " needs a value");
+      return argv[++i];
+    };
+    if (a === "--topics") o.topics = next().split(",").filter((t) => t);
+    else if (a === "--count") o.count = Number(next());
+    else if (a === "--timeout") o.timeout = Number(next());
+    else if (a === "--goal") o.goal = JSON.parse(next());
+    else if (a === "--goal-topic") o.goalTopic = next();
+    else if (a === "--goal-repeat") o.goalRepeat = Number(next());
+    else if (a === "--goal-every") o.goalEvery = Number(next());
+    else if (!o.url) o.url = a;
+    else throw new Error("unexpected argument " + a);
+  }
+  if (!o.url) throw new Error("usage: node check.js URL --topics T1,T2 [--count N] [--timeout S] [--goal JSON --goal-topic T]");
+  if (o.goal && !o.goalTopic) throw new Error("--goal needs --goal-topic");
+  return o;
+}
+
+function main() {
+  let o;
+  try {
+    o = parseArgs(process.argv.slice(2));
+  } catch (e) {
+    process.stderr.write("view-check: " + e.message + "\n");
+    process.exit(2);
+  }
+  const out = { server: null, channels: {}, received: {}, statuses: [], published: 0 };
+  for (const t of o.topics) out.received[t] = [];
+  const readers = new Map();  // subscription id -> {topic, reader}
+  const client = new FoxgloveClient({ ws: new WebSocket(o.url, [FoxgloveClient.SUPPORTED_SUBPROTOCOL]) });
+  let finished = false;
+  const finish = (code, why) => {
+    if (finished) return;
+    finished = true;
+    if (why) process.stderr.write("view-check: " + why + "\n");
+    process.stdout.write(JSON.stringify(out) + "\n");
+    client.close();
+    process.exit(code);
+  };
+  const done = () => o.topics.every((t) => out.received[t].length >= o.count) && (!o.goal || out.published >= o.goalRepeat);
+  const timer = setTimeout(() => finish(1, "timeout after " + o.timeout + " s"), o.timeout * 1000);
+  timer.unref();
+
+  client.on("error", (e) => finish(1, "connection error: " + e.message));
+  client.on("close", () => finish(done() ? 0 : 1, done() ? null : "connection closed"));
+  client.on("serverInfo", (info) => {
+    out.server = { name: info.name, capabilities: info.capabilities, supportedEncodings: info.supportedEncodings };
+  });
+  client.on("status", (s) => out.statuses.push({ level: s.level, message: s.message }));
+  client.on("advertise", (channels) => {
+    for (const ch of channels) {
+      out.channels[ch.topic] = { schema_name: ch.schemaName, schema_encoding: ch.schemaEncoding, encoding: ch.encoding };
+      if (o.topics.includes(ch.topic)) {
+        const reader = new MessageReader(ch.schemaName, parseIDL(ch.schema));
+        readers.set(client.subscribe(ch.id), { topic: ch.topic, reader });
+      }
+      if (o.goal && ch.topic === o.goalTopic) publishGoal(ch);
+    }
+  });
+  client.on("message", ({ subscriptionId, data }) => {
+    const r = readers.get(subscriptionId);
+    if (!r) return;
+    const bytes = new Uint8Array(data.buffer, data.byteOffset, data.byteLength);
+    out.received[r.topic].push(plain(r.reader.readMessage(bytes)));
+    if (done()) finish(0);
+  });
+
+  let goalStarted = false;
+  function publishGoal(ch) {
+    if (goalStarted) return;
+    goalStarted = true;
+    const writer = new MessageWriter(ch.schemaName, parseIDL(ch.schema));
+    const goal = Object.assign({ header: { stamp: { sec: 0, nanosec: 0 }, frame_id: "" } }, o.goal);
+    const id = client.advertise({ topic: o.goalTopic, encoding: "cdr", schemaName: ch.schemaName });
+    const send = () => {
+      client.sendMessage(id, writer.writeMessage(goal));
+      ++out.published;
+      if (out.published < o.goalRepeat) setTimeout(send, o.goalEvery);
+      else if (done()) finish(0);
+    };
+    setTimeout(send, o.goalEvery);
+  }
+}
+
+main();

@@ -1,0 +1,44 @@
+#pragma once
+// A WebSocket and HTTP endpoint on one port (websocketpp over standalone asio), polled from the
+// caller's thread. websocketpp does not compile as C++20, so this header is plain C++17 and
+// hides it: clients are numbers, messages strings.
+
+#include <cstddef>
+#include <cstdint>
+#include <functional>
+#include <memory>
+#include <string>
+
+namespace situated::view {
+
+class WsEndpoint {
+ public:
+  struct Handlers {
+    std::function<bool()> admit;                       // may another client connect?
+    std::function<void(uint64_t client)> open;
+    std::function<void(uint64_t client)> close;
+    std::function<void(uint64_t client, const std::string& payload, bool binary)> message;
+  };
+
+  // Listens on bind:port (0: any free port) and serves `page` at / and /index.html; a WebSocket
+  // client must ask for `subprotocol`. Throws std::runtime_error naming the address if it can't.
+  WsEndpoint(const std::string& bind, uint16_t port, std::string subprotocol, std::string page, Handlers handlers);
+  ~WsEndpoint();
+  WsEndpoint(const WsEndpoint&) = delete;
+  WsEndpoint& operator=(const WsEndpoint&) = delete;
+
+  uint16_t port() const;
+  void poll();  // runs what is ready, without blocking
+  void send_text(uint64_t client, const std::string& text);
+  // Sends unless the bytes already waiting for the client plus these exceed max_buffered;
+  // false when dropped (or the client is gone).
+  bool send_binary(uint64_t client, const uint8_t* data, size_t size, size_t max_buffered);
+  void close_all(const std::string& reason);  // stop listening, close every client
+  size_t clients() const;
+
+ private:
+  struct Impl;
+  std::unique_ptr<Impl> impl_;
+};
+
+}  // namespace situated::view
