@@ -7,7 +7,8 @@
 #     --build    compile the services and the situated tool (compilers, CMake, -dev packages)
 #     --run      run them (the shared libraries only: the runtime Docker image)
 #     --test     build and run the tests and benchmarks (GoogleTest, Google Benchmark, matplotlib,
-#                docker-compose for the compose lint, Node.js and tools/mcap-check's npm packages)
+#                docker-compose for the compose lint, Node.js and the npm packages of
+#                tools/mcap-check and tools/view-check)
 #     --bench    the benchmark peers (libtorch-dev)
 #     --docker   a Docker engine for deploy/docker/check.sh (docker.io, debootstrap, docker-compose)
 set -euo pipefail
@@ -20,6 +21,7 @@ BUILD=(
   libspdlog-dev libfmt-dev
   libcli11-dev libyaml-cpp-dev nlohmann-json3-dev
   libpng-dev zlib1g-dev
+  libwebsocketpp-dev libasio-dev   # situated view (header-only: nothing at run time)
 )
 # What the binaries link against (ldd of build/release/bin/*), nothing else.
 RUN=(
@@ -34,7 +36,7 @@ TEST=(
   python3-matplotlib python3-numpy
   iproute2 procps
   docker-compose            # lints docker-compose.yml in the tests (no engine is needed)
-  nodejs npm                # tools/mcap-check: the reference MCAP reader (@mcap/core) in the tests
+  nodejs npm                # the reference MCAP reader (tools/mcap-check) and Foxglove client (tools/view-check)
 )
 BENCH=(libtorch-dev)
 DOCKER=(docker.io debootstrap docker-compose)
@@ -85,13 +87,17 @@ else
 fi
 
 [[ $want_test -eq 1 ]] || exit 0
-# The node packages of tools/mcap-check, exactly as package-lock.json pins them (as the
-# invoking user, not root). npm ci again only when the lock file changed since the last one.
-MCAP_CHECK="$(cd "$(dirname "$0")/.." && pwd)/tools/mcap-check"
-if [[ ! -f "$MCAP_CHECK/node_modules/.package-lock.json" ||
-      "$MCAP_CHECK/package-lock.json" -nt "$MCAP_CHECK/node_modules/.package-lock.json" ]]; then
-  echo "install-deps: npm ci in tools/mcap-check"
-  (cd "$MCAP_CHECK" && npm ci --no-audit --no-fund --loglevel=error)
-else
-  echo "install-deps: tools/mcap-check node packages up to date"
-fi
+# The node packages of tools/mcap-check and tools/view-check, exactly as their package-lock.json
+# pin them (as the invoking user, not root). npm ci again only when a lock file changed since
+# the last one.
+ROOT="$(cd "$(dirname "$0")/.." && pwd)"
+for dir in "$ROOT/tools/mcap-check" "$ROOT/tools/view-check"; do
+  name="tools/$(basename "$dir")"
+  if [[ ! -f "$dir/node_modules/.package-lock.json" ||
+        "$dir/package-lock.json" -nt "$dir/node_modules/.package-lock.json" ]]; then
+    echo "install-deps: npm ci in $name"
+    (cd "$dir" && npm ci --no-audit --no-fund --loglevel=error)
+  else
+    echo "install-deps: $name node packages up to date"
+  fi
+done
