@@ -134,6 +134,12 @@ situated_add_integration_test(integration_record_replay_test SOURCES integration
   LIBS situated_msgs situated_dds situated_launch situated_mcap nlohmann_json::nlohmann_json
   DEPENDS situated)
 
+# `situated view` over loopback DDS (domains 70-71) with the reference Foxglove WebSocket client
+# (tools/view-check, node + @foxglove/ws-protocol installed by deploy/install-deps.sh).
+situated_add_integration_test(integration_view_test SOURCES integration/view_test.cpp TIMEOUT 200
+  LIBS situated_msgs situated_dds situated_launch nlohmann_json::nlohmann_json
+  DEPENDS situated)
+
 # `situated report` on a tiny t-maze run: every experiment once (DDS domain 68), collect, resume.
 situated_add_integration_test(integration_report_test SOURCES integration/report_test.cpp TIMEOUT 1500 E2E
   LIBS situated_launch nlohmann_json::nlohmann_json

@@ -13,7 +13,9 @@
 // It stops once every topic has --count messages (or at --timeout, exit 1). With --goal JSON it
 // first advertises TOPIC_OF_GOAL (encoding cdr) and publishes that Goal (the IDL's field names;
 // header defaults to zero) --goal-repeat times, --goal-every ms apart, counting as soon as
-// the server advertises the goal's channel.
+// the server advertises the goal's channel. --goal-raw HEX sends those bytes instead (a payload
+// that is no Goal, which the server must refuse with an error status) and stops only once a
+// status has come.
 //
 //   node check.js ws://127.0.0.1:PORT/ --topics /ns/branch_event,/ns/plan [--count 5] [--timeout 30]
 //                 [--goal '{"id":7,"active":true,"p":[0.1,0.2],"source":"view","context":[]}' --goal-topic /ns/goal]
@@ -35,7 +37,7 @@ function plain(value) {
 }
 
 function parseArgs(argv) {
-  const o = { url: null, topics: [], count: 1, timeout: 30, goal: null, goalTopic: null, goalRepeat: 3, goalEvery: 200 };
+  const o = { url: null, topics: [], count: 1, timeout: 30, goal: null, goalTopic: null, goalRepeat: 3, goalEvery: 200, goalRaw: null };
   for (let i = 0; i < argv.length; ++i) {
     const a = argv[i];
     const next = () => {
@@ -47,12 +49,14 @@ function parseArgs(argv) {
     else if (a === "--timeout") o.timeout = Number(next());
     else if (a === "--goal") o.goal = JSON.parse(next());
     else if (a === "--goal-topic") o.goalTopic = next();
+    else if (a === "--goal-raw") o.goalRaw = Uint8Array.from(Buffer.from(next(), "hex"));
     else if (a === "--goal-repeat") o.goalRepeat = Number(next());
     else if (a === "--goal-every") o.goalEvery = Number(next());
     else if (!o.url) o.url = a;
     else throw new Error("unexpected argument " + a);
   }
   if (!o.url) throw new Error("usage: node check.js URL --topics T1,T2 [--count N] [--timeout S] [--goal JSON --goal-topic T]");
+  if (o.goalRaw) o.goal = o.goal || {};
   if (o.goal && !o.goalTopic) throw new Error("--goal needs --goal-topic");
   return o;
 }
@@ -78,7 +82,10 @@ function main() {
     client.close();
     process.exit(code);
   };
-  const done = () => o.topics.every((t) => out.received[t].length >= o.count) && (!o.goal || out.published >= o.goalRepeat);
+  const done = () =>
+    o.topics.every((t) => out.received[t].length >= o.count) &&
+    (!o.goal || out.published >= o.goalRepeat) &&
+    (!o.goalRaw || out.statuses.length > 0);
   const timer = setTimeout(() => finish(1, "timeout after " + o.timeout + " s"), o.timeout * 1000);
   timer.unref();
 
@@ -87,7 +94,10 @@ function main() {
   client.on("serverInfo", (info) => {
     out.server = { name: info.name, capabilities: info.capabilities, supportedEncodings: info.supportedEncodings };
   });
-  client.on("status", (s) => out.statuses.push({ level: s.level, message: s.message }));
+  client.on("status", (s) => {
+    out.statuses.push({ level: s.level, message: s.message });
+    if (done()) finish(0);
+  });
   client.on("advertise", (channels) => {
     for (const ch of channels) {
       out.channels[ch.topic] = { schema_name: ch.schemaName, schema_encoding: ch.schemaEncoding, encoding: ch.encoding };
@@ -114,7 +124,7 @@ function main() {
     const goal = Object.assign({ header: { stamp: { sec: 0, nanosec: 0 }, frame_id: "" } }, o.goal);
     const id = client.advertise({ topic: o.goalTopic, encoding: "cdr", schemaName: ch.schemaName });
     const send = () => {
-      client.sendMessage(id, writer.writeMessage(goal));
+      client.sendMessage(id, o.goalRaw || writer.writeMessage(goal));
       ++out.published;
       if (out.published < o.goalRepeat) setTimeout(send, o.goalEvery);
       else if (done()) finish(0);

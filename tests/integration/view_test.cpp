@@ -1,0 +1,250 @@
+// `situated view` over loopback DDS (domains 70-71): the reference Foxglove WebSocket client
+// (@foxglove/ws-protocol, tools/view-check) receives and decodes what the test publishes and
+// publishes a goal the test receives; bad clients (no subprotocol, too many, a malformed frame,
+// a payload that is no Goal) are refused while the server keeps serving.
+//   70 View.*   71 ViewBadClients.*
+#include <gtest/gtest.h>
+#include <nlohmann/json.hpp>
+
+#include <arpa/inet.h>
+#include <netinet/in.h>
+#include <sys/socket.h>
+#include <sys/time.h>
+#include <unistd.h>
+
+#include <chrono>
+#include <filesystem>
+#include <map>
+#include <regex>
+#include <string>
+
+#include "situated/dds/dds.hpp"
+#include "situated/msgs/borrow.hpp"
+#include "situated/msgs/json.hpp"
+#include "situated/msgs/topics.hpp"
+#include "support.hpp"
+
+namespace dds = situated::dds;
+namespace msgs = situated::msgs;
+namespace topics = situated::msgs::topics;
+namespace fs = std::filesystem;
+using json = nlohmann::json;
+using namespace std::chrono_literals;
+using situated::test::out_dir;
+using situated::test::read_file;
+using situated::test::start_situated;
+using situated::test::wait_for;
+
+namespace {
+
+std::string unique_ns(const std::string& what) { return "/" + what + std::to_string(::getpid()); }
+
+// The port `situated view --port 0` printed in its log, 0 until it has.
+uint16_t printed_port(const fs::path& log) {
+  std::smatch m;
+  const std::string text = read_file(log);
+  static const std::regex re("ws://127\\.0\\.0\\.1:([0-9]+)/");
+  return std::regex_search(text, m, re) ? static_cast<uint16_t>(std::stoi(m[1])) : 0;
+}
+
+situated::launch::Process start_view(const fs::path& out, dds_domainid_t domain, const std::string& ns,
+                                     std::vector<std::string> extra, uint16_t& port) {
+  std::vector<std::string> args{"view", "--port", "0", "--domain", std::to_string(domain), "--duration", "120"};
+  if (!ns.empty()) args.insert(args.end(), {"--namespace", ns});
+  args.insert(args.end(), extra.begin(), extra.end());
+  situated::launch::Process view = start_situated(out, "view.log", args);
+  EXPECT_TRUE(wait_for([&] { return (port = printed_port(out / "view.log")) != 0; }, 20s)) << read_file(out / "view.log");
+  return view;
+}
+
+situated::launch::Process start_check(const fs::path& out, const std::string& name, std::vector<std::string> args) {
+  const fs::path script = fs::path(SITUATED_SOURCE_DIR) / "tools" / "view-check" / "check.js";
+  EXPECT_TRUE(fs::exists(script.parent_path() / "node_modules" / "@foxglove" / "ws-protocol"))
+      << "tools/view-check has no node_modules: run deploy/install-deps.sh (npm ci there)";
+  args.insert(args.begin(), {"node", script.string()});
+  return situated::launch::Process(
+      situated::launch::ProcessSpec{name, "/usr/bin/env", std::move(args), (out / (name + ".json")).string(), {}});
+}
+
+// One HTTP exchange on a fresh TCP connection: what the server sent until it closed, sent
+// "\r\n\r\n", or 5 s passed. keep_open: the socket stays open (returned in fd).
+std::string http_exchange(uint16_t port, const std::string& request, int* fd = nullptr) {
+  const int s = ::socket(AF_INET, SOCK_STREAM, 0);
+  timeval tv{5, 0};
+  ::setsockopt(s, SOL_SOCKET, SO_RCVTIMEO, &tv, sizeof tv);
+  sockaddr_in a{};
+  a.sin_family = AF_INET;
+  a.sin_port = htons(port);
+  a.sin_addr.s_addr = htonl(INADDR_LOOPBACK);
+  if (::connect(s, reinterpret_cast<sockaddr*>(&a), sizeof a) != 0) {
+    ::close(s);
+    return "";
+  }
+  (void)!::write(s, request.data(), request.size());
+  std::string got;
+  char buf[4096];
+  while (got.find("\r\n\r\n") == std::string::npos) {
+    const ssize_t n = ::read(s, buf, sizeof buf);
+    if (n <= 0) break;
+    got.append(buf, static_cast<size_t>(n));
+  }
+  if (fd) *fd = s;
+  else ::close(s);
+  return got;
+}
+
+std::string upgrade_request(bool with_subprotocol) {
+  return std::string("GET / HTTP/1.1\r\nHost: 127.0.0.1\r\nUpgrade: websocket\r\nConnection: Upgrade\r\n"
+                     "Sec-WebSocket-Key: dGhlIHNhbXBsZSBub25jZQ==\r\nSec-WebSocket-Version: 13\r\n") +
+         (with_subprotocol ? "Sec-WebSocket-Protocol: foxglove.websocket.v1\r\n" : "") + "\r\n";
+}
+
+// Reads until the peer closes (true) or 5 s pass (false).
+bool closed_by_peer(int fd) {
+  char buf[4096];
+  const auto until = std::chrono::steady_clock::now() + 5s;
+  while (std::chrono::steady_clock::now() < until) {
+    const ssize_t n = ::read(fd, buf, sizeof buf);
+    if (n == 0) return true;
+    if (n < 0 && errno != EAGAIN && errno != EWOULDBLOCK && errno != EINTR) return true;
+  }
+  return false;
+}
+
+msgs::BranchEvent event_of(uint32_t i, const std::vector<float>& profile) {
+  msgs::BranchEvent e{};
+  e.header.stamp.sec = 300;
+  e.header.stamp.nanosec = i;
+  msgs::borrow(e.header.frame_id, "odom");
+  e.seq = i;
+  e.kind = i % 3 == 0 ? msgs::branch_event::kTerminal : msgs::branch_event::kBranch;
+  e.decision = static_cast<uint8_t>(i % 2);
+  e.travel_distance = 0.75f * static_cast<float>(i);
+  msgs::borrow(e.profile, profile);
+  return e;
+}
+
+// a == b, numbers compared as floats (a float32 field's JSON is its shortest decimal form in
+// C++ and the exact double in JavaScript).
+bool same_as_floats(const json& a, const json& b) {
+  if (a.is_number() && b.is_number()) return a.get<float>() == b.get<float>();
+  if (a.is_array() && b.is_array()) {
+    if (a.size() != b.size()) return false;
+    for (size_t i = 0; i < a.size(); ++i)
+      if (!same_as_floats(a[i], b[i])) return false;
+    return true;
+  }
+  if (a.is_object() && b.is_object()) {
+    for (const auto& [k, v] : a.items())
+      if (!b.contains(k) || !same_as_floats(v, b.at(k))) return false;
+    return true;
+  }
+  return a == b;
+}
+
+}  // namespace
+
+TEST(View, BridgesTopicsToTheFoxgloveClientAndTakesItsGoal) {
+  constexpr dds_domainid_t kDomain = 70;
+  const fs::path out = out_dir("view");
+  const std::string ns = unique_ns("view");
+  uint16_t port = 0;
+  situated::launch::Process view = start_view(out, kDomain, ns, {}, port);
+  ASSERT_NE(port, 0);
+
+  const dds::Participant participant(kDomain);
+  dds::Writer<msgs::BranchEvent> events = topics::make_writer<msgs::BranchEvent>(participant, topics::kBranchEvent, false, ns);
+  dds::Reader<msgs::Goal> goals(participant, dds::ros_topic_name(ns, topics::kGoal),
+                                dds::QosProfile::reader_for(topics::qos(topics::kGoal, false)));
+  ASSERT_TRUE(events.wait_for_matched(1, 20s));
+
+  const json goal{{"id", 7}, {"active", true}, {"p", {0.25, 0.5, 0.75}}, {"source", "view test"}, {"context", json::array()}};
+  situated::launch::Process check = start_check(
+      out, "check", {"ws://127.0.0.1:" + std::to_string(port) + "/", "--topics", ns + "/branch_event", "--count", "5",
+                     "--timeout", "60", "--goal", goal.dump(), "--goal-topic", ns + "/goal"});
+  // Events until the client has had five in a row (it subscribes once the channel is advertised).
+  std::map<uint32_t, json> published;
+  const std::vector<float> profile{0.5f, 1.5f, 2.25f};
+  std::vector<json> got_goals;
+  for (uint32_t i = 0; check.running() && i < 1200; ++i) {
+    const msgs::BranchEvent e = event_of(i, profile);
+    events.write(e);
+    published[i] = json(e);
+    goals.take_each([&](const msgs::Goal& g, const dds_sample_info_t&) { got_goals.push_back(json(g)); });
+    std::this_thread::sleep_for(50ms);
+  }
+  ASSERT_EQ(check.wait(10s).value_or(-1), 0) << read_file(out / "check.json");
+  const json j = json::parse(read_file(out / "check.json"));
+
+  EXPECT_EQ(j.at("server").at("name"), "situated view");
+  EXPECT_EQ(j.at("server").at("capabilities"), json::array({"clientPublish"}));
+  const json& channel = j.at("channels").at(ns + "/branch_event");
+  EXPECT_EQ(channel.at("schema_name"), "situated_msgs::msg::dds_::BranchEvent_");
+  EXPECT_EQ(channel.at("schema_encoding"), "omgidl");
+  EXPECT_EQ(channel.at("encoding"), "cdr");
+  // Decoded with the advertised schema, every event is one published, in order, none lost.
+  const json& received = j.at("received").at(ns + "/branch_event");
+  ASSERT_GE(received.size(), 5u);
+  for (size_t k = 0; k < received.size(); ++k) {
+    const uint32_t seq = received[k].at("seq").get<uint32_t>();
+    if (k > 0) {
+      EXPECT_EQ(seq, received[k - 1].at("seq").get<uint32_t>() + 1);
+    }
+    ASSERT_TRUE(published.count(seq)) << received[k].dump();
+    EXPECT_TRUE(same_as_floats(received[k], published.at(seq))) << received[k].dump() << "\n" << published.at(seq).dump();
+  }
+  // The client's goal reached DDS as it was sent.
+  ASSERT_TRUE(wait_for([&] {
+    goals.take_each([&](const msgs::Goal& g, const dds_sample_info_t&) { got_goals.push_back(json(g)); });
+    return !got_goals.empty();
+  }, 10s));
+  const json& g = got_goals.back();
+  EXPECT_EQ(g.at("id"), 7);
+  EXPECT_EQ(g.at("active"), true);
+  EXPECT_EQ(g.at("source"), "view test");
+  EXPECT_TRUE(same_as_floats(g.at("p"), json({0.25, 0.5, 0.75}))) << g.dump();
+  EXPECT_TRUE(j.at("statuses").empty()) << j.at("statuses").dump();
+  EXPECT_EQ(view.stop(), 0);
+}
+
+TEST(ViewBadClients, AreRefusedWhileTheServerKeepsServing) {
+  constexpr dds_domainid_t kDomain = 71;
+  const fs::path out = out_dir("view_bad_clients");
+  const std::string ns = unique_ns("viewbad");
+  uint16_t port = 0;
+  situated::launch::Process view = start_view(out, kDomain, ns, {"--max-clients", "1"}, port);
+  ASSERT_NE(port, 0);
+
+  const std::string page = http_exchange(port, "GET / HTTP/1.1\r\nHost: 127.0.0.1\r\n\r\n");
+  EXPECT_NE(page.find("HTTP/1.1 200"), std::string::npos) << page;
+  EXPECT_NE(http_exchange(port, "GET /nothing HTTP/1.1\r\nHost: 127.0.0.1\r\n\r\n").find("HTTP/1.1 404"), std::string::npos);
+  // A WebSocket client must ask for the protocol.
+  EXPECT_NE(http_exchange(port, upgrade_request(false)).find("HTTP/1.1 400"), std::string::npos);
+  // One client at most: a second one is refused while the first is connected.
+  int first = -1;
+  ASSERT_NE(http_exchange(port, upgrade_request(true), &first).find("HTTP/1.1 101"), std::string::npos);
+  EXPECT_NE(http_exchange(port, upgrade_request(true)).find("HTTP/1.1 503"), std::string::npos);
+  // A malformed frame (unmasked, reserved opcode) ends that client's connection, and only that.
+  const std::string garbage("\xff\xff\xff\xff\x00\x01", 6);
+  (void)!::write(first, garbage.data(), garbage.size());
+  EXPECT_TRUE(closed_by_peer(first));
+  ::close(first);
+  EXPECT_TRUE(wait_for([&] { return http_exchange(port, upgrade_request(true)).find("HTTP/1.1 101") != std::string::npos; }, 10s));
+
+  // A payload that is no Goal is refused with an error status and not published.
+  const dds::Participant participant(kDomain);
+  dds::Reader<msgs::Goal> goals(participant, dds::ros_topic_name(ns, topics::kGoal),
+                                dds::QosProfile::reader_for(topics::qos(topics::kGoal, false)));
+  situated::launch::Process check = start_check(
+      out, "check", {"ws://127.0.0.1:" + std::to_string(port) + "/", "--timeout", "30", "--goal-raw", "00010000deadbeef",
+                     "--goal-topic", ns + "/goal", "--goal-repeat", "1"});
+  ASSERT_EQ(check.wait(40s).value_or(-1), 0) << read_file(out / "check.json");
+  const json j = json::parse(read_file(out / "check.json"));
+  ASSERT_EQ(j.at("published"), 1);
+  ASSERT_FALSE(j.at("statuses").empty()) << j.dump();
+  EXPECT_EQ(j.at("statuses")[0].at("level"), 2);
+  EXPECT_NE(j.at("statuses")[0].at("message").get<std::string>().find("/goal"), std::string::npos);
+  size_t taken = goals.take_each([](const msgs::Goal&, const dds_sample_info_t&) {});
+  EXPECT_EQ(taken, 0u);
+  EXPECT_EQ(view.stop(), 0);
+}
