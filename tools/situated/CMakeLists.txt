@@ -47,4 +47,4 @@ target_compile_definitions(situated PRIVATE SITUATED_SOURCE_DIR="${SITUATED_SOUR
 target_link_libraries(situated PRIVATE situated_msgs situated_dds situated_launch situated_workspace
   world_simulator_core sensor_driver_core branch_detector_core situated_graph
   situated_learn_eval situated_attractor_eval situated_retrain_eval situated_goal_point situated_mapgen_wander PNG::PNG model_trainer_core situator_core model_trainer_ckpt kohonen_encoder_kernel kohonen_encoder_io situated_plan
-  situated_mcap situated_view_core situated_view_ws nlohmann_json::nlohmann_json CLI11::CLI11 situated_warnings)
+  situated_mcap situated_view_core situated_view_ws situated_view_page nlohmann_json::nlohmann_json CLI11::CLI11 situated_warnings)

@@ -17,8 +17,11 @@
 #include "situated/dds/shutdown.hpp"
 #include "situated/dds/waitset.hpp"
 #include "situated/msgs/idl.hpp"
+#include "situated/msgs/json.hpp"
 #include "situated/msgs/topics.hpp"
+#include "situated/view/page.hpp"
 #include "situated/view/protocol.hpp"
+#include "situated/workspace/workspace.hpp"
 #include "situated/view/ws_endpoint.hpp"
 
 #include <algorithm>
@@ -26,6 +29,7 @@
 #include <iostream>
 #include <map>
 #include <memory>
+#include <optional>
 #include <random>
 #include <string>
 #include <thread>
@@ -46,80 +50,37 @@ struct ViewOptions {
   double duration_s = 0.0;  // 0: until SIGINT/SIGTERM
   size_t max_clients = 16;
   size_t max_buffered = 8u << 20;  // bytes waiting for one client before its messages are dropped
+  std::string workspace;           // served as /map.json (nav_msgs/OccupancyGrid JSON); empty: none
 };
 
-// One bridged topic: its reader, and its channel while a writer is matched.
+// One bridged topic: its reader, and its channel while a writer is matched. Clients of /json
+// get the same channel as JSON (the messages of `situated echo`), read by a second reader made
+// when the first of them subscribes.
 struct Bridged {
   view::Channel channel;
-  dds::SerializedReader reader;
+  std::optional<dds::SerializedReader> reader;  // none yet: deferred (see held_topic)
+  std::string ros_name;  // registry name, "/scan"
+  const dds_topic_descriptor_t* descriptor = nullptr;
+  std::string dds_name;
+  dds::QosProfile qos;
   bool advertised = false;
   uint64_t messages = 0;
+  std::unique_ptr<msgs::AnyTopicReader> json_reader;
 };
 
 struct Client {
   view::Session session;
+  bool json = false;     // connected to /json: messages as JSON
   uint64_t dropped = 0;  // messages over the send budget
 };
 
-const char* const kPage = R"html(<!doctype html>
-<html><head><meta charset="utf-8"><title>situated view</title>
-<style>body{font-family:sans-serif;margin:2em}td,th{padding:2px 12px;text-align:left}
-td.n{text-align:right;font-variant-numeric:tabular-nums}</style></head>
-<body><h1>situated view</h1>
-<p id="state">connecting...</p>
-<table><thead><tr><th>topic</th><th>schema</th><th>messages</th><th>per second</th></tr></thead>
-<tbody id="channels"></tbody></table>
-<p>Foxglove or Lichtblick: open a connection, Foxglove WebSocket, to <code id="url"></code>.</p>
-<script>
-"use strict";
-const url = "ws://" + location.host + "/";
-document.getElementById("url").textContent = url;
-const rows = new Map();  // channel id -> {row, count, last, rate}
-const ws = new WebSocket(url, "foxglove.websocket.v1");
-ws.binaryType = "arraybuffer";
-let nextSub = 1;
-const subs = new Map();  // subscription id -> channel id
-function row(ch) {
-  const tr = document.createElement("tr");
-  tr.dataset.topic = ch.topic;
-  for (const v of [ch.topic, ch.schemaName, "0", "0.0"]) {
-    const td = document.createElement("td"); td.textContent = v; tr.appendChild(td);
-  }
-  tr.children[2].className = tr.children[3].className = "n";
-  document.getElementById("channels").appendChild(tr);
-  return {row: tr, count: 0, last: 0, rate: 0};
+view::Channel as_json(view::Channel c) {
+  c.encoding = "json";
+  c.schema_encoding = "jsonschema";
+  c.schema = "{}";
+  return c;
 }
-ws.onopen = () => { document.getElementById("state").textContent = "connected to " + url; };
-ws.onclose = () => { document.getElementById("state").textContent = "disconnected"; };
-ws.onmessage = (m) => {
-  if (typeof m.data === "string") {
-    const op = JSON.parse(m.data);
-    if (op.op === "advertise") {
-      const list = [];
-      for (const ch of op.channels) {
-        if (!rows.has(ch.id)) rows.set(ch.id, row(ch));
-        subs.set(nextSub, ch.id); list.push({id: nextSub++, channelId: ch.id});
-      }
-      ws.send(JSON.stringify({op: "subscribe", subscriptions: list}));
-    } else if (op.op === "unadvertise") {
-      for (const id of op.channelIds) { const r = rows.get(id); if (r) { r.row.remove(); rows.delete(id); } }
-    }
-    return;
-  }
-  const view = new DataView(m.data);
-  if (view.getUint8(0) !== 1) return;
-  const r = rows.get(subs.get(view.getUint32(1, true)));
-  if (r) r.count++;
-};
-setInterval(() => {
-  for (const r of rows.values()) {
-    r.rate = r.count - r.last; r.last = r.count;
-    r.row.children[2].textContent = String(r.count);
-    r.row.children[3].textContent = r.rate.toFixed(1);
-  }
-}, 1000);
-</script></body></html>
-)html";
+
 
 uint64_t now_ns() {
   return static_cast<uint64_t>(
@@ -141,24 +102,53 @@ class ViewServer {
       const std::string dds_name = dds::ros_topic_name(o.ns, info.name);
       const std::string ros_name = dds_name.substr(2);  // "rt/robot1/scan" -> "/robot1/scan"
       view::Channel ch{++id, ros_name, "cdr", std::string(info.type_name), idl, "omgidl"};
-      bridged_.push_back(std::make_unique<Bridged>(Bridged{
-          std::move(ch), dds::SerializedReader(participant_, info.descriptor, dds_name,
-                                               dds::QosProfile::reader_for(info.qos(o.lockstep)))}));
-      waitset_.attach_reader(bridged_.back()->reader.handle());
+      bridged_.push_back(std::make_unique<Bridged>(Bridged{std::move(ch), std::nullopt, std::string(info.name),
+                                                           info.descriptor, dds_name,
+                                                           dds::QosProfile::reader_for(info.qos(o.lockstep)), false, 0,
+                                                           nullptr}));
+      if (!(o.lockstep && held_topic(info.name))) open_reader(*bridged_.back());
       if (info.name == topics::kGoal) {
         publishable_.push_back({ros_name, std::string(info.type_name)});
         goal_ = std::make_unique<dds::SerializedWriter>(participant_, info.descriptor, dds_name, info.qos(false));
       }
     }
+    if (!o.workspace.empty()) {
+      const workspace::Workspace ws =
+          workspace::load_workspace(workspace::resolve_workspace(o.workspace, workspace::default_search_dirs()).string());
+      map_json_ = workspace::occupancy_json(ws, 0.02).dump();
+    }
     endpoint_ = std::make_unique<view::WsEndpoint>(
-        o.bind, o.port, std::string(view::kSubprotocol), kPage,
+        o.bind, o.port, std::string(view::kSubprotocol),
         view::WsEndpoint::Handlers{[this] { return clients_.size() < o_.max_clients; },
-                                   [this](uint64_t c) { open(c); },
+                                   [this](const std::string& resource) { return http(resource); },
+                                   [this](uint64_t c, const std::string& resource) { open(c, resource); },
                                    [this](uint64_t c) { clients_.erase(c); },
                                    [this](uint64_t c, const std::string& m, bool binary) { message(c, m, binary); }});
   }
 
   uint16_t port() const { return endpoint_->port(); }
+
+  // A lock-step branch detector holds the robot until enough readers hear /branch_event
+  // (wait_event_subscribers: the encoder and the experiment). The view must not be one of them,
+  // or the robot would start before the experiment listens: with --lockstep it joins
+  // /branch_event only once the branch detector's /health says it is ready (running).
+  static bool held_topic(std::string_view ros_name) { return ros_name == topics::kBranchEvent; }
+
+  void open_reader(Bridged& b) {
+    b.reader.emplace(participant_, b.descriptor, b.dds_name, b.qos);
+    waitset_.attach_reader(b.reader->handle());
+  }
+
+  void open_held_readers() {
+    if (held_open_) return;
+    health_.take_each([&](const msgs::Health& h, const dds_sample_info_t&) {
+      if (h.state == msgs::health::kReady && h.service != nullptr && std::string_view(h.service) == "branch_detector")
+        held_open_ = true;
+    });
+    if (!held_open_) return;
+    for (auto& b : bridged_)
+      if (!b->reader) open_reader(*b);
+  }
 
   void run() {
     const auto start = Clock::now();
@@ -169,6 +159,7 @@ class ViewServer {
     while (!guard_.requested() && Clock::now() < deadline) {
       endpoint_->poll();
       if (Clock::now() >= next_check) {
+        open_held_readers();
         update_channels();
         next_check = Clock::now() + std::chrono::milliseconds(100);
       }
@@ -189,12 +180,22 @@ class ViewServer {
   }
 
  private:
-  void open(uint64_t c) {
-    clients_.emplace(c, Client{view::Session(publishable_)});
+  view::WsEndpoint::HttpReply http(const std::string& resource) const {
+    if (resource == "/" || resource == "/index.html") return {200, "text/html; charset=utf-8", std::string(view::page_html())};
+    if (resource == "/map.json") {
+      if (map_json_.empty()) return {404, "text/plain; charset=utf-8", "no map: situated view was started without --workspace\n"};
+      return {200, "application/json", map_json_};
+    }
+    return {};
+  }
+
+  void open(uint64_t c, const std::string& resource) {
+    const bool json = resource.rfind("/json", 0) == 0;
+    clients_.emplace(c, Client{view::Session(publishable_), json});
     endpoint_->send_text(c, view::server_info_message({"situated view", {"clientPublish"}, {"cdr"}, session_}));
     std::vector<view::Channel> now;
     for (const auto& b : bridged_)
-      if (b->advertised) now.push_back(b->channel);
+      if (b->advertised) now.push_back(json ? as_json(b->channel) : b->channel);
     if (!now.empty()) endpoint_->send_text(c, view::advertise_message(now));
   }
 
@@ -208,6 +209,7 @@ class ViewServer {
                            [&](const auto& b) { return b->channel.id == id && b->advertised; });
       };
       for (const std::string& status : s.on_text(payload, exists)) endpoint_->send_text(c, status);
+      if (it->second.json) make_json_readers(s);
       return;
     }
     const auto result = s.on_binary({reinterpret_cast<const uint8_t*>(payload.data()), payload.size()});
@@ -228,30 +230,57 @@ class ViewServer {
     std::vector<view::Channel> added;
     std::vector<uint32_t> removed;
     for (auto& b : bridged_) {
-      const bool live = b->reader.matched() > 0;
+      const bool live = b->reader && b->reader->matched() > 0;
       if (live == b->advertised) continue;
       b->advertised = live;
       if (live) added.push_back(b->channel);
       else removed.push_back(b->channel.id);
     }
+    std::vector<view::Channel> added_json;
+    for (const view::Channel& ch : added) added_json.push_back(as_json(ch));
     for (auto& [c, client] : clients_) {
       for (uint32_t id : removed) client.session.channel_removed(id);
-      if (!added.empty()) endpoint_->send_text(c, view::advertise_message(added));
+      if (!added.empty()) endpoint_->send_text(c, view::advertise_message(client.json ? added_json : added));
       if (!removed.empty()) endpoint_->send_text(c, view::unadvertise_message(removed));
+    }
+  }
+
+  // A JSON reader for every channel a JSON client subscribed to, made once.
+  void make_json_readers(const view::Session& s) {
+    for (auto& b : bridged_) {
+      if (b->json_reader || !b->reader || s.subscriptions(b->channel.id).empty()) continue;
+      b->json_reader = std::make_unique<msgs::AnyTopicReader>(participant_, b->ros_name, o_.ns, o_.lockstep);
+      b->json_reader->attach_to(waitset_);
     }
   }
 
   void forward() {
     for (auto& b : bridged_) {
-      b->reader.take_each([&](std::span<const uint8_t> cdr, const dds_sample_info_t& info) {
+      if (!b->reader) continue;
+      b->reader->take_each([&](std::span<const uint8_t> cdr, const dds_sample_info_t& info) {
         ++b->messages;
-        const uint64_t stamp = info.source_timestamp > 0 ? static_cast<uint64_t>(info.source_timestamp) : now_ns();
-        for (auto& [c, client] : clients_)
-          for (uint32_t sub : client.session.subscriptions(b->channel.id)) {
-            const std::vector<uint8_t> frame = view::message_data(sub, stamp, cdr);
-            if (!endpoint_->send_binary(c, frame.data(), frame.size(), o_.max_buffered)) ++client.dropped;
-          }
+        send_to(*b, false, stamp_of(info), cdr);
       });
+      if (!b->json_reader) continue;
+      b->json_reader->take_each([&](const nlohmann::json& message, const dds_sample_info_t& info) {
+        const std::string text = message.dump(-1, ' ', false, nlohmann::json::error_handler_t::replace);
+        send_to(*b, true, stamp_of(info), {reinterpret_cast<const uint8_t*>(text.data()), text.size()});
+      });
+    }
+  }
+
+  static uint64_t stamp_of(const dds_sample_info_t& info) {
+    return info.source_timestamp > 0 ? static_cast<uint64_t>(info.source_timestamp) : now_ns();
+  }
+
+  // One message to every subscription of the channel among the clients of that encoding.
+  void send_to(const Bridged& b, bool json, uint64_t stamp, std::span<const uint8_t> payload) {
+    for (auto& [c, client] : clients_) {
+      if (client.json != json) continue;
+      for (uint32_t sub : client.session.subscriptions(b.channel.id)) {
+        const std::vector<uint8_t> frame = view::message_data(sub, stamp, payload);
+        if (!endpoint_->send_binary(c, frame.data(), frame.size(), o_.max_buffered)) ++client.dropped;
+      }
     }
   }
 
@@ -264,6 +293,10 @@ class ViewServer {
   std::unique_ptr<dds::SerializedWriter> goal_;
   std::map<uint64_t, Client> clients_;
   std::string session_ = session_id();
+  std::string map_json_;
+  dds::Reader<msgs::Health> health_{participant_, dds::ros_topic_name(o_.ns, topics::kHealth),
+                                    dds::QosProfile::reader_for(topics::qos(topics::kHealth, false))};
+  bool held_open_ = !o_.lockstep;
   std::unique_ptr<view::WsEndpoint> endpoint_;  // last: its handlers use the members above
 };
 
@@ -294,6 +327,8 @@ void add_view_command(CLI::App& app) {
       ->capture_default_str();
   add_domain_option(*c, o->domain);
   c->add_option("--namespace", o->ns, "ROS namespace of the topics, e.g. /robot1");
+  c->add_option("--workspace", o->workspace,
+                "the robot's workspace (deploy/workspaces name or path), drawn by the page (served as /map.json)");
   c->add_flag("--lockstep", o->lockstep, "use the sensor topics' lock-step QoS (reliable) instead of real-time");
   c->add_option("-d,--duration", o->duration_s, "stop after S seconds (default 0: until SIGINT/SIGTERM)")
       ->check(CLI::NonNegativeNumber);
@@ -302,6 +337,9 @@ void add_view_command(CLI::App& app) {
       ->capture_default_str()
       ->check(CLI::PositiveNumber);
   c->footer(
+      "ws://BIND:PORT/ serves Foxglove and Lichtblick (Open connection, Foxglove WebSocket); ws://BIND:PORT/json the\n"
+      "same channels with the messages as JSON (encoding json: what `situated echo` prints), which the page reads.\n"
+      "\n"
       "Channels: every registered topic of the domain and namespace while a writer of it is matched, as\n"
       "message encoding cdr with the project's IDL as an omgidl schema (the channels of `situated record`).\n"
       "Clients may publish /goal (capability clientPublish, encoding cdr, schema situated_msgs::msg::dds_::Goal_);\n"

@@ -19,7 +19,6 @@ using Handle = websocketpp::connection_hdl;
 struct WsEndpoint::Impl {
   Server server;
   std::string subprotocol;
-  std::string page;
   Handlers handlers;
   uint64_t next_id = 1;
   std::map<Handle, uint64_t, std::owner_less<Handle>> ids;
@@ -51,24 +50,17 @@ struct WsEndpoint::Impl {
 
   void http(Handle h) {
     Server::connection_ptr con = server.get_con_from_hdl(h);
-    const std::string& resource = con->get_resource();
-    if (resource == "/" || resource == "/index.html") {
-      con->set_body(page);
-      con->append_header("Content-Type", "text/html; charset=utf-8");
-      con->set_status(websocketpp::http::status_code::ok);
-    } else {
-      con->set_body("not found\n");
-      con->set_status(websocketpp::http::status_code::not_found);
-    }
+    const HttpReply reply = handlers.http ? handlers.http(con->get_resource()) : HttpReply{};
+    con->set_body(reply.body);
+    con->append_header("Content-Type", reply.content_type);
+    con->set_status(static_cast<websocketpp::http::status_code::value>(reply.status));
   }
 };
 
-WsEndpoint::WsEndpoint(const std::string& bind, uint16_t port, std::string subprotocol, std::string page,
-                       Handlers handlers)
+WsEndpoint::WsEndpoint(const std::string& bind, uint16_t port, std::string subprotocol, Handlers handlers)
     : impl_(std::make_unique<Impl>()) {
   Impl& m = *impl_;
   m.subprotocol = std::move(subprotocol);
-  m.page = std::move(page);
   m.handlers = std::move(handlers);
   m.server.clear_access_channels(websocketpp::log::alevel::all);
   m.server.clear_error_channels(websocketpp::log::elevel::all);
@@ -80,7 +72,7 @@ WsEndpoint::WsEndpoint(const std::string& bind, uint16_t port, std::string subpr
     const uint64_t id = m.next_id++;
     m.ids[h] = id;
     m.handles[id] = h;
-    if (m.handlers.open) m.handlers.open(id);
+    if (m.handlers.open) m.handlers.open(id, m.server.get_con_from_hdl(h)->get_resource());
   });
   m.server.set_close_handler([&m](Handle h) { m.forget(h); });
   m.server.set_fail_handler([&m](Handle h) { m.forget(h); });

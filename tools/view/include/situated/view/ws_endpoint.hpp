@@ -13,16 +13,22 @@ namespace situated::view {
 
 class WsEndpoint {
  public:
+  struct HttpReply {
+    int status = 404;
+    std::string content_type = "text/plain; charset=utf-8";
+    std::string body = "not found\n";
+  };
   struct Handlers {
     std::function<bool()> admit;                       // may another client connect?
-    std::function<void(uint64_t client)> open;
+    std::function<HttpReply(const std::string& resource)> http;  // a plain HTTP GET
+    std::function<void(uint64_t client, const std::string& resource)> open;  // resource: "/", "/json", ...
     std::function<void(uint64_t client)> close;
     std::function<void(uint64_t client, const std::string& payload, bool binary)> message;
   };
 
-  // Listens on bind:port (0: any free port) and serves `page` at / and /index.html; a WebSocket
-  // client must ask for `subprotocol`. Throws std::runtime_error naming the address if it can't.
-  WsEndpoint(const std::string& bind, uint16_t port, std::string subprotocol, std::string page, Handlers handlers);
+  // Listens on bind:port (0: any free port); a WebSocket client must ask for `subprotocol`.
+  // Throws std::runtime_error naming the address if it can't.
+  WsEndpoint(const std::string& bind, uint16_t port, std::string subprotocol, Handlers handlers);
   ~WsEndpoint();
   WsEndpoint(const WsEndpoint&) = delete;
   WsEndpoint& operator=(const WsEndpoint&) = delete;
