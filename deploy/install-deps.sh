@@ -8,7 +8,7 @@
 #     --run      run them (the shared libraries only: the runtime Docker image)
 #     --test     build and run the tests and benchmarks (GoogleTest, Google Benchmark, matplotlib,
 #                docker-compose for the compose lint, Node.js and the npm packages of
-#                tools/mcap-check and tools/view-check)
+#                tools/mcap-check and tools/view-check, Chromium for the page test)
 #     --bench    the benchmark peers (libtorch-dev)
 #     --docker   a Docker engine for deploy/docker/check.sh (docker.io, debootstrap, docker-compose)
 set -euo pipefail
@@ -37,6 +37,7 @@ TEST=(
   iproute2 procps
   docker-compose            # lints docker-compose.yml in the tests (no engine is needed)
   nodejs npm                # the reference MCAP reader (tools/mcap-check) and Foxglove client (tools/view-check)
+  chromium                  # headless, loads situated view's page in the tests (tools/view-check/page.js)
 )
 BENCH=(libtorch-dev)
 DOCKER=(docker.io debootstrap docker-compose)

@@ -2,7 +2,10 @@
 // (@foxglove/ws-protocol, tools/view-check) receives and decodes what the test publishes and
 // publishes a goal the test receives; bad clients (no subprotocol, too many, a malformed frame,
 // a payload that is no Goal) are refused while the server keeps serving.
-//   70 View.*   71 ViewBadClients.*
+// The built-in page, loaded in headless Chromium (tools/view-check/page.js) during a lock-step
+// wander, shows the services ready and the event count growing; its screenshot is kept in
+// build/<preset>/test-runs/view_page/page.png.
+//   70 View.*   71 ViewBadClients.*   73 ViewPage.*
 #include <gtest/gtest.h>
 #include <nlohmann/json.hpp>
 
@@ -57,8 +60,9 @@ situated::launch::Process start_view(const fs::path& out, dds_domainid_t domain,
   return view;
 }
 
-situated::launch::Process start_check(const fs::path& out, const std::string& name, std::vector<std::string> args) {
-  const fs::path script = fs::path(SITUATED_SOURCE_DIR) / "tools" / "view-check" / "check.js";
+situated::launch::Process start_check(const fs::path& out, const std::string& name, std::vector<std::string> args,
+                                      const std::string& script_name = "check.js") {
+  const fs::path script = fs::path(SITUATED_SOURCE_DIR) / "tools" / "view-check" / script_name;
   EXPECT_TRUE(fs::exists(script.parent_path() / "node_modules" / "@foxglove" / "ws-protocol"))
       << "tools/view-check has no node_modules: run deploy/install-deps.sh (npm ci there)";
   args.insert(args.begin(), {"node", script.string()});
@@ -247,4 +251,36 @@ TEST(ViewBadClients, AreRefusedWhileTheServerKeepsServing) {
   size_t taken = goals.take_each([](const msgs::Goal&, const dds_sample_info_t&) {});
   EXPECT_EQ(taken, 0u);
   EXPECT_EQ(view.stop(), 0);
+}
+
+TEST(ViewPage, ShowsTheServicesReadyAndTheEventsGrowing) {
+  constexpr dds_domainid_t kDomain = 73;
+  const fs::path out = out_dir("view_page");
+  ASSERT_TRUE(fs::exists("/usr/bin/chromium")) << "Debian's chromium is missing: run deploy/install-deps.sh";
+  // A lock-step wander that outlasts the test (stopped by its PID at the end).
+  situated::launch::Process wander = start_situated(
+      out, "wander.log",
+      {"experiment", "wander", "--workspace", "t-maze", "--domain", std::to_string(kDomain), "--events", "10000000",
+       "--out", (out / "wander").string()});
+  uint16_t port = 0;
+  situated::launch::Process view = start_view(out, kDomain, "", {"--lockstep", "--workspace", "t-maze"}, port);
+  ASSERT_NE(port, 0);
+  const fs::path shot = out / "page.png";
+  situated::launch::Process page = start_check(
+      out, "page", {"http://127.0.0.1:" + std::to_string(port) + "/", "--screenshot", shot.string(), "--services", "3",
+                    "--timeout", "60"},
+      "page.js");
+  ASSERT_EQ(page.wait(90s).value_or(-1), 0) << read_file(out / "page.json");
+  const json j = json::parse(read_file(out / "page.json"));
+  for (const char* service : {"world_simulator", "sensor_driver", "branch_detector"})
+    EXPECT_EQ(j.at("services").value(service, ""), "ready") << service << ": " << j.dump();
+  EXPECT_GT(j.at("events_first").get<int>(), 0);
+  EXPECT_GT(j.at("events_later").get<int>(), j.at("events_first").get<int>());
+  EXPECT_TRUE(j.at("map_drawn").get<bool>());
+  EXPECT_GE(j.at("topics").get<int>(), 5);
+  const std::string png = read_file(shot);
+  ASSERT_GT(png.size(), 1000u);
+  EXPECT_EQ(png.substr(1, 3), "PNG");
+  EXPECT_EQ(view.stop(), 0);
+  wander.stop();
 }

@@ -23,6 +23,7 @@
 #include "experiment_plan.hpp"
 #include "health_board.hpp"
 #include "learn_session.hpp"
+#include "situated/launch/process.hpp"
 #include "situated/launch/stop_signal.hpp"
 #include "situated/msgs/topics.hpp"
 #include "situated/workspace/workspace.hpp"
@@ -176,6 +177,24 @@ int run_scenario(ScenarioOptions o, const std::optional<launch::RestartPolicy>& 
     board->print(stderr, restarts);
     last_table = std::chrono::steady_clock::now();
   };
+  // up --view: the live view, started once the services run (so it never holds a lock-step
+  // robot), stopped by its PID with the rest.
+  std::optional<launch::Process> view;
+  auto start_view = [&] {
+    if (attach || o.view_port < 0) return;
+    const std::string port = std::to_string(o.view_port);
+    view.emplace(launch::ProcessSpec{
+        "view", launch::find_binary("situated"),
+        {"view", "--port", port, "--bind", o.view_bind, "--domain", std::to_string(lo.domain), "--lockstep",
+         "--workspace", lo.workspace},
+        (fs::path(lo.out) / "logs" / "view.log").string(), {}});
+    const std::string log = (fs::path(lo.out) / "logs" / "view.log").string();
+    if (o.view_port == 0)
+      std::cout << who << ": live view started on a free port: its address is in " << log << std::endl;
+    else
+      std::cout << who << ": live view at http://" << o.view_bind << ':' << port << "/ (Foxglove: ws://" << o.view_bind
+                << ':' << port << "/), log " << log << std::endl;
+  };
   auto watch = [&] {
     if (launch::stop_requested()) throw StopRequested();
     if (!board) return;
@@ -184,6 +203,7 @@ int run_scenario(ScenarioOptions o, const std::optional<launch::RestartPolicy>& 
       announced_ready = true;
       write_members();
       std::cerr << who << ": all " << names.size() << " services ready\n";
+      start_view();
       print_status();
     } else if (announced_ready && changed) {
       print_status();

@@ -20,6 +20,10 @@ struct ScenarioOptions {
   PlanOptions plan;            // the learning trials, then the goals
   double serve = -1.0;         // s to keep serving goals after the scenario (< 0: until Ctrl-C/SIGTERM)
   double status_every = 30.0;  // s between status tables (0: only when a state changes)
+  // situated up only: start `situated view` on this port (its page and Foxglove WebSocket) once
+  // the services are ready, on view_bind; -1: no view.
+  int view_port = -1;
+  std::string view_bind = "127.0.0.1";
   // situated scenario only:
   double wait = -1.0;          // s to wait for the seven services to be on the domain (< 0: as long as it takes)
   bool once = false;           // the run directory holds planning.json already: print it, only serve

@@ -27,6 +27,13 @@ void add_up_command(CLI::App& app) {
       ->capture_default_str();
   c->add_option("--restart-backoff", restart->initial_backoff, "s before the first restart (doubles, at most 30 s)")
       ->capture_default_str();
+  c->add_option("--view", o->view_port,
+                 "also start `situated view` on this port once the services run: the robot live in a browser at "
+                 "http://127.0.0.1:PORT/ and in Foxglove (ws://127.0.0.1:PORT/); 0: any free port (see logs/view.log)")
+      ->check(CLI::Range(0, 65535));
+  c->add_option("--view-bind", o->view_bind,
+                "address the view listens on (another than loopback opens the robot's topics and /goal to that network)")
+      ->capture_default_str();
   auto print = std::make_shared<bool>(false);
   c->add_flag("--print-services", *print,
               "print each service's parameters as up would start it (one line each: NAME --param value ...; besides "

@@ -182,6 +182,7 @@ class ViewServer {
  private:
   view::WsEndpoint::HttpReply http(const std::string& resource) const {
     if (resource == "/" || resource == "/index.html") return {200, "text/html; charset=utf-8", std::string(view::page_html())};
+    if (resource == "/favicon.ico") return {204, "image/x-icon", ""};
     if (resource == "/map.json") {
       if (map_json_.empty()) return {404, "text/plain; charset=utf-8", "no map: situated view was started without --workspace\n"};
       return {200, "application/json", map_json_};
