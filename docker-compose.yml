@@ -8,6 +8,7 @@
 #   docker compose up -d                        (Debian 12's compose 1.29: docker-compose up -d)
 #   docker compose logs -f scenario             the scenario's results, then the plans of goals
 #   situated status                             on the host: one line per service
+#   http://127.0.0.1:8765/                       the robot live (the view; Foxglove: ws://127.0.0.1:8765/)
 #   docker compose run --rm situated status     the same from the image (profile "tools")
 #   docker compose run --rm situated goal --event 150 --sequence /situated/results/sequence.json
 #   SITUATED_LOCKSTEP=0 docker compose up -d    real time (the robot at its own pace: ~7 min to
@@ -115,6 +116,18 @@ services:
     volumes:
       - ./deploy/config:/situated/deploy/config:ro
       - situated-results:/situated/results
+    healthcheck:
+      test: ["NONE"]
+
+  # Not a service: the live view (`situated view`), on the host's loopback: the page at
+  # http://127.0.0.1:8765/ (the robot, its events, the services, the situator, the plans) and
+  # ws://127.0.0.1:8765/ for Foxglove or Lichtblick. SITUATED_VIEW_PORT picks the port;
+  # SITUATED_VIEW_BIND=0.0.0.0 opens it (and /goal) to the network. The map is the workspace of
+  # deploy/config/world_simulator.yaml: keep the two alike.
+  view:
+    <<: *situated
+    command: ["/situated/bin/situated", "view", "--port", "${SITUATED_VIEW_PORT:-8765}",
+              "--bind", "${SITUATED_VIEW_BIND:-127.0.0.1}", "--workspace", "paper-room"]
     healthcheck:
       test: ["NONE"]
 

@@ -7,12 +7,14 @@
 #      sensory image the robot met there; the robot stops, plans (chaotic steepest descent),
 #      executes, and the true graph judges the route;
 # results printed, runs/demo/planning.json written; then it keeps serving goals
-# (`situated goal --event SEQ --sequence runs/demo/sequence.json`) until Ctrl-C.
+# (`situated goal --event SEQ --sequence runs/demo/sequence.json`) until Ctrl-C. The robot live:
+# http://127.0.0.1:8765/ in a browser (`situated view`; Foxglove: ws://127.0.0.1:8765/).
 #   deploy/run-demo.sh [--workspace W] [--seed S] [--recipe paper|improved | --paper-literal] [--serve SECONDS]
+#                      [--view PORT]
 # --paper-literal: the paper's literal reading for every service (docs/DEFAULTS.md).
 set -euo pipefail
 cd "$(dirname "$0")/.."
-workspace=paper-room seed=1 recipe=(--recipe improved) serve=-1
+workspace=paper-room seed=1 recipe=(--recipe improved) serve=-1 view=8765
 while [[ $# -gt 0 ]]; do
   case "$1" in
     --workspace) workspace="$2"; shift 2 ;;
@@ -20,7 +22,8 @@ while [[ $# -gt 0 ]]; do
     --recipe) recipe=(--recipe "$2"); shift 2 ;;
     --paper-literal) recipe=(--paper-literal); shift ;;
     --serve) serve="$2"; shift 2 ;;
-    -h|--help) sed -n '2,13p' "$0"; exit 0 ;;
+    --view) view="$2"; shift 2 ;;
+    -h|--help) sed -n '2,15p' "$0"; exit 0 ;;
     *) echo "run-demo.sh: unknown option $1" >&2; exit 2 ;;
   esac
 done
@@ -28,4 +31,4 @@ deploy/install-deps.sh
 cmake --preset release >/dev/null
 cmake --build --preset release
 exec build/release/bin/situated up --workspace "$workspace" --seed "$seed" "${recipe[@]}" --serve "$serve" \
-  --run-dir runs/demo
+  --run-dir runs/demo --view "$view"

@@ -109,6 +109,8 @@ if [[ -z "$COMPOSE_CMD" ]]; then
 fi
 COMPOSE="$COMPOSE_CMD --project-directory $REPO -f $REPO/docker-compose.yml -p $PROJECT"
 export SITUATED_DOMAIN=$DOMAIN SITUATED_LOCKSTEP=1
+# The view container listens here on the host (not the default 8765, which a user may be using).
+export SITUATED_VIEW_PORT=${SITUATED_CHECK_VIEW_PORT:-18088}
 step "engine $(docker version --format '{{.Server.Version}}'), $($COMPOSE_CMD version --short 2>/dev/null || echo "$COMPOSE_CMD"), domain $DOMAIN"
 
 # The host's situated tool: the binaries' own, else the build tree's, else the image's (host network).
@@ -197,6 +199,14 @@ for f in planning.json sequence.json graph.json; do
   $COMPOSE exec -T scenario test -s "/situated/results/$f" || die "no /situated/results/$f in the results volume"
 done
 ok "the scenario printed its results and wrote them to the volume"
+
+# The view container: its page and the workspace it draws, on the host's loopback.
+VIEW_PORT=$SITUATED_VIEW_PORT
+fetch() { python3 -c 'import sys, urllib.request; sys.stdout.write(urllib.request.urlopen(sys.argv[1], timeout=5).read().decode())' "$1"; }
+view_up() { fetch "http://127.0.0.1:$VIEW_PORT/" 2>/dev/null | grep -q "<title>situated view</title>"; }
+wait_for 60 "the view's page on port $VIEW_PORT" view_up
+fetch "http://127.0.0.1:$VIEW_PORT/map.json" | grep -q '"resolution"' || die "the view serves no /map.json"
+ok "the view serves its page and the workspace at http://127.0.0.1:$VIEW_PORT/"
 
 plan=$(situated echo /plan --domain "$DOMAIN" --count 1 --timeout 30 2>/dev/null) || die "situated echo /plan: no plan"
 ok "situated echo /plan on the host: $(cut -c1-160 <<<"$plan")"

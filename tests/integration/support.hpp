@@ -8,6 +8,12 @@
 #include <string>
 #include <vector>
 
+#include <arpa/inet.h>
+#include <netinet/in.h>
+#include <sys/socket.h>
+#include <sys/time.h>
+#include <unistd.h>
+
 #include "situated/launch/process.hpp"
 
 namespace situated::test {
@@ -49,6 +55,33 @@ inline launch::Process start_situated(const std::filesystem::path& out, const st
                                       std::vector<std::string> args) {
   return launch::Process(launch::ProcessSpec{"situated", launch::find_binary("situated"), std::move(args),
                                              (out / log_name).string(), {}});
+}
+
+// One HTTP exchange with 127.0.0.1:port on a fresh TCP connection: what the server sent until it closed, sent
+// "\r\n\r\n", or 5 s passed. keep_open: the socket stays open (returned in fd).
+inline std::string http_exchange(uint16_t port, const std::string& request, int* fd = nullptr) {
+  const int s = ::socket(AF_INET, SOCK_STREAM, 0);
+  timeval tv{5, 0};
+  ::setsockopt(s, SOL_SOCKET, SO_RCVTIMEO, &tv, sizeof tv);
+  sockaddr_in a{};
+  a.sin_family = AF_INET;
+  a.sin_port = htons(port);
+  a.sin_addr.s_addr = htonl(INADDR_LOOPBACK);
+  if (::connect(s, reinterpret_cast<sockaddr*>(&a), sizeof a) != 0) {
+    ::close(s);
+    return "";
+  }
+  (void)!::write(s, request.data(), request.size());
+  std::string got;
+  char buf[4096];
+  while (got.find("\r\n\r\n") == std::string::npos) {
+    const ssize_t n = ::read(s, buf, sizeof buf);
+    if (n <= 0) break;
+    got.append(buf, static_cast<size_t>(n));
+  }
+  if (fd) *fd = s;
+  else ::close(s);
+  return got;
 }
 
 }  // namespace situated::test

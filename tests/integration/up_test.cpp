@@ -1,6 +1,8 @@
 // situated up: the whole system comes up supervised, runs its scenario, serves a goal, restarts
 // a service that dies, and on SIGTERM stops with no process left behind.
 #include <gtest/gtest.h>
+
+#include <regex>
 #include <nlohmann/json.hpp>
 
 #include <signal.h>
@@ -69,7 +71,7 @@ TEST(Up, ScenarioServeRestartAndCleanStop) {
   auto up = start_situated(out, "up.log",
                            {"up", "--workspace", "t-maze", "--trials", "49", "--tests", "1", "--goals", "1", "--serve",
                             "-1", "--domain", std::to_string(kDomain), "--run-dir", run.string(), "--restart-backoff",
-                            "0.2", "--status-every", "0",
+                            "0.2", "--status-every", "0", "--view", "0",
                             // supervision is under test, not the model: a short run keeps the ASan
                             // build, loaded by parallel tests, well inside the wait below
                             "--set", "model_trainer.train.iterations=3000"});
@@ -84,6 +86,20 @@ TEST(Up, ScenarioServeRestartAndCleanStop) {
   EXPECT_TRUE(fs::exists(run / "planning.json"));
   EXPECT_TRUE(fs::exists(run / "logs" / "model_trainer.log"));
   ASSERT_TRUE(fs::exists(run / "sequence.json"));
+
+  // --view: the live view runs once the services do, and serves its page.
+  EXPECT_NE(text.find("up: live view started"), std::string::npos) << text;
+  std::smatch found;
+  std::string view_log;
+  ASSERT_TRUE(wait_for([&] {
+    view_log = read_file(run / "logs" / "view.log");
+    return std::regex_search(view_log, found, std::regex("ws://127\\.0\\.0\\.1:([0-9]+)/"));
+  }, 20s)) << view_log;
+  const uint16_t view_port = static_cast<uint16_t>(std::stoi(found[1]));
+  const std::string page = situated::test::http_exchange(view_port, "GET / HTTP/1.1\r\nHost: 127.0.0.1\r\n\r\n");
+  EXPECT_NE(page.find("HTTP/1.1 200"), std::string::npos) << page;
+  const std::string map = situated::test::http_exchange(view_port, "GET /map.json HTTP/1.1\r\nHost: 127.0.0.1\r\n\r\n");
+  EXPECT_NE(map.find("HTTP/1.1 200"), std::string::npos) << map.substr(0, 200);
 
   // A service that dies is started again.
   const json before = services_of(run);

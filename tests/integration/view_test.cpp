@@ -9,10 +9,7 @@
 #include <gtest/gtest.h>
 #include <nlohmann/json.hpp>
 
-#include <arpa/inet.h>
-#include <netinet/in.h>
 #include <sys/socket.h>
-#include <sys/time.h>
 #include <unistd.h>
 
 #include <chrono>
@@ -37,6 +34,7 @@ using situated::test::out_dir;
 using situated::test::read_file;
 using situated::test::start_situated;
 using situated::test::wait_for;
+using situated::test::http_exchange;
 
 namespace {
 
@@ -68,33 +66,6 @@ situated::launch::Process start_check(const fs::path& out, const std::string& na
   args.insert(args.begin(), {"node", script.string()});
   return situated::launch::Process(
       situated::launch::ProcessSpec{name, "/usr/bin/env", std::move(args), (out / (name + ".json")).string(), {}});
-}
-
-// One HTTP exchange on a fresh TCP connection: what the server sent until it closed, sent
-// "\r\n\r\n", or 5 s passed. keep_open: the socket stays open (returned in fd).
-std::string http_exchange(uint16_t port, const std::string& request, int* fd = nullptr) {
-  const int s = ::socket(AF_INET, SOCK_STREAM, 0);
-  timeval tv{5, 0};
-  ::setsockopt(s, SOL_SOCKET, SO_RCVTIMEO, &tv, sizeof tv);
-  sockaddr_in a{};
-  a.sin_family = AF_INET;
-  a.sin_port = htons(port);
-  a.sin_addr.s_addr = htonl(INADDR_LOOPBACK);
-  if (::connect(s, reinterpret_cast<sockaddr*>(&a), sizeof a) != 0) {
-    ::close(s);
-    return "";
-  }
-  (void)!::write(s, request.data(), request.size());
-  std::string got;
-  char buf[4096];
-  while (got.find("\r\n\r\n") == std::string::npos) {
-    const ssize_t n = ::read(s, buf, sizeof buf);
-    if (n <= 0) break;
-    got.append(buf, static_cast<size_t>(n));
-  }
-  if (fd) *fd = s;
-  else ::close(s);
-  return got;
 }
 
 std::string upgrade_request(bool with_subprotocol) {

@@ -330,7 +330,10 @@ void add_view_command(CLI::App& app) {
   c->add_option("--namespace", o->ns, "ROS namespace of the topics, e.g. /robot1");
   c->add_option("--workspace", o->workspace,
                 "the robot's workspace (deploy/workspaces name or path), drawn by the page (served as /map.json)");
-  c->add_flag("--lockstep", o->lockstep, "use the sensor topics' lock-step QoS (reliable) instead of real-time");
+  c->add_flag("--lockstep", o->lockstep,
+              "the services run on the lock-step clock: the sensor topics' reliable QoS, and /branch_event joined only "
+              "once the branch detector runs (env SITUATED_LOCKSTEP=1)")
+      ->envname("SITUATED_LOCKSTEP");
   c->add_option("-d,--duration", o->duration_s, "stop after S seconds (default 0: until SIGINT/SIGTERM)")
       ->check(CLI::NonNegativeNumber);
   c->add_option("--max-clients", o->max_clients, "clients at once; more are refused")->capture_default_str()->check(CLI::PositiveNumber);
