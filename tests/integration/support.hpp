@@ -57,8 +57,9 @@ inline launch::Process start_situated(const std::filesystem::path& out, const st
                                              (out / log_name).string(), {}});
 }
 
-// One HTTP exchange with 127.0.0.1:port on a fresh TCP connection: what the server sent until it closed, sent
-// "\r\n\r\n", or 5 s passed. keep_open: the socket stays open (returned in fd).
+// One HTTP exchange with 127.0.0.1:port on a fresh TCP connection: what the server sent until
+// it closed (ask for "Connection: close") or 5 s passed. With fd, it stops at the end of the
+// headers and the socket stays open (a WebSocket handshake), returned in *fd.
 inline std::string http_exchange(uint16_t port, const std::string& request, int* fd = nullptr) {
   const int s = ::socket(AF_INET, SOCK_STREAM, 0);
   timeval tv{5, 0};
@@ -74,7 +75,7 @@ inline std::string http_exchange(uint16_t port, const std::string& request, int*
   (void)!::write(s, request.data(), request.size());
   std::string got;
   char buf[4096];
-  while (got.find("\r\n\r\n") == std::string::npos) {
+  while (fd == nullptr || got.find("\r\n\r\n") == std::string::npos) {
     const ssize_t n = ::read(s, buf, sizeof buf);
     if (n <= 0) break;
     got.append(buf, static_cast<size_t>(n));

@@ -96,9 +96,9 @@ TEST(Up, ScenarioServeRestartAndCleanStop) {
     return std::regex_search(view_log, found, std::regex("ws://127\\.0\\.0\\.1:([0-9]+)/"));
   }, 20s)) << view_log;
   const uint16_t view_port = static_cast<uint16_t>(std::stoi(found[1]));
-  const std::string page = situated::test::http_exchange(view_port, "GET / HTTP/1.1\r\nHost: 127.0.0.1\r\n\r\n");
+  const std::string page = situated::test::http_exchange(view_port, "GET / HTTP/1.1\r\nHost: 127.0.0.1\r\nConnection: close\r\n\r\n");
   EXPECT_NE(page.find("HTTP/1.1 200"), std::string::npos) << page;
-  const std::string map = situated::test::http_exchange(view_port, "GET /map.json HTTP/1.1\r\nHost: 127.0.0.1\r\n\r\n");
+  const std::string map = situated::test::http_exchange(view_port, "GET /map.json HTTP/1.1\r\nHost: 127.0.0.1\r\nConnection: close\r\n\r\n");
   EXPECT_NE(map.find("HTTP/1.1 200"), std::string::npos) << map.substr(0, 200);
 
   // A service that dies is started again.
@@ -136,7 +136,7 @@ TEST(Up, ScenarioServeRestartAndCleanStop) {
   auto at_point = start_situated(out, "goal_point.log", {"goal", "--point", point, "--sequence",
                                                         (run / "sequence.json").string(), "--dry-run"});
   // it probes the true graph of t-maze first: about 1 s in the release build, over a minute in
-  // the sanitizer build beside another test (CI's stop 13)
+  // the sanitizer build beside another test
   ASSERT_EQ(at_point.wait(240s).value_or(-1), 0) << read_file(out / "goal_point.log");
   const std::string said = read_file(out / "goal_point.log");
   const size_t spread_at = said.find("spread ");
@@ -157,6 +157,25 @@ TEST(Up, ScenarioServeRestartAndCleanStop) {
   const std::string said_on_graph = read_file(out / "goal_graph.log");
   EXPECT_EQ(said_on_graph.find("probing"), std::string::npos) << said_on_graph;
   EXPECT_EQ(said_on_graph.substr(said_on_graph.find("goal (")), said.substr(said.find("goal ("))) << said_on_graph;
+
+  // A click on the view's map: the same point as a goal, published by the view, gets a plan.
+  const auto plans = [&] {
+    size_t n = 0;
+    for (size_t at = log().find("up: plan "); at != std::string::npos; at = log().find("up: plan ", at + 1)) ++n;
+    return n;
+  };
+  const size_t plans_before = plans();
+  const std::string query = "x=" + std::to_string(pose["x"].get<double>()) + "&y=" + std::to_string(pose["y"].get<double>()) +
+                            "&yaw=" + std::to_string(pose["yaw"].get<double>());
+  const std::string clicked = situated::test::http_exchange(
+      view_port, "POST /goal?" + query + " HTTP/1.1\r\nHost: 127.0.0.1\r\nContent-Length: 0\r\nConnection: close\r\n\r\n");
+  ASSERT_NE(clicked.find("HTTP/1.1 200"), std::string::npos) << clicked;
+  const json answer = json::parse(clicked.substr(clicked.find("\r\n\r\n") + 4));
+  EXPECT_GE(answer.at("node").get<int>(), 0) << answer.dump();
+  EXPECT_TRUE(wait_for([&] { return plans() > plans_before; }, 120s)) << log();
+  const std::string refused = situated::test::http_exchange(
+      view_port, "POST /goal?x=1 HTTP/1.1\r\nHost: 127.0.0.1\r\nContent-Length: 0\r\nConnection: close\r\n\r\n");
+  EXPECT_NE(refused.find("HTTP/1.1 400"), std::string::npos) << refused;
 
   // SIGTERM: everything stops, in order, and nothing it started is left.
   const int launcher = up.pid();

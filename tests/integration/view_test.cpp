@@ -190,9 +190,9 @@ TEST(ViewBadClients, AreRefusedWhileTheServerKeepsServing) {
   situated::launch::Process view = start_view(out, kDomain, ns, {"--max-clients", "1"}, port);
   ASSERT_NE(port, 0);
 
-  const std::string page = http_exchange(port, "GET / HTTP/1.1\r\nHost: 127.0.0.1\r\n\r\n");
+  const std::string page = http_exchange(port, "GET / HTTP/1.1\r\nHost: 127.0.0.1\r\nConnection: close\r\n\r\n");
   EXPECT_NE(page.find("HTTP/1.1 200"), std::string::npos) << page;
-  EXPECT_NE(http_exchange(port, "GET /nothing HTTP/1.1\r\nHost: 127.0.0.1\r\n\r\n").find("HTTP/1.1 404"), std::string::npos);
+  EXPECT_NE(http_exchange(port, "GET /nothing HTTP/1.1\r\nHost: 127.0.0.1\r\nConnection: close\r\n\r\n").find("HTTP/1.1 404"), std::string::npos);
   // A WebSocket client must ask for the protocol.
   EXPECT_NE(http_exchange(port, upgrade_request(false)).find("HTTP/1.1 400"), std::string::npos);
   // One client at most: a second one is refused while the first is connected.
@@ -204,7 +204,12 @@ TEST(ViewBadClients, AreRefusedWhileTheServerKeepsServing) {
   (void)!::write(first, garbage.data(), garbage.size());
   EXPECT_TRUE(closed_by_peer(first));
   ::close(first);
-  EXPECT_TRUE(wait_for([&] { return http_exchange(port, upgrade_request(true)).find("HTTP/1.1 101") != std::string::npos; }, 10s));
+  EXPECT_TRUE(wait_for([&] {
+    int again = -1;
+    const bool ok = http_exchange(port, upgrade_request(true), &again).find("HTTP/1.1 101") != std::string::npos;
+    if (again >= 0) ::close(again);
+    return ok;
+  }, 10s));
 
   // A payload that is no Goal is refused with an error status and not published.
   const dds::Participant participant(kDomain);
@@ -249,6 +254,8 @@ TEST(ViewPage, ShowsTheServicesReadyAndTheEventsGrowing) {
   EXPECT_GT(j.at("events_later").get<int>(), j.at("events_first").get<int>());
   EXPECT_TRUE(j.at("map_drawn").get<bool>());
   EXPECT_GE(j.at("topics").get<int>(), 5);
+  // A click asks the server for a goal there; without the run's sequence and graph it says why not.
+  EXPECT_NE(j.at("goal_reply").get<std::string>().find("no goal: goals by point need"), std::string::npos) << j.dump();
   const std::string png = read_file(shot);
   ASSERT_GT(png.size(), 1000u);
   EXPECT_EQ(png.substr(1, 3), "PNG");

@@ -186,7 +186,8 @@ int run_scenario(ScenarioOptions o, const std::optional<launch::RestartPolicy>& 
     view.emplace(launch::ProcessSpec{
         "view", launch::find_binary("situated"),
         {"view", "--port", port, "--bind", o.view_bind, "--domain", std::to_string(lo.domain), "--lockstep",
-         "--workspace", lo.workspace},
+         "--workspace", lo.workspace, "--sequence", (fs::path(lo.out) / "sequence.json").string(), "--graph",
+         (fs::path(lo.out) / "graph.json").string()},
         (fs::path(lo.out) / "logs" / "view.log").string(), {}});
     const std::string log = (fs::path(lo.out) / "logs" / "view.log").string();
     if (o.view_port == 0)

@@ -10,12 +10,16 @@
 #include "view.hpp"
 
 #include "command.hpp"
+#include "goal_point.hpp"
 
 #include "situated/dds/config.hpp"
 #include "situated/dds/participant.hpp"
 #include "situated/dds/serialized.hpp"
 #include "situated/dds/shutdown.hpp"
 #include "situated/dds/waitset.hpp"
+#include "situated/dds/writer.hpp"
+#include "situated/graph/graph.hpp"
+#include "situated/msgs/borrow.hpp"
 #include "situated/msgs/idl.hpp"
 #include "situated/msgs/json.hpp"
 #include "situated/msgs/topics.hpp"
@@ -26,6 +30,7 @@
 
 #include <algorithm>
 #include <chrono>
+#include <fstream>
 #include <iostream>
 #include <map>
 #include <memory>
@@ -51,7 +56,30 @@ struct ViewOptions {
   size_t max_clients = 16;
   size_t max_buffered = 8u << 20;  // bytes waiting for one client before its messages are dropped
   std::string workspace;           // served as /map.json (nav_msgs/OccupancyGrid JSON); empty: none
+  std::string sequence;            // POST /goal?x=X&y=Y: the robot's recorded sequence (situated up's sequence.json)
+  std::string graph;               // ... and the true graph the point is read on (graph.json)
 };
+
+// "x=1.5&y=2&yaw=0.3" -> the point; throws std::invalid_argument naming the bad field.
+PointQuery point_of_query(const std::string& query) {
+  std::map<std::string, double> v;
+  size_t at = 0;
+  while (at < query.size()) {
+    const size_t end = std::min(query.find('&', at), query.size());
+    const std::string kv = query.substr(at, end - at);
+    const size_t eq = kv.find('=');
+    if (eq != std::string::npos) {
+      const std::vector<double> n = parse_numbers(kv.substr(eq + 1), kv.substr(0, eq));
+      if (n.size() != 1) throw std::invalid_argument(kv.substr(0, eq) + ": one number expected");
+      v[kv.substr(0, eq)] = n[0];
+    }
+    at = end + 1;
+  }
+  if (!v.count("x") || !v.count("y")) throw std::invalid_argument("give x and y (m): /goal?x=X&y=Y[&yaw=YAW]");
+  PointQuery q{v["x"], v["y"], std::nullopt};
+  if (v.count("yaw")) q.yaw = v["yaw"];
+  return q;
+}
 
 // One bridged topic: its reader, and its channel while a writer is matched. Clients of /json
 // get the same channel as JSON (the messages of `situated echo`), read by a second reader made
@@ -120,7 +148,9 @@ class ViewServer {
     endpoint_ = std::make_unique<view::WsEndpoint>(
         o.bind, o.port, std::string(view::kSubprotocol),
         view::WsEndpoint::Handlers{[this] { return clients_.size() < o_.max_clients; },
-                                   [this](const std::string& resource) { return http(resource); },
+                                   [this](const std::string& method, const std::string& resource) {
+                                     return http(method, resource);
+                                   },
                                    [this](uint64_t c, const std::string& resource) { open(c, resource); },
                                    [this](uint64_t c) { clients_.erase(c); },
                                    [this](uint64_t c, const std::string& m, bool binary) { message(c, m, binary); }});
@@ -180,7 +210,8 @@ class ViewServer {
   }
 
  private:
-  view::WsEndpoint::HttpReply http(const std::string& resource) const {
+  view::WsEndpoint::HttpReply http(const std::string& method, const std::string& resource) {
+    if (method == "POST" && resource.rfind("/goal?", 0) == 0) return goal_at(resource.substr(6));
     if (resource == "/" || resource == "/index.html") return {200, "text/html; charset=utf-8", std::string(view::page_html())};
     if (resource == "/favicon.ico") return {204, "image/x-icon", ""};
     if (resource == "/map.json") {
@@ -188,6 +219,42 @@ class ViewServer {
       return {200, "application/json", map_json_};
     }
     return {};
+  }
+
+  // POST /goal?x=X&y=Y[&yaw=YAW]: the goal of `situated goal --point X,Y[,YAW] --sequence S --graph G`,
+  // published on /goal; the reply is the goal as JSON, or 400 with what is wrong.
+  view::WsEndpoint::HttpReply goal_at(const std::string& query) {
+    try {
+      if (o_.sequence.empty() || o_.graph.empty())
+        throw std::invalid_argument("goals by point need situated view --sequence FILE --graph FILE (situated up --view gives them)");
+      const PointQuery q = point_of_query(query);
+      const nlohmann::json doc = read_json(o_.sequence, "--sequence");
+      const graph::Graph truth = graph::graph_from_json(read_json(o_.graph, "--graph"));
+      const PointGoal pg = goal_at_point(truth, q, recorded_events(doc, o_.sequence));
+      const graph::Node& n = truth.nodes.at(static_cast<size_t>(pg.node));
+      const std::vector<float> p(pg.p.begin(), pg.p.end());
+      const std::string source = "point " + std::to_string(q.x) + "," + std::to_string(q.y) + " (view): node " +
+                                 std::to_string(pg.node);
+      msgs::Goal g{};
+      g.id = ++goal_id_;
+      g.active = true;
+      msgs::borrow(g.p, p);
+      msgs::borrow(g.source, source);
+      goal_writer_.write(g);
+      const nlohmann::json reply{{"goal", g.id}, {"node", pg.node}, {"x", n.x}, {"y", n.y}, {"heading", n.heading},
+                                 {"p", p}, {"events", pg.events}};
+      return {200, "application/json", reply.dump()};
+    } catch (const std::exception& e) {
+      return {400, "text/plain; charset=utf-8", std::string(e.what()) + "\n"};
+    }
+  }
+
+  static nlohmann::json read_json(const std::string& path, const char* option) {
+    std::ifstream in(path);
+    if (!in) throw std::invalid_argument(std::string(option) + ": cannot read " + path + " (yet)");
+    const nlohmann::json j = nlohmann::json::parse(in, nullptr, false);
+    if (j.is_discarded()) throw std::invalid_argument(path + ": not JSON");
+    return j;
   }
 
   void open(uint64_t c, const std::string& resource) {
@@ -298,6 +365,10 @@ class ViewServer {
   dds::Reader<msgs::Health> health_{participant_, dds::ros_topic_name(o_.ns, topics::kHealth),
                                     dds::QosProfile::reader_for(topics::qos(topics::kHealth, false))};
   bool held_open_ = !o_.lockstep;
+  // Goals by point: ids from the clock, as `situated goal` gives them, then increasing.
+  uint32_t goal_id_ = static_cast<uint32_t>(
+      std::chrono::system_clock::now().time_since_epoch() / std::chrono::milliseconds(1));
+  dds::Writer<msgs::Goal> goal_writer_{participant_, dds::ros_topic_name(o_.ns, topics::kGoal), topics::qos(topics::kGoal, false)};
   std::unique_ptr<view::WsEndpoint> endpoint_;  // last: its handlers use the members above
 };
 
@@ -330,6 +401,10 @@ void add_view_command(CLI::App& app) {
   c->add_option("--namespace", o->ns, "ROS namespace of the topics, e.g. /robot1");
   c->add_option("--workspace", o->workspace,
                 "the robot's workspace (deploy/workspaces name or path), drawn by the page (served as /map.json)");
+  c->add_option("--sequence", o->sequence,
+                "the robot's recorded sequence (sequence.json of situated up): with --graph, a click on the page's map "
+                "gives the goal of `situated goal --point X,Y`");
+  c->add_option("--graph", o->graph, "the true graph the clicked point is read on (graph.json of situated up)");
   c->add_flag("--lockstep", o->lockstep,
               "the services run on the lock-step clock: the sensor topics' reliable QoS, and /branch_event joined only "
               "once the branch detector runs (env SITUATED_LOCKSTEP=1)")

@@ -4,7 +4,10 @@
 // event count has grown, and keeps a screenshot. Prints one JSON object on stdout:
 //
 //   {"services": {NAME: STATE}, "events_first": N, "events_later": M, "topics": K,
-//    "map_drawn": true|false, "screenshot": FILE}
+//    "map_drawn": true|false, "screenshot": FILE, "goal_reply": TEXT}
+//
+// goal_reply: what the page says after a click in the middle of the map (the server's answer to
+// the goal it asks for there).
 //
 // Exit status 0 when all that was seen within --timeout seconds, 1 otherwise (what was seen is
 // printed all the same), 2 on bad arguments.
@@ -54,7 +57,8 @@ async function main() {
     process.stderr.write("view-page: " + e.message + "\n");
     process.exit(2);
   }
-  const out = { services: {}, events_first: 0, events_later: 0, topics: 0, map_drawn: false, screenshot: o.screenshot };
+  const out = { services: {}, events_first: 0, events_later: 0, topics: 0, map_drawn: false, screenshot: o.screenshot,
+                goal_reply: "" };
   const browser = await puppeteer.launch({
     executablePath: o.chromium,
     headless: true,
@@ -79,6 +83,13 @@ async function main() {
     const later = await poll((s) => s.events > first.events);
     Object.assign(out, { services: later.services, events_later: later.events, topics: later.topics, map_drawn: later.map_drawn });
     await page.screenshot({ path: o.screenshot });
+    const before = await page.$eval("#goal", (e) => e.textContent);
+    await page.click("#map");
+    await page.waitForFunction((b) => {
+      const t = document.getElementById("goal").textContent;
+      return t !== b && !t.endsWith("...");
+    }, { timeout: 10000 }, before).catch(() => {});
+    out.goal_reply = await page.$eval("#goal", (e) => e.textContent);
     if (ready(later) && out.events_first > 0 && out.events_later > out.events_first) code = 0;
   } finally {
     await browser.close();

@@ -50,7 +50,7 @@ struct WsEndpoint::Impl {
 
   void http(Handle h) {
     Server::connection_ptr con = server.get_con_from_hdl(h);
-    const HttpReply reply = handlers.http ? handlers.http(con->get_resource()) : HttpReply{};
+    const HttpReply reply = handlers.http ? handlers.http(con->get_request().get_method(), con->get_resource()) : HttpReply{};
     con->set_body(reply.body);
     con->append_header("Content-Type", reply.content_type);
     con->set_status(static_cast<websocketpp::http::status_code::value>(reply.status));

@@ -20,7 +20,7 @@ class WsEndpoint {
   };
   struct Handlers {
     std::function<bool()> admit;                       // may another client connect?
-    std::function<HttpReply(const std::string& resource)> http;  // a plain HTTP GET
+    std::function<HttpReply(const std::string& method, const std::string& resource)> http;  // plain HTTP
     std::function<void(uint64_t client, const std::string& resource)> open;  // resource: "/", "/json", ...
     std::function<void(uint64_t client)> close;
     std::function<void(uint64_t client, const std::string& payload, bool binary)> message;
