@@ -5,7 +5,8 @@
 #   2. every compose service that runs with --config runs /situated/bin/<service> with
 #      /situated/deploy/config/<service>.yaml, and that file exists, restarts unless-stopped and
 #      has a health check `situated status --service <service>`; a service without --config runs
-#      the situated tool and is not restarted (the one-shot scenario, tools in a profile);
+#      the situated tool and is not restarted (the one-shot scenario, tools in a profile), but
+#      for the live view (`situated view`), which restarts unless-stopped;
 #      every host path mounted from ./ exists; every deploy/config/*.yaml has a compose service;
 #   3. each deploy/config/<service>.yaml loads: `<service> --config FILE --print-config` exits 0
 #      and prints exactly the parameters and values of the file, and the file holds every
@@ -92,8 +93,10 @@ for name, svc in doc["services"].items():
     else:
         if binary != "/situated/bin/situated":
             err(f"service {name}: no --config and runs {binary}, not the situated tool")
-        if restart != "no":
-            err(f"service {name}: a one-shot tool with restart {restart}, expected \"no\"")
+        # the live view is a server of the situated tool: restarted like a service
+        expected = "unless-stopped" if cmd[1:2] == ["view"] else "no"
+        if restart != expected:
+            err(f"service {name}: the situated tool's {' '.join(cmd[1:2])} with restart {restart}, expected \"{expected}\"")
     if svc.get("network_mode") != "host":
         err(f"service {name}: network_mode {svc.get('network_mode')}, expected host (DDS on the host's loopback)")
     for v in svc.get("volumes", []):
