@@ -5,13 +5,14 @@
 // The built-in page, loaded in headless Chromium (tools/view-check/page.js) during a lock-step
 // wander, shows the services ready and the event count growing; its screenshot is kept in
 // build/<preset>/test-runs/view_page/page.png.
-//   70 View.*   71 ViewBadClients.*   73 ViewPage.*
+//   70 View.*   71 ViewBadClients.*   73 ViewPage.*   74 ViewSlowClient.*
 #include <gtest/gtest.h>
 #include <nlohmann/json.hpp>
 
 #include <sys/socket.h>
 #include <unistd.h>
 
+#include <algorithm>
 #include <chrono>
 #include <filesystem>
 #include <map>
@@ -84,6 +85,23 @@ bool closed_by_peer(int fd) {
     if (n < 0 && errno != EAGAIN && errno != EWOULDBLOCK && errno != EINTR) return true;
   }
   return false;
+}
+
+// A client's text frame (FIN, opcode 1, masked as clients must).
+std::string client_text_frame(const std::string& text) {
+  std::string f;
+  f.push_back(static_cast<char>(0x81));
+  if (text.size() < 126) {
+    f.push_back(static_cast<char>(0x80 | text.size()));
+  } else {
+    f.push_back(static_cast<char>(0x80 | 126));
+    f.push_back(static_cast<char>(text.size() >> 8));
+    f.push_back(static_cast<char>(text.size() & 0xff));
+  }
+  const char mask[4] = {0x12, 0x34, 0x56, 0x78};
+  f.append(mask, 4);
+  for (size_t i = 0; i < text.size(); ++i) f.push_back(static_cast<char>(text[i] ^ mask[i % 4]));
+  return f;
 }
 
 msgs::BranchEvent event_of(uint32_t i, const std::vector<float>& profile) {
@@ -224,6 +242,17 @@ TEST(ViewBadClients, AreRefusedWhileTheServerKeepsServing) {
   ASSERT_FALSE(j.at("statuses").empty()) << j.dump();
   EXPECT_EQ(j.at("statuses")[0].at("level"), 2);
   EXPECT_NE(j.at("statuses")[0].at("message").get<std::string>().find("/goal"), std::string::npos);
+  // A Goal that `situated goal` would not give (an empty p_d) is refused the same way.
+  const json empty{{"id", 9}, {"active", true}, {"p", json::array()}, {"source", "view test"}, {"context", json::array()}};
+  situated::launch::Process empty_check = start_check(
+      out, "check_empty", {"ws://127.0.0.1:" + std::to_string(port) + "/", "--timeout", "30", "--goal", empty.dump(),
+                           "--goal-topic", ns + "/goal", "--goal-repeat", "1", "--wait-status"});
+  ASSERT_EQ(empty_check.wait(40s).value_or(-1), 0) << read_file(out / "check_empty.json");
+  const json e = json::parse(read_file(out / "check_empty.json"));
+  ASSERT_FALSE(e.at("statuses").empty()) << e.dump();
+  EXPECT_EQ(e.at("statuses")[0].at("level"), 2);
+  EXPECT_NE(e.at("statuses")[0].at("message").get<std::string>().find("p (the goal's sensory image) is empty"),
+            std::string::npos) << e.dump();
   size_t taken = goals.take_each([](const msgs::Goal&, const dds_sample_info_t&) {});
   EXPECT_EQ(taken, 0u);
   EXPECT_EQ(view.stop(), 0);
@@ -261,4 +290,60 @@ TEST(ViewPage, ShowsTheServicesReadyAndTheEventsGrowing) {
   EXPECT_EQ(png.substr(1, 3), "PNG");
   EXPECT_EQ(view.stop(), 0);
   wander.stop();
+}
+
+TEST(ViewSlowClient, LosesItsOldestMessagesWhileTheOthersGetTheirs) {
+  constexpr dds_domainid_t kDomain = 74;
+  const fs::path out = out_dir("view_slow_client");
+  const std::string ns = unique_ns("viewslow");
+  uint16_t port = 0;
+  situated::launch::Process view = start_view(out, kDomain, ns, {"--max-buffered", "1000000"}, port);
+  ASSERT_NE(port, 0);
+  const dds::Participant participant(kDomain);
+  dds::Writer<msgs::BranchEvent> events = topics::make_writer<msgs::BranchEvent>(participant, topics::kBranchEvent, false, ns);
+  ASSERT_TRUE(events.wait_for_matched(1, 20s));
+
+  // A client that subscribes to the events and then never reads.
+  int slow = -1;
+  std::string seen = http_exchange(port, upgrade_request(true), &slow);
+  ASSERT_NE(seen.find("HTTP/1.1 101"), std::string::npos) << seen;
+  // It reads until the events' channel is advertised (the server's frames are not masked: the
+  // advertise JSON is in the byte stream as it is), then never again.
+  ASSERT_TRUE(wait_for([&] {
+    char buf[4096];
+    const ssize_t n = ::read(slow, buf, sizeof buf);
+    if (n > 0) seen.append(buf, static_cast<size_t>(n));
+    return seen.find(ns + "/branch_event") != std::string::npos;
+  }, 20s, 1ms)) << seen;
+  const uint32_t channel = 1 + static_cast<uint32_t>(std::distance(
+      topics::all().begin(), std::find_if(topics::all().begin(), topics::all().end(),
+                                          [](const topics::Info& i) { return i.name == topics::kBranchEvent; })));
+  const std::string subscribe = json{{"op", "subscribe"}, {"subscriptions", {{{"id", 1}, {"channelId", channel}}}}}.dump();
+  const std::string frame = client_text_frame(subscribe);
+  ASSERT_EQ(::write(slow, frame.data(), frame.size()), static_cast<ssize_t>(frame.size()));
+
+  // Large events, fast: far more than the slow client's sockets and budget hold.
+  const std::vector<float> profile(20000, 1.5f);  // 80 kB each
+  situated::launch::Process check = start_check(
+      out, "check", {"ws://127.0.0.1:" + std::to_string(port) + "/", "--topics", ns + "/branch_event", "--count", "300",
+                     "--timeout", "60"});
+  uint32_t i = 0;
+  for (; check.running() && i < 4000; ++i) {
+    events.write(event_of(i, profile));
+    std::this_thread::sleep_for(5ms);
+  }
+  ASSERT_EQ(check.wait(10s).value_or(-1), 0) << read_file(out / "check.json");
+  const json j = json::parse(read_file(out / "check.json"));
+  const json& got = j.at("received").at(ns + "/branch_event");
+  ASSERT_GE(got.size(), 300u);
+  for (size_t k = 1; k < got.size(); ++k) EXPECT_EQ(got[k].at("seq").get<uint32_t>(), got[k - 1].at("seq").get<uint32_t>() + 1);
+  // 240 MB/s asked of a client that reads nothing: the view stays responsive and drops for it.
+  EXPECT_NE(http_exchange(port, "GET / HTTP/1.1\r\nHost: 127.0.0.1\r\nConnection: close\r\n\r\n").find("HTTP/1.1 200"),
+            std::string::npos);
+  EXPECT_EQ(view.stop(), 0);
+  ::close(slow);
+  std::smatch m;
+  const std::string log = read_file(out / "view.log");
+  ASSERT_TRUE(std::regex_search(log, m, std::regex("([0-9]+) dropped for slow clients"))) << log;
+  EXPECT_GT(std::stoul(m[1]), 0u) << log << " (" << i << " events published)";
 }

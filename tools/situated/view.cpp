@@ -4,9 +4,9 @@
 // /goal. The page served at http://HOST:PORT/ reads the same WebSocket.
 //
 // One thread: the WebSocket endpoint is polled between waits on the DDS readers, so sessions
-// need no locks. The protocol itself (messages and sessions) is situated/view/protocol.hpp,
-// tested without sockets; a client that does not read has its messages dropped beyond
-// --max-buffered bytes (situated/view/ws_endpoint.hpp).
+// need no locks. The protocol itself (messages, sessions, each client's queue) is
+// situated/view/protocol.hpp, tested without sockets; a client that does not read has the
+// oldest of its waiting messages dropped beyond --max-buffered bytes.
 #include "view.hpp"
 
 #include "command.hpp"
@@ -30,6 +30,7 @@
 
 #include <algorithm>
 #include <chrono>
+#include <cmath>
 #include <fstream>
 #include <iostream>
 #include <map>
@@ -98,9 +99,25 @@ struct Bridged {
 
 struct Client {
   view::Session session;
-  bool json = false;     // connected to /json: messages as JSON
-  uint64_t dropped = 0;  // messages over the send budget
+  bool json = false;  // connected to /json: messages as JSON
+  view::OutQueue queue;
 };
+
+// A client's frames leave its queue while less than this waits in its connection.
+constexpr size_t kLowWater = 256u << 10;  // bytes
+
+// What `situated goal` refuses, refused from clients too: an id of 0, an empty p_d, a value
+// that is not finite. (A decoded Goal of the wire: the checks see the C struct.)
+void check_goal(const void* sample) {
+  const msgs::Goal& g = *static_cast<const msgs::Goal*>(sample);
+  if (g.id == 0) throw std::invalid_argument("id must be > 0");
+  const std::span<const float> p = msgs::as_span(g.p), context = msgs::as_span(g.context);
+  if (g.active && p.empty()) throw std::invalid_argument("p (the goal's sensory image) is empty");
+  for (size_t i = 0; i < p.size(); ++i)
+    if (!std::isfinite(p[i])) throw std::invalid_argument("p[" + std::to_string(i) + "] is not finite");
+  for (size_t i = 0; i < context.size(); ++i)
+    if (!std::isfinite(context[i])) throw std::invalid_argument("context[" + std::to_string(i) + "] is not finite");
+}
 
 view::Channel as_json(view::Channel c) {
   c.encoding = "json";
@@ -152,7 +169,7 @@ class ViewServer {
                                      return http(method, resource);
                                    },
                                    [this](uint64_t c, const std::string& resource) { open(c, resource); },
-                                   [this](uint64_t c) { clients_.erase(c); },
+                                   [this](uint64_t c) { forget(c); },
                                    [this](uint64_t c, const std::string& m, bool binary) { message(c, m, binary); }});
   }
 
@@ -194,6 +211,7 @@ class ViewServer {
         next_check = Clock::now() + std::chrono::milliseconds(100);
       }
       forward();
+      flush();
       endpoint_->poll();
       if (!waitset_.wait(std::chrono::milliseconds(5))) break;
     }
@@ -204,7 +222,8 @@ class ViewServer {
     }
     uint64_t total = 0, dropped = 0;
     for (const auto& b : bridged_) total += b->messages;
-    for (const auto& [c, client] : clients_) dropped += client.dropped;
+    for (const auto& [c, client] : clients_) dropped += client.queue.dropped();
+    dropped += dropped_by_gone_;
     std::cerr << "situated view: stopped; " << total << " messages bridged, " << dropped
               << " dropped for slow clients\n";
   }
@@ -259,7 +278,7 @@ class ViewServer {
 
   void open(uint64_t c, const std::string& resource) {
     const bool json = resource.rfind("/json", 0) == 0;
-    clients_.emplace(c, Client{view::Session(publishable_), json});
+    clients_.emplace(c, Client{view::Session(publishable_), json, view::OutQueue(o_.max_buffered)});
     endpoint_->send_text(c, view::server_info_message({"situated view", {"clientPublish"}, {"cdr"}, session_}));
     std::vector<view::Channel> now;
     for (const auto& b : bridged_)
@@ -287,7 +306,7 @@ class ViewServer {
     }
     const view::ClientMessage& cm = std::get<view::ClientMessage>(result);
     try {
-      goal_->write(cm.payload);  // /goal is the one publishable topic
+      goal_->write(cm.payload, check_goal);  // /goal is the one publishable topic
     } catch (const std::exception& e) {
       endpoint_->send_text(c, view::status_message(view::StatusLevel::Error, cm.topic + ": " + e.what()));
     }
@@ -345,11 +364,25 @@ class ViewServer {
   void send_to(const Bridged& b, bool json, uint64_t stamp, std::span<const uint8_t> payload) {
     for (auto& [c, client] : clients_) {
       if (client.json != json) continue;
-      for (uint32_t sub : client.session.subscriptions(b.channel.id)) {
-        const std::vector<uint8_t> frame = view::message_data(sub, stamp, payload);
-        if (!endpoint_->send_binary(c, frame.data(), frame.size(), o_.max_buffered)) ++client.dropped;
-      }
+      for (uint32_t sub : client.session.subscriptions(b.channel.id))
+        client.queue.push(view::message_data(sub, stamp, payload));
     }
+  }
+
+  // Each client's queue into its connection, as far as the connection keeps up.
+  void flush() {
+    for (auto& [c, client] : clients_)
+      while (!client.queue.empty() && endpoint_->buffered(c) < kLowWater) {
+        endpoint_->send_binary(c, client.queue.front().data(), client.queue.front().size());
+        client.queue.pop();
+      }
+  }
+
+  void forget(uint64_t c) {
+    const auto it = clients_.find(c);
+    if (it == clients_.end()) return;
+    dropped_by_gone_ += it->second.queue.dropped();
+    clients_.erase(it);
   }
 
   ViewOptions o_;
@@ -362,6 +395,7 @@ class ViewServer {
   std::map<uint64_t, Client> clients_;
   std::string session_ = session_id();
   std::string map_json_;
+  uint64_t dropped_by_gone_ = 0;  // frames dropped for clients since gone
   dds::Reader<msgs::Health> health_{participant_, dds::ros_topic_name(o_.ns, topics::kHealth),
                                     dds::QosProfile::reader_for(topics::qos(topics::kHealth, false))};
   bool held_open_ = !o_.lockstep;
@@ -412,7 +446,7 @@ void add_view_command(CLI::App& app) {
   c->add_option("-d,--duration", o->duration_s, "stop after S seconds (default 0: until SIGINT/SIGTERM)")
       ->check(CLI::NonNegativeNumber);
   c->add_option("--max-clients", o->max_clients, "clients at once; more are refused")->capture_default_str()->check(CLI::PositiveNumber);
-  c->add_option("--max-buffered", o->max_buffered, "bytes waiting for one client beyond which its messages are dropped")
+  c->add_option("--max-buffered", o->max_buffered, "bytes of messages waiting for one client beyond which its oldest are dropped")
       ->capture_default_str()
       ->check(CLI::PositiveNumber);
   c->footer(

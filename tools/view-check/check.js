@@ -14,8 +14,8 @@
 // first advertises TOPIC_OF_GOAL (encoding cdr) and publishes that Goal (the IDL's field names;
 // header defaults to zero) --goal-repeat times, --goal-every ms apart, counting as soon as
 // the server advertises the goal's channel. --goal-raw HEX sends those bytes instead (a payload
-// that is no Goal, which the server must refuse with an error status) and stops only once a
-// status has come.
+// that is no Goal, which the server must refuse with an error status) and, like --wait-status,
+// stops only once a status has come.
 //
 //   node check.js ws://127.0.0.1:PORT/ --topics /ns/branch_event,/ns/plan [--count 5] [--timeout 30]
 //                 [--goal '{"id":7,"active":true,"p":[0.1,0.2],"source":"view","context":[]}' --goal-topic /ns/goal]
@@ -37,7 +37,7 @@ function plain(value) {
 }
 
 function parseArgs(argv) {
-  const o = { url: null, topics: [], count: 1, timeout: 30, goal: null, goalTopic: null, goalRepeat: 3, goalEvery: 200, goalRaw: null };
+  const o = { url: null, topics: [], count: 1, timeout: 30, goal: null, goalTopic: null, goalRepeat: 3, goalEvery: 200, goalRaw: null, waitStatus: false };
   for (let i = 0; i < argv.length; ++i) {
     const a = argv[i];
     const next = () => {
@@ -50,13 +50,17 @@ function parseArgs(argv) {
     else if (a === "--goal") o.goal = JSON.parse(next());
     else if (a === "--goal-topic") o.goalTopic = next();
     else if (a === "--goal-raw") o.goalRaw = Uint8Array.from(Buffer.from(next(), "hex"));
+    else if (a === "--wait-status") o.waitStatus = true;
     else if (a === "--goal-repeat") o.goalRepeat = Number(next());
     else if (a === "--goal-every") o.goalEvery = Number(next());
     else if (!o.url) o.url = a;
     else throw new Error("unexpected argument " + a);
   }
   if (!o.url) throw new Error("usage: node check.js URL --topics T1,T2 [--count N] [--timeout S] [--goal JSON --goal-topic T]");
-  if (o.goalRaw) o.goal = o.goal || {};
+  if (o.goalRaw) {
+    o.goal = o.goal || {};
+    o.waitStatus = true;
+  }
   if (o.goal && !o.goalTopic) throw new Error("--goal needs --goal-topic");
   return o;
 }
@@ -85,7 +89,7 @@ function main() {
   const done = () =>
     o.topics.every((t) => out.received[t].length >= o.count) &&
     (!o.goal || out.published >= o.goalRepeat) &&
-    (!o.goalRaw || out.statuses.length > 0);
+    (!o.waitStatus || out.statuses.length > 0);
   const timer = setTimeout(() => finish(1, "timeout after " + o.timeout + " s"), o.timeout * 1000);
   timer.unref();
 

@@ -79,7 +79,7 @@ size_t SerializedReader::take_serialized(BytesFn fn, void* context) {
   return valid;
 }
 
-void SerializedWriter::write(std::span<const uint8_t> cdr) {
+void SerializedWriter::write(std::span<const uint8_t> cdr, const std::function<void(const void* sample)>& check) {
   const std::string what = "serialized sample of " + std::string(descriptor_->m_typename) +
                            " for " + topic_name();
   if (cdr.size() < kEncapsulationBytes) {
@@ -114,6 +114,7 @@ void SerializedWriter::write(std::span<const uint8_t> cdr) {
   dds_istream_init(&is, static_cast<uint32_t>(payload), scratch_.data(), xcdr_version);
   dds_stream_read(&is, static_cast<char*>(sample.sample), descriptor_->m_ops);
   dds_istream_fini(&is);
+  if (check) check(sample.sample);
   write_raw(sample.sample);
 }
 

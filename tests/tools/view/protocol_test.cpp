@@ -113,5 +113,24 @@ TEST(ViewProtocol, ClientsPublishOnlyWhatIsAllowedAndAdvertised) {
   EXPECT_TRUE(std::holds_alternative<std::string>(s.on_binary(frame)));
 }
 
+TEST(ViewProtocol, AClientsQueueDropsItsOldestFramesBeyondItsBudget) {
+  OutQueue q(10);
+  q.push({1, 1, 1, 1});
+  q.push({2, 2, 2, 2});
+  EXPECT_EQ(q.bytes(), 8u);
+  EXPECT_EQ(q.dropped(), 0u);
+  q.push({3, 3, 3, 3});  // 12 > 10: the oldest goes
+  EXPECT_EQ(q.bytes(), 8u);
+  EXPECT_EQ(q.dropped(), 1u);
+  EXPECT_EQ(q.front(), (std::vector<uint8_t>{2, 2, 2, 2}));
+  q.push(std::vector<uint8_t>(20, 4));  // alone over the budget: kept, everything older dropped
+  EXPECT_EQ(q.dropped(), 3u);
+  EXPECT_EQ(q.bytes(), 20u);
+  EXPECT_EQ(q.front().size(), 20u);
+  q.pop();
+  EXPECT_TRUE(q.empty());
+  EXPECT_EQ(q.bytes(), 0u);
+}
+
 }  // namespace
 }  // namespace situated::view

@@ -198,4 +198,20 @@ std::vector<uint32_t> Session::subscriptions(uint32_t channel) const {
   return ids;
 }
 
+void OutQueue::push(std::vector<uint8_t> frame) {
+  bytes_ += frame.size();
+  frames_.push_back(std::move(frame));
+  // The newest frame stays even alone over the budget: it is what the client is behind on.
+  while (bytes_ > max_bytes_ && frames_.size() > 1) {
+    bytes_ -= frames_.front().size();
+    frames_.pop_front();
+    ++dropped_;
+  }
+}
+
+void OutQueue::pop() {
+  bytes_ -= frames_.front().size();
+  frames_.pop_front();
+}
+
 }  // namespace situated::view

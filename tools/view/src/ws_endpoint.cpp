@@ -109,14 +109,19 @@ void WsEndpoint::send_text(uint64_t client, const std::string& text) {
   impl_->server.send(it->second, text, websocketpp::frame::opcode::text, ec);
 }
 
-bool WsEndpoint::send_binary(uint64_t client, const uint8_t* data, size_t size, size_t max_buffered) {
+void WsEndpoint::send_binary(uint64_t client, const uint8_t* data, size_t size) {
   const auto it = impl_->handles.find(client);
-  if (it == impl_->handles.end()) return false;
+  if (it == impl_->handles.end()) return;
+  websocketpp::lib::error_code ec;
+  impl_->server.send(it->second, data, size, websocketpp::frame::opcode::binary, ec);
+}
+
+size_t WsEndpoint::buffered(uint64_t client) const {
+  const auto it = impl_->handles.find(client);
+  if (it == impl_->handles.end()) return 0;
   websocketpp::lib::error_code ec;
   Server::connection_ptr con = impl_->server.get_con_from_hdl(it->second, ec);
-  if (ec || !con || con->get_buffered_amount() + size > max_buffered) return false;
-  impl_->server.send(it->second, data, size, websocketpp::frame::opcode::binary, ec);
-  return !ec;
+  return ec || !con ? 0 : con->get_buffered_amount();
 }
 
 void WsEndpoint::close_all(const std::string& reason) {

@@ -7,6 +7,7 @@
 
 #include <cstddef>
 #include <cstdint>
+#include <functional>
 #include <memory>
 #include <span>
 #include <string>
@@ -54,8 +55,9 @@ class SerializedWriter : public detail::WriterBase {
       : detail::WriterBase(participant, descriptor, dds_name, profile), descriptor_(descriptor) {}
 
   // Throws std::invalid_argument (saying why) if cdr is not a valid sample of the type, DdsError
-  // if the write fails.
-  void write(std::span<const uint8_t> cdr);
+  // if the write fails. check, if given, sees the decoded sample (the type's C struct) before it
+  // is written and refuses it by throwing.
+  void write(std::span<const uint8_t> cdr, const std::function<void(const void* sample)>& check = {});
 
  private:
   const dds_topic_descriptor_t* descriptor_;

@@ -11,6 +11,7 @@
 
 #include <cstddef>
 #include <cstdint>
+#include <deque>
 #include <functional>
 #include <map>
 #include <span>
@@ -97,6 +98,26 @@ class Session {
   SessionLimits limits_;
   std::map<uint32_t, uint32_t> subscriptions_;         // subscription id -> server channel id
   std::map<uint32_t, std::string> client_channels_;    // client channel id -> topic
+};
+
+// The message frames waiting for one client. A client that does not read must neither grow the
+// server's memory nor hold up the others: beyond max_bytes the oldest frames are dropped (a
+// viewer wants the newest state), and dropped() counts them.
+class OutQueue {
+ public:
+  explicit OutQueue(size_t max_bytes) : max_bytes_(max_bytes) {}
+  void push(std::vector<uint8_t> frame);
+  bool empty() const { return frames_.empty(); }
+  const std::vector<uint8_t>& front() const { return frames_.front(); }
+  void pop();
+  size_t bytes() const { return bytes_; }
+  uint64_t dropped() const { return dropped_; }
+
+ private:
+  size_t max_bytes_;
+  std::deque<std::vector<uint8_t>> frames_;
+  size_t bytes_ = 0;
+  uint64_t dropped_ = 0;
 };
 
 }  // namespace situated::view

@@ -36,9 +36,9 @@ class WsEndpoint {
   uint16_t port() const;
   void poll();  // runs what is ready, without blocking
   void send_text(uint64_t client, const std::string& text);
-  // Sends unless the bytes already waiting for the client plus these exceed max_buffered;
-  // false when dropped (or the client is gone).
-  bool send_binary(uint64_t client, const uint8_t* data, size_t size, size_t max_buffered);
+  void send_binary(uint64_t client, const uint8_t* data, size_t size);
+  // Bytes handed to the connection and not yet written to its socket (0: no such client).
+  size_t buffered(uint64_t client) const;
   void close_all(const std::string& reason);  // stop listening, close every client
   size_t clients() const;
 
