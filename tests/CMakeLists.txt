@@ -86,7 +86,7 @@ situated_add_integration_test(integration_encoder_test SOURCES integration/encod
   DEPENDS kohonen_encoder model_trainer situator world_simulator sensor_driver branch_detector)
 situated_add_test(planner_policy_test SOURCES services/chaotic_planner/planner_test.cpp LIBS chaotic_planner_kernel)
 situated_add_test(learn_eval_test SOURCES tools/situated/learn_eval_test.cpp LIBS situated_learn_eval)
-situated_add_test(view_protocol_test SOURCES tools/view/protocol_test.cpp LIBS situated_view_core)
+situated_add_test(view_protocol_test SOURCES tools/view/protocol_test.cpp tools/view/cdr_test.cpp LIBS situated_view_core)
 situated_add_test(goal_point_test SOURCES tools/situated/goal_point_test.cpp LIBS situated_goal_point nlohmann_json::nlohmann_json)
 situated_add_test(attractor_eval_test SOURCES tools/situated/attractor_eval_test.cpp LIBS situated_attractor_eval situated_core)
 situated_add_test(training_test SOURCES services/model_trainer/training_test.cpp LIBS model_trainer_kernel model_trainer_ckpt)

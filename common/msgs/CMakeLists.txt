@@ -23,6 +23,7 @@ configure_file(src/idl_text.cpp.in ${CMAKE_CURRENT_BINARY_DIR}/idl_text.cpp @ONL
 add_library(situated_msgs STATIC
   src/topics.cpp
   src/json.cpp
+  src/schema.cpp
   ${CMAKE_CURRENT_BINARY_DIR}/idl_text.cpp)
 get_target_property(_situated_idl_include_dirs situated_idl INTERFACE_INCLUDE_DIRECTORIES)
 target_include_directories(situated_msgs PUBLIC

@@ -249,7 +249,9 @@ TEST(RecordReplay, ReplayedMessagesEqualTheOriginals) {
     std::map<std::string, uint64_t> per_topic;
     for (const auto& [id, ch] : reader.channels()) {
       EXPECT_EQ(ch.message_encoding, "cdr");
-      EXPECT_EQ(reader.schemas().at(ch.schema_id).encoding, "omgidl");
+      // the standard ROS types as ros2msg (what ROS 2 tools read), the project's as omgidl
+      EXPECT_EQ(reader.schemas().at(ch.schema_id).encoding,
+                ch.topic == ns + "/scan" ? "ros2msg" : "omgidl") << ch.topic;
       per_topic[ch.topic] = reader.statistics()->channel_message_counts.count(id)
                                 ? reader.statistics()->channel_message_counts.at(id)
                                 : 0;
@@ -366,7 +368,8 @@ TEST(McapCheck, ReferenceReaderAgreesOnChannelsCountsAndBytes) {
   EXPECT_EQ(expected.at(ns + "/scan").messages, published.at("/scan").size());
   EXPECT_EQ(expected.at(ns + "/branch_event").messages, published.at("/branch_event").size());
   EXPECT_EQ(expected.at(ns + "/goal").messages, published.at("/goal").size());
-  EXPECT_EQ(expected.at(ns + "/scan").schema, "sensor_msgs::msg::dds_::LaserScan_");
+  EXPECT_EQ(expected.at(ns + "/scan").schema, "sensor_msgs/msg/LaserScan");
+  EXPECT_EQ(expected.at(ns + "/branch_event").schema, "situated_msgs::msg::dds_::BranchEvent_");
 
   const fs::path script = fs::path(SITUATED_SOURCE_DIR) / "tools" / "mcap-check" / "check.js";
   ASSERT_TRUE(fs::exists(script.parent_path() / "node_modules" / "@mcap" / "core"))
@@ -388,11 +391,11 @@ TEST(McapCheck, ReferenceReaderAgreesOnChannelsCountsAndBytes) {
       EXPECT_EQ(c.at("bytes"), e.bytes);
       EXPECT_EQ(c.at("crc32"), e.crc);
       EXPECT_EQ(c.at("schema_name"), e.schema);
-      EXPECT_EQ(c.at("schema_encoding"), "omgidl");
+      EXPECT_EQ(c.at("schema_encoding"), topic == ns + "/scan" ? "ros2msg" : "omgidl");
       EXPECT_EQ(c.at("message_encoding"), "cdr");
     }
   }
-  // Foxglove's omgidl decoder reads every message with the recorded IDL schema, and the last
+  // Foxglove's decoders read every message with the recorded schema, and the last
   // one of each topic is the one published.
   for (const auto& [topic, originals] : published) {
     SCOPED_TRACE(topic);

@@ -5,7 +5,9 @@
 // The built-in page, loaded in headless Chromium (tools/view-check/page.js) during a lock-step
 // wander, shows the services ready and the event count growing; its screenshot is kept in
 // build/<preset>/test-runs/view_page/page.png.
-//   70 View.*   71 ViewBadClients.*   73 ViewPage.*   74 ViewSlowClient.*
+// During a lock-step wander, the reference client decodes the ROS types (ros2msg), the map the
+// view makes of the workspace and the transforms it makes of the true pose.
+//   70 View.*   71 ViewBadClients.*   73 ViewPage.*   74 ViewSlowClient.*   75 ViewWander.*
 #include <gtest/gtest.h>
 #include <nlohmann/json.hpp>
 
@@ -346,4 +348,66 @@ TEST(ViewSlowClient, LosesItsOldestMessagesWhileTheOthersGetTheirs) {
   const std::string log = read_file(out / "view.log");
   ASSERT_TRUE(std::regex_search(log, m, std::regex("([0-9]+) dropped for slow clients"))) << log;
   EXPECT_GT(std::stoul(m[1]), 0u) << log << " (" << i << " events published)";
+}
+
+TEST(ViewWander, FoxgloveGetsTheScanTheMapAndTheTransforms) {
+  constexpr dds_domainid_t kDomain = 75;
+  const fs::path out = out_dir("view_wander");
+  situated::launch::Process wander = start_situated(
+      out, "wander.log",
+      {"experiment", "wander", "--workspace", "t-maze", "--domain", std::to_string(kDomain), "--events", "10000000",
+       "--out", (out / "wander").string()});
+  uint16_t port = 0;
+  situated::launch::Process view = start_view(out, kDomain, "", {"--lockstep", "--workspace", "t-maze"}, port);
+  ASSERT_NE(port, 0);
+  situated::launch::Process check = start_check(
+      out, "check", {"ws://127.0.0.1:" + std::to_string(port) + "/", "--topics", "/scan,/ground_truth:2000,/map:1,/tf",
+                     "--count", "3", "--timeout", "60"});
+  ASSERT_EQ(check.wait(90s).value_or(-1), 0) << read_file(out / "check.json");
+  const json j = json::parse(read_file(out / "check.json"));
+  const json& ch = j.at("channels");
+  EXPECT_EQ(ch.at("/scan").at("schema_name"), "sensor_msgs/msg/LaserScan");
+  EXPECT_EQ(ch.at("/scan").at("schema_encoding"), "ros2msg");
+  EXPECT_EQ(ch.at("/ground_truth").at("schema_name"), "nav_msgs/msg/Odometry");
+  EXPECT_EQ(ch.at("/map").at("schema_name"), "nav_msgs/msg/OccupancyGrid");
+  EXPECT_EQ(ch.at("/tf").at("schema_name"), "tf2_msgs/msg/TFMessage");
+  EXPECT_EQ(ch.at("/branch_event").at("schema_encoding"), "omgidl");
+  const json& r = j.at("received");
+  // The scan, decoded as ROS 2 tools decode it.
+  const json& scan = r.at("/scan").at(0);
+  EXPECT_EQ(scan.at("header").at("frame_id"), "base_scan");
+  EXPECT_FALSE(scan.at("ranges").empty());
+  // The map: the workspace's grid, as /map.json has it, once per subscription (latched).
+  const json grid = json::parse(
+      [&] {
+        const std::string reply = http_exchange(port, "GET /map.json HTTP/1.1\r\nHost: 127.0.0.1\r\nConnection: close\r\n\r\n");
+        return reply.substr(reply.find("\r\n\r\n") + 4);
+      }());
+  ASSERT_EQ(r.at("/map").size(), 1u) << "the map is sent once to a subscription";
+  const json& map = r.at("/map").at(0);
+  EXPECT_EQ(map.at("header").at("frame_id"), "map");
+  EXPECT_EQ(map.at("info").at("width"), grid.at("width"));
+  EXPECT_EQ(map.at("info").at("height"), grid.at("height"));
+  EXPECT_EQ(map.at("data"), grid.at("data"));
+  // The transforms: the true pose of the same moment as a /ground_truth message.
+  for (const json& tf : r.at("/tf")) {
+    ASSERT_EQ(tf.at("transforms").size(), 2u) << tf.dump();
+    EXPECT_EQ(tf.at("transforms")[0].at("header").at("frame_id"), "map");
+    EXPECT_EQ(tf.at("transforms")[0].at("child_frame_id"), "base_link");
+    EXPECT_EQ(tf.at("transforms")[1].at("child_frame_id"), "base_scan");
+  }
+  std::map<std::pair<int64_t, int64_t>, json> truth_at;
+  for (const json& m : r.at("/ground_truth")) truth_at[{m["header"]["stamp"]["sec"], m["header"]["stamp"]["nanosec"]}] = m;
+  int matched = 0;
+  for (const json& tf : r.at("/tf")) {
+    const json& t = tf.at("transforms")[0];
+    const auto it = truth_at.find({t["header"]["stamp"]["sec"], t["header"]["stamp"]["nanosec"]});
+    if (it == truth_at.end()) continue;
+    ++matched;
+    EXPECT_EQ(t.at("transform").at("translation").at("x"), it->second.at("pose").at("pose").at("position").at("x"));
+    EXPECT_EQ(t.at("transform").at("rotation").at("w"), it->second.at("pose").at("pose").at("orientation").at("w"));
+  }
+  EXPECT_GT(matched, 0) << "no /tf of the moment of a /ground_truth message received";
+  EXPECT_EQ(view.stop(), 0);
+  wander.stop();
 }

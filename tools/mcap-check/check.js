@@ -9,8 +9,9 @@
 //   CHANNEL = {"id", "schema_name", "schema_encoding", "message_encoding", "metadata",
 //              "messages", "bytes", "crc32" (of the messages' data, concatenated in order)}
 //
-// The indexed pass also decodes every message of an omgidl/cdr channel the way Foxglove does
-// (@foxglove/omgidl-parser + @foxglove/omgidl-serialization): its CHANNEL has "decoded" (the
+// The indexed pass also decodes every message of a cdr channel the way Foxglove does (omgidl:
+// @foxglove/omgidl-parser + @foxglove/omgidl-serialization; ros2msg: @foxglove/rosmsg +
+// @foxglove/rosmsg2-serialization): its CHANNEL has "decoded" (the
 // number of messages decoded) and "last" (the last one, as JSON: typed arrays as arrays,
 // 64-bit integers as numbers, NaN and infinities as null).
 //
@@ -24,6 +25,8 @@ const { McapIndexedReader, McapStreamReader } = require("@mcap/core");
 const { crc32Init, crc32Update, crc32Final } = require("@foxglove/crc");
 const { parseIDL } = require("@foxglove/omgidl-parser");
 const { MessageReader } = require("@foxglove/omgidl-serialization");
+const { parse: parseRosmsg } = require("@foxglove/rosmsg");
+const { MessageReader: Ros2Reader } = require("@foxglove/rosmsg2-serialization");
 
 // A decoded message as plain JSON.
 function plain(value) {
@@ -81,9 +84,13 @@ async function readIndexed(buffer) {
   const decoders = new Map();  // by channel id
   for (const channel of reader.channelsById.values()) {
     const schema = reader.schemasById.get(channel.schemaId);
-    if (schema && schema.encoding === "omgidl" && channel.messageEncoding === "cdr") {
-      const definitions = parseIDL(new TextDecoder().decode(schema.data));
-      decoders.set(channel.id, new MessageReader(schema.name, definitions));
+    if (!schema || channel.messageEncoding !== "cdr") continue;
+    const text = new TextDecoder().decode(schema.data);
+    if (schema.encoding === "omgidl") {
+      decoders.set(channel.id, new MessageReader(schema.name, parseIDL(text)));
+      channels[channel.topic].decoded = 0;
+    } else if (schema.encoding === "ros2msg") {
+      decoders.set(channel.id, new Ros2Reader(parseRosmsg(text, { ros2: true })));
       channels[channel.topic].decoded = 0;
     }
   }
@@ -97,7 +104,7 @@ async function readIndexed(buffer) {
       try {
         entry.last = plain(decoder.readMessage(message.data));
       } catch (e) {
-        throw new Error(`${channel.topic}: message ${message.sequence}: omgidl decoding failed: ${e.message}`);
+        throw new Error(`${channel.topic}: message ${message.sequence}: decoding failed: ${e.message}`);
       }
       entry.decoded += 1;
     }

@@ -9,7 +9,7 @@
 #include "situated/dds/shutdown.hpp"
 #include "situated/dds/waitset.hpp"
 #include "situated/mcap/mcap.hpp"
-#include "situated/msgs/idl.hpp"
+#include "situated/msgs/schema.hpp"
 #include "situated/msgs/topics.hpp"
 
 #include <algorithm>
@@ -27,14 +27,14 @@ namespace {
 namespace topics = msgs::topics;
 using Clock = std::chrono::steady_clock;
 
-// The MCAP encodings situated writes.
-constexpr const char* kSchemaEncoding = "omgidl";
+// The MCAP message encoding situated writes (schemas: msgs::schema_of, ros2msg or omgidl).
 constexpr const char* kMessageEncoding = "cdr";
 
 const char* const kRecordFooter =
     "Writes an MCAP file (https://mcap.dev): one channel per topic, named with its full ROS\n"
     "name (/robot1/scan), message encoding cdr (the XCDR1 bytes DDS carries, with their 4-byte\n"
-    "encapsulation header), schema encoding omgidl (the project's IDL, idl/*.idl). Each reader\n"
+    "encapsulation header); schemas: the standard ROS types as ros2msg (sensor_msgs/msg/LaserScan),\n"
+    "the project's own as omgidl (its IDL, idl/*.idl, named by the DDS type). Each reader\n"
     "uses the topic's QoS reliability and durability, so it matches every writer and gets the\n"
     "history of latched topics. log_time is the time of recording, publish_time the DDS source\n"
     "timestamp. Progress (messages per topic) goes to stderr; the file is closed cleanly at the\n"
@@ -107,13 +107,15 @@ int run_record(const RecordOptions& o) {
     const dds::Participant participant(o.domain);
     dds::WaitSet waitset(participant, &guard);
 
-    const std::string idl(msgs::idl_text());
-    const std::span<const uint8_t> idl_bytes(reinterpret_cast<const uint8_t*>(idl.data()), idl.size());
     std::map<std::string_view, uint16_t> schema_of_type;
     std::vector<std::unique_ptr<Recorded>> recorded;
     for (const topics::Info& info : selected) {
       auto [it, added] = schema_of_type.try_emplace(info.type_name, 0);
-      if (added) it->second = file.add_schema(std::string(info.type_name), kSchemaEncoding, idl_bytes);
+      if (added) {
+        const msgs::Schema schema = msgs::schema_of(info.type_name);
+        const std::span<const uint8_t> text(reinterpret_cast<const uint8_t*>(schema.text.data()), schema.text.size());
+        it->second = file.add_schema(schema.name, schema.encoding, text);
+      }
       const std::string dds_name = dds::ros_topic_name(o.ns, info.name);
       const dds::QosProfile qos = dds::QosProfile::reader_for(info.qos(o.lockstep));
       const std::string ros_name = dds_name.substr(2);  // "rt/robot1/scan" -> "/robot1/scan"

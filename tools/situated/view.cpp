@@ -20,10 +20,11 @@
 #include "situated/dds/writer.hpp"
 #include "situated/graph/graph.hpp"
 #include "situated/msgs/borrow.hpp"
-#include "situated/msgs/idl.hpp"
+#include "situated/msgs/schema.hpp"
 #include "situated/msgs/json.hpp"
 #include "situated/msgs/topics.hpp"
 #include "situated/view/page.hpp"
+#include "situated/view/cdr.hpp"
 #include "situated/view/protocol.hpp"
 #include "situated/workspace/workspace.hpp"
 #include "situated/view/ws_endpoint.hpp"
@@ -37,6 +38,7 @@
 #include <memory>
 #include <optional>
 #include <random>
+#include <set>
 #include <string>
 #include <thread>
 #include <vector>
@@ -101,6 +103,15 @@ struct Client {
   view::Session session;
   bool json = false;  // connected to /json: messages as JSON
   view::OutQueue queue;
+  std::set<uint32_t> map_sent;  // subscriptions to /map that have the map (it is latched)
+};
+
+// A channel the view makes itself (for Foxglove's 3D panel): /map, the workspace as
+// nav_msgs/OccupancyGrid; /tf, the true pose (/ground_truth) as map -> base_link and the
+// scanner on the robot's centre as base_link -> base_scan.
+struct Made {
+  view::Channel channel;
+  bool advertised = false;
 };
 
 // A client's frames leave its queue while less than this waits in its connection.
@@ -117,6 +128,19 @@ void check_goal(const void* sample) {
     if (!std::isfinite(p[i])) throw std::invalid_argument("p[" + std::to_string(i) + "] is not finite");
   for (size_t i = 0; i < context.size(); ++i)
     if (!std::isfinite(context[i])) throw std::invalid_argument("context[" + std::to_string(i) + "] is not finite");
+}
+
+// The OccupancyGrid JSON of workspace::occupancy_json as the grid of the /map message.
+view::Grid grid_of(const nlohmann::json& j) {
+  view::Grid g;
+  g.width = j.at("width").get<uint32_t>();
+  g.height = j.at("height").get<uint32_t>();
+  g.resolution = j.at("resolution").get<double>();
+  g.origin_x = j.at("origin").at(0).get<double>();
+  g.origin_y = j.at("origin").at(1).get<double>();
+  g.origin_yaw = j.at("origin").at(2).get<double>();
+  for (const nlohmann::json& v : j.at("data")) g.data.push_back(static_cast<int8_t>(v.get<int>()));
+  return g;
 }
 
 view::Channel as_json(view::Channel c) {
@@ -141,12 +165,12 @@ class ViewServer {
  public:
   ViewServer(const ViewOptions& o, dds::ShutdownGuard& guard)
       : o_(o), participant_(o.domain), waitset_(participant_, &guard), guard_(guard) {
-    const std::string idl(msgs::idl_text());
     uint32_t id = 0;
     for (const topics::Info& info : topics::all()) {
       const std::string dds_name = dds::ros_topic_name(o.ns, info.name);
       const std::string ros_name = dds_name.substr(2);  // "rt/robot1/scan" -> "/robot1/scan"
-      view::Channel ch{++id, ros_name, "cdr", std::string(info.type_name), idl, "omgidl"};
+      const msgs::Schema schema = msgs::schema_of(info.type_name);
+      view::Channel ch{++id, ros_name, "cdr", schema.name, schema.text, schema.encoding};
       bridged_.push_back(std::make_unique<Bridged>(Bridged{std::move(ch), std::nullopt, std::string(info.name),
                                                            info.descriptor, dds_name,
                                                            dds::QosProfile::reader_for(info.qos(o.lockstep)), false, 0,
@@ -157,10 +181,17 @@ class ViewServer {
         goal_ = std::make_unique<dds::SerializedWriter>(participant_, info.descriptor, dds_name, info.qos(false));
       }
     }
+    const auto made = [&](std::string_view name, const msgs::Schema& schema) {
+      return Made{{++id, dds::ros_topic_name(o.ns, name).substr(2), "cdr", schema.name, schema.text, schema.encoding}};
+    };
+    tf_ = made("/tf", msgs::tf_message_schema());
+    map_ = made("/map", msgs::occupancy_grid_schema());
     if (!o.workspace.empty()) {
       const workspace::Workspace ws =
           workspace::load_workspace(workspace::resolve_workspace(o.workspace, workspace::default_search_dirs()).string());
-      map_json_ = workspace::occupancy_json(ws, 0.02).dump();
+      const nlohmann::json grid = workspace::occupancy_json(ws, 0.02);
+      map_json_ = grid.dump();
+      map_cdr_ = view::occupancy_grid_cdr(grid_of(grid), view::stamp_of_ns(now_ns()), "map");
     }
     endpoint_ = std::make_unique<view::WsEndpoint>(
         o.bind, o.port, std::string(view::kSubprotocol),
@@ -278,12 +309,27 @@ class ViewServer {
 
   void open(uint64_t c, const std::string& resource) {
     const bool json = resource.rfind("/json", 0) == 0;
-    clients_.emplace(c, Client{view::Session(publishable_), json, view::OutQueue(o_.max_buffered)});
+    clients_.emplace(c, Client{view::Session(publishable_), json, view::OutQueue(o_.max_buffered), {}});
     endpoint_->send_text(c, view::server_info_message({"situated view", {"clientPublish"}, {"cdr"}, session_}));
     std::vector<view::Channel> now;
     for (const auto& b : bridged_)
       if (b->advertised) now.push_back(json ? as_json(b->channel) : b->channel);
+    for (const Made* m : {&map_, &tf_})
+      if (m->advertised && !json) now.push_back(m->channel);
     if (!now.empty()) endpoint_->send_text(c, view::advertise_message(now));
+  }
+
+  bool channel_exists(uint32_t id, bool json) const {
+    if (!json)
+      for (const Made* m : {&map_, &tf_})
+        if (m->channel.id == id && m->advertised) return true;
+    return std::any_of(bridged_.begin(), bridged_.end(), [&](const auto& b) { return b->channel.id == id && b->advertised; });
+  }
+
+  // /map is latched: every new subscription to it gets the map.
+  void send_map(Client& client) {
+    for (uint32_t sub : client.session.subscriptions(map_.channel.id))
+      if (client.map_sent.insert(sub).second) client.queue.push(view::message_data(sub, now_ns(), map_cdr_));
   }
 
   void message(uint64_t c, const std::string& payload, bool binary) {
@@ -291,12 +337,11 @@ class ViewServer {
     if (it == clients_.end()) return;
     view::Session& s = it->second.session;
     if (!binary) {
-      const auto exists = [this](uint32_t id) {
-        return std::any_of(bridged_.begin(), bridged_.end(),
-                           [&](const auto& b) { return b->channel.id == id && b->advertised; });
-      };
+      const bool json = it->second.json;
+      const auto exists = [this, json](uint32_t id) { return channel_exists(id, json); };
       for (const std::string& status : s.on_text(payload, exists)) endpoint_->send_text(c, status);
-      if (it->second.json) make_json_readers(s);
+      if (json) make_json_readers(s);
+      else send_map(it->second);
       return;
     }
     const auto result = s.on_binary({reinterpret_cast<const uint8_t*>(payload.data()), payload.size()});
@@ -325,10 +370,25 @@ class ViewServer {
     }
     std::vector<view::Channel> added_json;
     for (const view::Channel& ch : added) added_json.push_back(as_json(ch));
+    // The made channels, for cdr clients: /map with a workspace, /tf while /ground_truth is.
+    std::vector<view::Channel> added_made;
+    std::vector<uint32_t> removed_made;
+    const bool truth_live = truth_.matched() > 0;
+    for (auto [m, live] : {std::pair{&map_, !map_cdr_.empty()}, std::pair{&tf_, truth_live}}) {
+      if (live == m->advertised) continue;
+      m->advertised = live;
+      (live ? added_made.push_back(m->channel) : removed_made.push_back(m->channel.id));
+    }
     for (auto& [c, client] : clients_) {
-      for (uint32_t id : removed) client.session.channel_removed(id);
-      if (!added.empty()) endpoint_->send_text(c, view::advertise_message(client.json ? added_json : added));
-      if (!removed.empty()) endpoint_->send_text(c, view::unadvertise_message(removed));
+      std::vector<view::Channel> add = client.json ? added_json : added;
+      std::vector<uint32_t> gone = removed;
+      if (!client.json) {
+        add.insert(add.end(), added_made.begin(), added_made.end());
+        gone.insert(gone.end(), removed_made.begin(), removed_made.end());
+      }
+      for (uint32_t id : gone) client.session.channel_removed(id);
+      if (!add.empty()) endpoint_->send_text(c, view::advertise_message(add));
+      if (!gone.empty()) endpoint_->send_text(c, view::unadvertise_message(gone));
     }
   }
 
@@ -342,16 +402,28 @@ class ViewServer {
   }
 
   void forward() {
+    truth_.take_each([&](const msgs::Odometry& m, const dds_sample_info_t& info) {
+      if (!tf_.advertised) return;
+      const auto& p = m.pose.pose;
+      const std::string base = m.child_frame_id != nullptr && *m.child_frame_id ? m.child_frame_id : "base_link";
+      const std::vector<view::Transform> tf{
+          {m.header.frame_id != nullptr && *m.header.frame_id ? m.header.frame_id : "map", base, p.position.x,
+           p.position.y, p.position.z, p.orientation.x, p.orientation.y, p.orientation.z, p.orientation.w},
+          {base, "base_scan"}};
+      const uint64_t stamp = static_cast<uint64_t>(m.header.stamp.sec) * 1000000000ull + m.header.stamp.nanosec;
+      const std::vector<uint8_t> cdr = view::tf_message_cdr(tf, view::stamp_of_ns(stamp));
+      send_to(tf_.channel.id, false, stamp_of(info), cdr);
+    });
     for (auto& b : bridged_) {
       if (!b->reader) continue;
       b->reader->take_each([&](std::span<const uint8_t> cdr, const dds_sample_info_t& info) {
         ++b->messages;
-        send_to(*b, false, stamp_of(info), cdr);
+        send_to(b->channel.id, false, stamp_of(info), cdr);
       });
       if (!b->json_reader) continue;
       b->json_reader->take_each([&](const nlohmann::json& message, const dds_sample_info_t& info) {
         const std::string text = message.dump(-1, ' ', false, nlohmann::json::error_handler_t::replace);
-        send_to(*b, true, stamp_of(info), {reinterpret_cast<const uint8_t*>(text.data()), text.size()});
+        send_to(b->channel.id, true, stamp_of(info), {reinterpret_cast<const uint8_t*>(text.data()), text.size()});
       });
     }
   }
@@ -361,11 +433,10 @@ class ViewServer {
   }
 
   // One message to every subscription of the channel among the clients of that encoding.
-  void send_to(const Bridged& b, bool json, uint64_t stamp, std::span<const uint8_t> payload) {
+  void send_to(uint32_t channel, bool json, uint64_t stamp, std::span<const uint8_t> payload) {
     for (auto& [c, client] : clients_) {
       if (client.json != json) continue;
-      for (uint32_t sub : client.session.subscriptions(b.channel.id))
-        client.queue.push(view::message_data(sub, stamp, payload));
+      for (uint32_t sub : client.session.subscriptions(channel)) client.queue.push(view::message_data(sub, stamp, payload));
     }
   }
 
@@ -395,6 +466,10 @@ class ViewServer {
   std::map<uint64_t, Client> clients_;
   std::string session_ = session_id();
   std::string map_json_;
+  std::vector<uint8_t> map_cdr_;  // the /map message (empty: no --workspace)
+  Made map_, tf_;
+  dds::Reader<msgs::Odometry> truth_{participant_, dds::ros_topic_name(o_.ns, topics::kGroundTruth),
+                                     dds::QosProfile::reader_for(topics::qos(topics::kGroundTruth, o_.lockstep))};
   uint64_t dropped_by_gone_ = 0;  // frames dropped for clients since gone
   dds::Reader<msgs::Health> health_{participant_, dds::ros_topic_name(o_.ns, topics::kHealth),
                                     dds::QosProfile::reader_for(topics::qos(topics::kHealth, false))};

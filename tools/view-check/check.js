@@ -1,8 +1,9 @@
 #!/usr/bin/env node
 // Connects to a `situated view` server with the reference Foxglove WebSocket client
 // (@foxglove/ws-protocol over the `ws` package), subscribes to the topics named, decodes each
-// message with the channel's advertised omgidl schema (@foxglove/omgidl-parser +
-// @foxglove/omgidl-serialization, as Foxglove does) and prints one JSON object on stdout:
+// message with the channel's advertised schema, as Foxglove does (omgidl: @foxglove/omgidl-parser
+// + @foxglove/omgidl-serialization; ros2msg: @foxglove/rosmsg + @foxglove/rosmsg2-serialization)
+// and prints one JSON object on stdout:
 //
 //   {"server": {"name", "capabilities", "supportedEncodings"},
 //    "channels": {TOPIC: {"schema_name", "schema_encoding", "encoding"}},   (every advertised one)
@@ -10,7 +11,8 @@
 //    "statuses": [{"level", "message"}, ...],
 //    "published": N}                       (goals sent, with --goal)
 //
-// It stops once every topic has --count messages (or at --timeout, exit 1). With --goal JSON it
+// It stops once every topic has --count messages (TOPIC:N: N of that one), or at --timeout
+// (exit 1). With --goal JSON it
 // first advertises TOPIC_OF_GOAL (encoding cdr) and publishes that Goal (the IDL's field names;
 // header defaults to zero) --goal-repeat times, --goal-every ms apart, counting as soon as
 // the server advertises the goal's channel. --goal-raw HEX sends those bytes instead (a payload
@@ -24,6 +26,14 @@ const { FoxgloveClient } = require("@foxglove/ws-protocol");
 const WebSocket = require("ws");
 const { parseIDL } = require("@foxglove/omgidl-parser");
 const { MessageReader, MessageWriter } = require("@foxglove/omgidl-serialization");
+const { parse: parseRosmsg } = require("@foxglove/rosmsg");
+const { MessageReader: Ros2Reader } = require("@foxglove/rosmsg2-serialization");
+
+// The decoder of a channel's messages, by its schema encoding, as Foxglove picks it.
+function readerFor(ch) {
+  if (ch.schemaEncoding === "ros2msg") return new Ros2Reader(parseRosmsg(ch.schema, { ros2: true }));
+  return new MessageReader(ch.schemaName, parseIDL(ch.schema));
+}
 
 function plain(value) {
   if (typeof value === "bigint") return Number(value);
@@ -74,7 +84,14 @@ function main() {
     process.exit(2);
   }
   const out = { server: null, channels: {}, received: {}, statuses: [], published: 0 };
-  for (const t of o.topics) out.received[t] = [];
+  // TOPIC or TOPIC:N (N messages of that topic instead of --count)
+  const wanted = new Map();
+  for (const t of o.topics) {
+    const colon = t.lastIndexOf(":");
+    const name = colon > 0 ? t.slice(0, colon) : t;
+    wanted.set(name, colon > 0 ? Number(t.slice(colon + 1)) : o.count);
+    out.received[name] = [];
+  }
   const readers = new Map();  // subscription id -> {topic, reader}
   const client = new FoxgloveClient({ ws: new WebSocket(o.url, [FoxgloveClient.SUPPORTED_SUBPROTOCOL]) });
   let finished = false;
@@ -83,11 +100,15 @@ function main() {
     finished = true;
     if (why) process.stderr.write("view-check: " + why + "\n");
     process.stdout.write(JSON.stringify(out) + "\n");
-    client.close();
+    try {
+      client.close();
+    } catch (e) {
+      // not open: nothing to close
+    }
     process.exit(code);
   };
   const done = () =>
-    o.topics.every((t) => out.received[t].length >= o.count) &&
+    [...wanted].every(([t, n]) => out.received[t].length >= n) &&
     (!o.goal || out.published >= o.goalRepeat) &&
     (!o.waitStatus || out.statuses.length > 0);
   const timer = setTimeout(() => finish(1, "timeout after " + o.timeout + " s"), o.timeout * 1000);
@@ -105,9 +126,8 @@ function main() {
   client.on("advertise", (channels) => {
     for (const ch of channels) {
       out.channels[ch.topic] = { schema_name: ch.schemaName, schema_encoding: ch.schemaEncoding, encoding: ch.encoding };
-      if (o.topics.includes(ch.topic)) {
-        const reader = new MessageReader(ch.schemaName, parseIDL(ch.schema));
-        readers.set(client.subscribe(ch.id), { topic: ch.topic, reader });
+      if (wanted.has(ch.topic)) {
+        readers.set(client.subscribe(ch.id), { topic: ch.topic, reader: readerFor(ch) });
       }
       if (o.goal && ch.topic === o.goalTopic) publishGoal(ch);
     }
