@@ -18,6 +18,7 @@
 #include <chrono>
 #include <filesystem>
 #include <map>
+#include <optional>
 #include <regex>
 #include <string>
 
@@ -148,23 +149,29 @@ TEST(View, BridgesTopicsToTheFoxgloveClientAndTakesItsGoal) {
   ASSERT_NE(port, 0);
 
   const dds::Participant participant(kDomain);
-  dds::Writer<msgs::BranchEvent> events = topics::make_writer<msgs::BranchEvent>(participant, topics::kBranchEvent, false, ns);
+  std::optional<dds::Writer<msgs::BranchEvent>> events(
+      topics::make_writer<msgs::BranchEvent>(participant, topics::kBranchEvent, false, ns));
   dds::Reader<msgs::Goal> goals(participant, dds::ros_topic_name(ns, topics::kGoal),
                                 dds::QosProfile::reader_for(topics::qos(topics::kGoal, false)));
-  ASSERT_TRUE(events.wait_for_matched(1, 20s));
+  ASSERT_TRUE(events->wait_for_matched(1, 20s));
 
   const json goal{{"id", 7}, {"active", true}, {"p", {0.25, 0.5, 0.75}}, {"source", "view test"}, {"context", json::array()}};
   situated::launch::Process check = start_check(
       out, "check", {"ws://127.0.0.1:" + std::to_string(port) + "/", "--topics", ns + "/branch_event", "--count", "5",
-                     "--timeout", "60", "--goal", goal.dump(), "--goal-topic", ns + "/goal"});
-  // Events until the client has had five in a row (it subscribes once the channel is advertised).
+                     "--timeout", "60", "--goal", goal.dump(), "--goal-topic", ns + "/goal", "--until-gone",
+                     ns + "/branch_event"});
+  // Events for 5 s (the client subscribes once the channel is advertised and takes five), then
+  // the writer goes, and with it the channel.
   std::map<uint32_t, json> published;
   const std::vector<float> profile{0.5f, 1.5f, 2.25f};
   std::vector<json> got_goals;
   for (uint32_t i = 0; check.running() && i < 1200; ++i) {
-    const msgs::BranchEvent e = event_of(i, profile);
-    events.write(e);
-    published[i] = json(e);
+    if (i == 100) events.reset();
+    if (events) {
+      const msgs::BranchEvent e = event_of(i, profile);
+      events->write(e);
+      published[i] = json(e);
+    }
     goals.take_each([&](const msgs::Goal& g, const dds_sample_info_t&) { got_goals.push_back(json(g)); });
     std::this_thread::sleep_for(50ms);
   }
@@ -199,6 +206,8 @@ TEST(View, BridgesTopicsToTheFoxgloveClientAndTakesItsGoal) {
   EXPECT_EQ(g.at("source"), "view test");
   EXPECT_TRUE(same_as_floats(g.at("p"), json({0.25, 0.5, 0.75}))) << g.dump();
   EXPECT_TRUE(j.at("statuses").empty()) << j.at("statuses").dump();
+  // The channel went with its last writer.
+  EXPECT_EQ(j.at("unadvertised"), json::array({ns + "/branch_event"})) << j.dump();
   EXPECT_EQ(view.stop(), 0);
 }
 

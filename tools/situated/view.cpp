@@ -130,6 +130,14 @@ void check_goal(const void* sample) {
     if (!std::isfinite(context[i])) throw std::invalid_argument("context[" + std::to_string(i) + "] is not finite");
 }
 
+// The topic's reader QoS, with room for bursts: a latched topic's writers keep 1 sample (what a
+// late joiner gets), but a plan NEW followed at once by CONTINUE must both reach the viewer.
+dds::QosProfile reader_qos(const topics::Info& info, bool lockstep) {
+  dds::QosProfile q = dds::QosProfile::reader_for(info.qos(lockstep));
+  if (q.depth > 0) q.depth = std::max(q.depth, 64);
+  return q;
+}
+
 // The OccupancyGrid JSON of workspace::occupancy_json as the grid of the /map message.
 view::Grid grid_of(const nlohmann::json& j) {
   view::Grid g;
@@ -173,8 +181,7 @@ class ViewServer {
       view::Channel ch{++id, ros_name, "cdr", schema.name, schema.text, schema.encoding};
       bridged_.push_back(std::make_unique<Bridged>(Bridged{std::move(ch), std::nullopt, std::string(info.name),
                                                            info.descriptor, dds_name,
-                                                           dds::QosProfile::reader_for(info.qos(o.lockstep)), false, 0,
-                                                           nullptr}));
+                                                           reader_qos(info, o.lockstep), false, 0, nullptr}));
       if (!(o.lockstep && held_topic(info.name))) open_reader(*bridged_.back());
       if (info.name == topics::kGoal) {
         publishable_.push_back({ros_name, std::string(info.type_name)});
@@ -396,7 +403,7 @@ class ViewServer {
   void make_json_readers(const view::Session& s) {
     for (auto& b : bridged_) {
       if (b->json_reader || !b->reader || s.subscriptions(b->channel.id).empty()) continue;
-      b->json_reader = std::make_unique<msgs::AnyTopicReader>(participant_, b->ros_name, o_.ns, o_.lockstep);
+      b->json_reader = std::make_unique<msgs::AnyTopicReader>(participant_, b->ros_name, o_.ns, b->qos);
       b->json_reader->attach_to(waitset_);
     }
   }

@@ -9,10 +9,11 @@
 //    "channels": {TOPIC: {"schema_name", "schema_encoding", "encoding"}},   (every advertised one)
 //    "received": {TOPIC: [MESSAGE, ...]},  (decoded, as JSON: 64-bit integers and typed arrays plain)
 //    "statuses": [{"level", "message"}, ...],
-//    "published": N}                       (goals sent, with --goal)
+//    "published": N,                       (goals sent, with --goal)
+//    "unadvertised": [TOPIC, ...]}         (channels the server took back, in order)
 //
-// It stops once every topic has --count messages (TOPIC:N: N of that one), or at --timeout
-// (exit 1). With --goal JSON it
+// It stops once every topic has --count messages (TOPIC:N: N of that one) and, with
+// --until-gone TOPIC, the server has unadvertised that topic's channel; or at --timeout (exit 1). With --goal JSON it
 // first advertises TOPIC_OF_GOAL (encoding cdr) and publishes that Goal (the IDL's field names;
 // header defaults to zero) --goal-repeat times, --goal-every ms apart, counting as soon as
 // the server advertises the goal's channel. --goal-raw HEX sends those bytes instead (a payload
@@ -47,7 +48,7 @@ function plain(value) {
 }
 
 function parseArgs(argv) {
-  const o = { url: null, topics: [], count: 1, timeout: 30, goal: null, goalTopic: null, goalRepeat: 3, goalEvery: 200, goalRaw: null, waitStatus: false };
+  const o = { url: null, topics: [], count: 1, timeout: 30, goal: null, goalTopic: null, goalRepeat: 3, goalEvery: 200, goalRaw: null, waitStatus: false, untilGone: null };
   for (let i = 0; i < argv.length; ++i) {
     const a = argv[i];
     const next = () => {
@@ -61,6 +62,7 @@ function parseArgs(argv) {
     else if (a === "--goal-topic") o.goalTopic = next();
     else if (a === "--goal-raw") o.goalRaw = Uint8Array.from(Buffer.from(next(), "hex"));
     else if (a === "--wait-status") o.waitStatus = true;
+    else if (a === "--until-gone") o.untilGone = next();
     else if (a === "--goal-repeat") o.goalRepeat = Number(next());
     else if (a === "--goal-every") o.goalEvery = Number(next());
     else if (!o.url) o.url = a;
@@ -83,7 +85,8 @@ function main() {
     process.stderr.write("view-check: " + e.message + "\n");
     process.exit(2);
   }
-  const out = { server: null, channels: {}, received: {}, statuses: [], published: 0 };
+  const out = { server: null, channels: {}, received: {}, statuses: [], published: 0, unadvertised: [] };
+  const topicOf = new Map();  // channel id -> topic
   // TOPIC or TOPIC:N (N messages of that topic instead of --count)
   const wanted = new Map();
   for (const t of o.topics) {
@@ -110,7 +113,8 @@ function main() {
   const done = () =>
     [...wanted].every(([t, n]) => out.received[t].length >= n) &&
     (!o.goal || out.published >= o.goalRepeat) &&
-    (!o.waitStatus || out.statuses.length > 0);
+    (!o.waitStatus || out.statuses.length > 0) &&
+    (!o.untilGone || out.unadvertised.includes(o.untilGone));
   const timer = setTimeout(() => finish(1, "timeout after " + o.timeout + " s"), o.timeout * 1000);
   timer.unref();
 
@@ -123,8 +127,13 @@ function main() {
     out.statuses.push({ level: s.level, message: s.message });
     if (done()) finish(0);
   });
+  client.on("unadvertise", (ids) => {
+    for (const id of ids) if (topicOf.has(id)) out.unadvertised.push(topicOf.get(id));
+    if (done()) finish(0);
+  });
   client.on("advertise", (channels) => {
     for (const ch of channels) {
+      topicOf.set(ch.id, ch.topic);
       out.channels[ch.topic] = { schema_name: ch.schemaName, schema_encoding: ch.schemaEncoding, encoding: ch.encoding };
       if (wanted.has(ch.topic)) {
         readers.set(client.subscribe(ch.id), { topic: ch.topic, reader: readerFor(ch) });
