@@ -2,6 +2,7 @@
 // a service that dies, and on SIGTERM stops with no process left behind.
 #include <gtest/gtest.h>
 
+#include <algorithm>
 #include <regex>
 #include <nlohmann/json.hpp>
 
@@ -176,6 +177,24 @@ TEST(Up, ScenarioServeRestartAndCleanStop) {
   const std::string refused = situated::test::http_exchange(
       view_port, "POST /goal?x=1 HTTP/1.1\r\nHost: 127.0.0.1\r\nContent-Length: 0\r\nConnection: close\r\n\r\n");
   EXPECT_NE(refused.find("HTTP/1.1 400"), std::string::npos) << refused;
+
+  // Foxglove's client on the view publishes a goal (an event's image) and sees its plan.
+  {
+    const json& event_p = seq["sequence"][seq["sequence"].size() / 3]["p"];
+    const json fox_goal{{"id", 424242}, {"active", true}, {"p", event_p}, {"source", "foxglove"}, {"context", json::array()}};
+    const fs::path script = fs::path(SITUATED_SOURCE_DIR) / "tools" / "view-check" / "check.js";
+    situated::launch::Process fox(situated::launch::ProcessSpec{
+        "fox", "/usr/bin/env",
+        {"node", script.string(), "ws://127.0.0.1:" + std::to_string(view_port) + "/", "--topics", "/plan", "--count", "1",
+         "--goal", fox_goal.dump(), "--goal-topic", "/goal", "--goal-repeat", "1", "--wait-for", "/plan:goal_id=424242",
+         "--timeout", "120"},
+        (out / "fox.json").string(), {}});
+    ASSERT_EQ(fox.wait(150s).value_or(-1), 0) << read_file(out / "fox.json");
+    const json f = json::parse(read_file(out / "fox.json"));
+    EXPECT_TRUE(f.at("statuses").empty()) << f.dump();
+    EXPECT_TRUE(std::any_of(f.at("received").at("/plan").begin(), f.at("received").at("/plan").end(),
+                            [](const json& p) { return p.at("goal_id") == 424242; }));
+  }
 
   // SIGTERM: everything stops, in order, and nothing it started is left.
   const int launcher = up.pid();

@@ -20,6 +20,7 @@
 #include <map>
 #include <optional>
 #include <regex>
+#include <sstream>
 #include <string>
 
 #include "situated/dds/dds.hpp"
@@ -369,10 +370,14 @@ TEST(ViewWander, FoxgloveGetsTheScanTheMapAndTheTransforms) {
   uint16_t port = 0;
   situated::launch::Process view = start_view(out, kDomain, "", {"--lockstep", "--workspace", "t-maze"}, port);
   ASSERT_NE(port, 0);
+  // `situated echo` beside it: the same events, decoded by the project and by Foxglove's decoder.
+  situated::launch::Process echo = start_situated(
+      out, "echo.jsonl", {"echo", "/branch_event", "--domain", std::to_string(kDomain), "--lockstep", "--count", "300"});
   situated::launch::Process check = start_check(
-      out, "check", {"ws://127.0.0.1:" + std::to_string(port) + "/", "--topics", "/scan,/ground_truth:2000,/map:1,/tf",
-                     "--count", "3", "--timeout", "60"});
+      out, "check", {"ws://127.0.0.1:" + std::to_string(port) + "/", "--topics",
+                     "/scan,/ground_truth:2000,/map:1,/tf,/branch_event:30", "--count", "3", "--timeout", "60"});
   ASSERT_EQ(check.wait(90s).value_or(-1), 0) << read_file(out / "check.json");
+  ASSERT_EQ(echo.wait(90s).value_or(-1), 0) << read_file(out / "echo.jsonl");
   const json j = json::parse(read_file(out / "check.json"));
   const json& ch = j.at("channels");
   EXPECT_EQ(ch.at("/scan").at("schema_name"), "sensor_msgs/msg/LaserScan");
@@ -417,6 +422,22 @@ TEST(ViewWander, FoxgloveGetsTheScanTheMapAndTheTransforms) {
     EXPECT_EQ(t.at("transform").at("rotation").at("w"), it->second.at("pose").at("pose").at("orientation").at("w"));
   }
   EXPECT_GT(matched, 0) << "no /tf of the moment of a /ground_truth message received";
+  std::map<int64_t, json> echoed;
+  std::istringstream lines(read_file(out / "echo.jsonl"));
+  for (std::string line; std::getline(lines, line);)
+    if (!line.empty() && line[0] == '{') {
+      json e = json::parse(line);
+      for (const char* derived : {"kind_name", "decision_source_name"}) e.erase(derived);
+      echoed[e.at("seq").get<int64_t>()] = e;
+    }
+  int compared = 0;
+  for (const json& e : r.at("/branch_event")) {
+    const auto it = echoed.find(e.at("seq").get<int64_t>());
+    if (it == echoed.end()) continue;
+    ++compared;
+    EXPECT_TRUE(same_as_floats(e, it->second)) << e.dump() << "\n" << it->second.dump();
+  }
+  EXPECT_GT(compared, 0) << "no event both situated echo and the Foxglove client received";
   EXPECT_EQ(view.stop(), 0);
   wander.stop();
 }

@@ -13,7 +13,8 @@
 //    "unadvertised": [TOPIC, ...]}         (channels the server took back, in order)
 //
 // It stops once every topic has --count messages (TOPIC:N: N of that one) and, with
-// --until-gone TOPIC, the server has unadvertised that topic's channel; or at --timeout (exit 1). With --goal JSON it
+// --until-gone TOPIC, the server has unadvertised that topic's channel, and with --wait-for
+// TOPIC:FIELD=VALUE a message of TOPIC (among --topics) has that field; or at --timeout (exit 1). With --goal JSON it
 // first advertises TOPIC_OF_GOAL (encoding cdr) and publishes that Goal (the IDL's field names;
 // header defaults to zero) --goal-repeat times, --goal-every ms apart, counting as soon as
 // the server advertises the goal's channel. --goal-raw HEX sends those bytes instead (a payload
@@ -48,7 +49,7 @@ function plain(value) {
 }
 
 function parseArgs(argv) {
-  const o = { url: null, topics: [], count: 1, timeout: 30, goal: null, goalTopic: null, goalRepeat: 3, goalEvery: 200, goalRaw: null, waitStatus: false, untilGone: null };
+  const o = { url: null, topics: [], count: 1, timeout: 30, goal: null, goalTopic: null, goalRepeat: 3, goalEvery: 200, goalRaw: null, waitStatus: false, untilGone: null, waitFor: null };
   for (let i = 0; i < argv.length; ++i) {
     const a = argv[i];
     const next = () => {
@@ -63,6 +64,11 @@ function parseArgs(argv) {
     else if (a === "--goal-raw") o.goalRaw = Uint8Array.from(Buffer.from(next(), "hex"));
     else if (a === "--wait-status") o.waitStatus = true;
     else if (a === "--until-gone") o.untilGone = next();
+    else if (a === "--wait-for") {
+      const m = /^(.+):([A-Za-z_]+)=(.+)$/.exec(next());
+      if (!m) throw new Error("--wait-for TOPIC:FIELD=VALUE");
+      o.waitFor = { topic: m[1], field: m[2], value: m[3] };
+    }
     else if (a === "--goal-repeat") o.goalRepeat = Number(next());
     else if (a === "--goal-every") o.goalEvery = Number(next());
     else if (!o.url) o.url = a;
@@ -114,7 +120,8 @@ function main() {
     [...wanted].every(([t, n]) => out.received[t].length >= n) &&
     (!o.goal || out.published >= o.goalRepeat) &&
     (!o.waitStatus || out.statuses.length > 0) &&
-    (!o.untilGone || out.unadvertised.includes(o.untilGone));
+    (!o.untilGone || out.unadvertised.includes(o.untilGone)) &&
+    (!o.waitFor || (out.received[o.waitFor.topic] || []).some((m) => String(m[o.waitFor.field]) === o.waitFor.value));
   const timer = setTimeout(() => finish(1, "timeout after " + o.timeout + " s"), o.timeout * 1000);
   timer.unref();
 
