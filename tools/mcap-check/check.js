@@ -23,22 +23,7 @@
 const fs = require("fs");
 const { McapIndexedReader, McapStreamReader } = require("@mcap/core");
 const { crc32Init, crc32Update, crc32Final } = require("@foxglove/crc");
-const { parseIDL } = require("@foxglove/omgidl-parser");
-const { MessageReader } = require("@foxglove/omgidl-serialization");
-const { parse: parseRosmsg } = require("@foxglove/rosmsg");
-const { MessageReader: Ros2Reader } = require("@foxglove/rosmsg2-serialization");
-
-// A decoded message as plain JSON.
-function plain(value) {
-  if (typeof value === "bigint") return Number(value);
-  if (typeof value === "number") return Number.isFinite(value) ? value : null;
-  if (ArrayBuffer.isView(value)) return Array.from(value, plain);
-  if (Array.isArray(value)) return value.map(plain);
-  if (value && typeof value === "object") {
-    return Object.fromEntries(Object.entries(value).map(([k, v]) => [k, plain(v)]));
-  }
-  return value;
-}
+const { decoderFor, plain } = require("./decode");
 
 function channelEntry(channel, schema) {
   return {
@@ -85,14 +70,10 @@ async function readIndexed(buffer) {
   for (const channel of reader.channelsById.values()) {
     const schema = reader.schemasById.get(channel.schemaId);
     if (!schema || channel.messageEncoding !== "cdr") continue;
-    const text = new TextDecoder().decode(schema.data);
-    if (schema.encoding === "omgidl") {
-      decoders.set(channel.id, new MessageReader(schema.name, parseIDL(text)));
-      channels[channel.topic].decoded = 0;
-    } else if (schema.encoding === "ros2msg") {
-      decoders.set(channel.id, new Ros2Reader(parseRosmsg(text, { ros2: true })));
-      channels[channel.topic].decoded = 0;
-    }
+    const decoder = decoderFor(schema.encoding, schema.name, new TextDecoder().decode(schema.data));
+    if (!decoder) continue;
+    decoders.set(channel.id, decoder);
+    channels[channel.topic].decoded = 0;
   }
   let count = 0;
   for await (const message of reader.readMessages({ validateCrcs: true })) {

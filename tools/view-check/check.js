@@ -1,9 +1,8 @@
 #!/usr/bin/env node
 // Connects to a `situated view` server with the reference Foxglove WebSocket client
 // (@foxglove/ws-protocol over the `ws` package), subscribes to the topics named, decodes each
-// message with the channel's advertised schema, as Foxglove does (omgidl: @foxglove/omgidl-parser
-// + @foxglove/omgidl-serialization; ros2msg: @foxglove/rosmsg + @foxglove/rosmsg2-serialization)
-// and prints one JSON object on stdout:
+// message with the channel's advertised schema, as Foxglove does (omgidl or ros2msg: the
+// decoders of ../mcap-check/decode.js) and prints one JSON object on stdout:
 //
 //   {"server": {"name", "capabilities", "supportedEncodings"},
 //    "channels": {TOPIC: {"schema_name", "schema_encoding", "encoding"}},   (every advertised one)
@@ -26,27 +25,10 @@
 "use strict";
 const { FoxgloveClient } = require("@foxglove/ws-protocol");
 const WebSocket = require("ws");
+const { MessageWriter } = require("@foxglove/omgidl-serialization");
 const { parseIDL } = require("@foxglove/omgidl-parser");
-const { MessageReader, MessageWriter } = require("@foxglove/omgidl-serialization");
-const { parse: parseRosmsg } = require("@foxglove/rosmsg");
-const { MessageReader: Ros2Reader } = require("@foxglove/rosmsg2-serialization");
-
-// The decoder of a channel's messages, by its schema encoding, as Foxglove picks it.
-function readerFor(ch) {
-  if (ch.schemaEncoding === "ros2msg") return new Ros2Reader(parseRosmsg(ch.schema, { ros2: true }));
-  return new MessageReader(ch.schemaName, parseIDL(ch.schema));
-}
-
-function plain(value) {
-  if (typeof value === "bigint") return Number(value);
-  if (typeof value === "number") return Number.isFinite(value) ? value : null;
-  if (ArrayBuffer.isView(value)) return Array.from(value, plain);
-  if (Array.isArray(value)) return value.map(plain);
-  if (value && typeof value === "object") {
-    return Object.fromEntries(Object.entries(value).map(([k, v]) => [k, plain(v)]));
-  }
-  return value;
-}
+// Shared with tools/mcap-check (its node_modules hold the same decoders).
+const { decoderFor, plain } = require("../mcap-check/decode");
 
 function parseArgs(argv) {
   const o = { url: null, topics: [], count: 1, timeout: 30, goal: null, goalTopic: null, goalRepeat: 3, goalEvery: 200, goalRaw: null, waitStatus: false, untilGone: null, waitFor: null };
@@ -143,7 +125,7 @@ function main() {
       topicOf.set(ch.id, ch.topic);
       out.channels[ch.topic] = { schema_name: ch.schemaName, schema_encoding: ch.schemaEncoding, encoding: ch.encoding };
       if (wanted.has(ch.topic)) {
-        readers.set(client.subscribe(ch.id), { topic: ch.topic, reader: readerFor(ch) });
+        readers.set(client.subscribe(ch.id), { topic: ch.topic, reader: decoderFor(ch.schemaEncoding, ch.schemaName, ch.schema) });
       }
       if (o.goal && ch.topic === o.goalTopic) publishGoal(ch);
     }
