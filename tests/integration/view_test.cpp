@@ -369,7 +369,7 @@ TEST(ViewWander, FoxgloveGetsTheScanTheMapAndTheTransforms) {
       {"experiment", "wander", "--workspace", "t-maze", "--domain", std::to_string(kDomain), "--events", "10000000",
        "--out", (out / "wander").string()});
   uint16_t port = 0;
-  situated::launch::Process view = start_view(out, kDomain, "", {"--lockstep", "--workspace", "t-maze"}, port);
+  situated::launch::Process view = start_view(out, kDomain, "", {"--lockstep", "--workspace", "t-maze", "--sim-time"}, port);
   ASSERT_NE(port, 0);
   // `situated echo` beside it: the same events, decoded by the project and by Foxglove's decoder.
   situated::launch::Process echo = start_situated(
@@ -439,6 +439,22 @@ TEST(ViewWander, FoxgloveGetsTheScanTheMapAndTheTransforms) {
     EXPECT_TRUE(same_as_floats(e, it->second)) << e.dump() << "\n" << it->second.dump();
   }
   EXPECT_GT(compared, 0) << "no event both situated echo and the Foxglove client received";
+  // --sim-time: the server's time is the simulated clock, and so are the messages' timestamps.
+  EXPECT_NE(std::find(j.at("server").at("capabilities").begin(), j.at("server").at("capabilities").end(), "time"),
+            j.at("server").at("capabilities").end());
+  const json& times = j.at("times");
+  ASSERT_FALSE(times.empty());
+  for (size_t k = 1; k < times.size(); ++k) EXPECT_GE(times[k].get<double>(), times[k - 1].get<double>());
+  const json& truth = r.at("/ground_truth");
+  const json& stamps = j.at("stamps").at("/ground_truth");
+  ASSERT_EQ(stamps.size(), truth.size());
+  // (the clock the message was made on: forwarded a moment later, while lock-step runs tens of
+  // times faster than the wall clock, it carries the simulated time of its forwarding)
+  for (size_t k = 0; k < truth.size(); k += 100) {
+    const double header = truth[k]["header"]["stamp"]["sec"].get<double>() * 1e9 + truth[k]["header"]["stamp"]["nanosec"].get<double>();
+    EXPECT_GE(stamps[k].get<double>(), header - 1e9) << k;
+    EXPECT_LE(stamps[k].get<double>(), header + 60e9) << k;
+  }
   EXPECT_EQ(view.stop(), 0);
   wander.stop();
 }

@@ -185,7 +185,7 @@ int run_scenario(ScenarioOptions o, const std::optional<launch::RestartPolicy>& 
     const std::string port = std::to_string(o.view_port);
     view.emplace(launch::ProcessSpec{
         "view", launch::find_binary("situated"),
-        {"view", "--port", port, "--bind", o.view_bind, "--domain", std::to_string(lo.domain), "--lockstep",
+        {"view", "--port", port, "--bind", o.view_bind, "--domain", std::to_string(lo.domain), "--lockstep", "--sim-time",
          "--workspace", lo.workspace, "--sequence", (fs::path(lo.out) / "sequence.json").string(), "--graph",
          (fs::path(lo.out) / "graph.json").string()},
         (fs::path(lo.out) / "logs" / "view.log").string(), {}});

@@ -59,6 +59,7 @@ struct ViewOptions {
   size_t max_clients = 16;
   size_t max_buffered = 8u << 20;  // bytes waiting for one client before its messages are dropped
   std::string workspace;           // served as /map.json (nav_msgs/OccupancyGrid JSON); empty: none
+  bool sim_time = false;           // the robot's simulated clock (of /ground_truth) as the server's time
   std::string sequence;            // POST /goal?x=X&y=Y: the robot's recorded sequence (situated up's sequence.json)
   std::string graph;               // ... and the true graph the point is read on (graph.json)
 };
@@ -249,6 +250,7 @@ class ViewServer {
         next_check = Clock::now() + std::chrono::milliseconds(100);
       }
       forward();
+      send_time();
       flush();
       endpoint_->poll();
       if (!waitset_.wait(std::chrono::milliseconds(5))) break;
@@ -317,7 +319,9 @@ class ViewServer {
   void open(uint64_t c, const std::string& resource) {
     const bool json = resource.rfind("/json", 0) == 0;
     clients_.emplace(c, Client{view::Session(publishable_), json, view::OutQueue(o_.max_buffered), {}});
-    endpoint_->send_text(c, view::server_info_message({"situated view", {"clientPublish"}, {"cdr"}, session_}));
+    std::vector<std::string> capabilities{"clientPublish"};
+    if (o_.sim_time) capabilities.push_back("time");
+    endpoint_->send_text(c, view::server_info_message({"situated view", capabilities, {"cdr"}, session_}));
     std::vector<view::Channel> now;
     for (const auto& b : bridged_)
       if (b->advertised) now.push_back(json ? as_json(b->channel) : b->channel);
@@ -410,6 +414,7 @@ class ViewServer {
 
   void forward() {
     truth_.take_each([&](const msgs::Odometry& m, const dds_sample_info_t& info) {
+      sim_now_ = std::max<uint64_t>(sim_now_, static_cast<uint64_t>(m.header.stamp.sec) * 1000000000ull + m.header.stamp.nanosec);
       if (!tf_.advertised) return;
       const auto& p = m.pose.pose;
       const std::string base = m.child_frame_id != nullptr && *m.child_frame_id ? m.child_frame_id : "base_link";
@@ -435,8 +440,21 @@ class ViewServer {
     }
   }
 
-  static uint64_t stamp_of(const dds_sample_info_t& info) {
+  // A message's timestamp: with --sim-time the robot's simulated clock (the latest /ground_truth
+  // stamp), else when DDS says it was written.
+  uint64_t stamp_of(const dds_sample_info_t& info) const {
+    if (o_.sim_time) return sim_now_;
     return info.source_timestamp > 0 ? static_cast<uint64_t>(info.source_timestamp) : now_ns();
+  }
+
+  // --sim-time: the server's time to every client as the simulated clock advances (at most every
+  // 50 ms of wall time).
+  void send_time() {
+    if (!o_.sim_time || sim_now_ == sent_time_ || Clock::now() < next_time_) return;
+    next_time_ = Clock::now() + std::chrono::milliseconds(50);
+    sent_time_ = sim_now_;
+    const std::vector<uint8_t> frame = view::time_message(sim_now_);
+    for (auto& [c, client] : clients_) endpoint_->send_binary(c, frame.data(), frame.size());
   }
 
   // One message to every subscription of the channel among the clients of that encoding.
@@ -473,6 +491,8 @@ class ViewServer {
   std::map<uint64_t, Client> clients_;
   std::string session_ = session_id();
   std::string map_json_;
+  uint64_t sim_now_ = 0, sent_time_ = 0;  // ns, the simulated clock (--sim-time)
+  Clock::time_point next_time_{};
   std::vector<uint8_t> map_cdr_;  // the /map message (empty: no --workspace)
   Made map_, tf_;
   dds::Reader<msgs::Odometry> truth_{participant_, dds::ros_topic_name(o_.ns, topics::kGroundTruth),
@@ -521,6 +541,9 @@ void add_view_command(CLI::App& app) {
                 "the robot's recorded sequence (sequence.json of situated up): with --graph, a click on the page's map "
                 "gives the goal of `situated goal --point X,Y`");
   c->add_option("--graph", o->graph, "the true graph the clicked point is read on (graph.json of situated up)");
+  c->add_flag("--sim-time", o->sim_time,
+              "the server's time (capability time) and every message's timestamp are the robot's simulated clock, "
+              "the latest /ground_truth stamp (lock-step runs faster than the wall clock)");
   c->add_flag("--lockstep", o->lockstep,
               "the services run on the lock-step clock: the sensor topics' reliable QoS, and /branch_event joined only "
               "once the branch detector runs (env SITUATED_LOCKSTEP=1)")

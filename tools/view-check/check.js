@@ -9,7 +9,9 @@
 //    "received": {TOPIC: [MESSAGE, ...]},  (decoded, as JSON: 64-bit integers and typed arrays plain)
 //    "statuses": [{"level", "message"}, ...],
 //    "published": N,                       (goals sent, with --goal)
-//    "unadvertised": [TOPIC, ...]}         (channels the server took back, in order)
+//    "unadvertised": [TOPIC, ...],         (channels the server took back, in order)
+//    "stamps": {TOPIC: [NS, ...]},         (each received message's timestamp, ns)
+//    "times": [NS, ...]}                   (the server's time messages, capability "time")
 //
 // It stops once every topic has --count messages (TOPIC:N: N of that one) and, with
 // --until-gone TOPIC, the server has unadvertised that topic's channel, and with --wait-for
@@ -73,7 +75,8 @@ function main() {
     process.stderr.write("view-check: " + e.message + "\n");
     process.exit(2);
   }
-  const out = { server: null, channels: {}, received: {}, statuses: [], published: 0, unadvertised: [] };
+  const out = { server: null, channels: {}, received: {}, statuses: [], published: 0, unadvertised: [], stamps: {},
+                times: [] };
   const topicOf = new Map();  // channel id -> topic
   // TOPIC or TOPIC:N (N messages of that topic instead of --count)
   const wanted = new Map();
@@ -82,6 +85,7 @@ function main() {
     const name = colon > 0 ? t.slice(0, colon) : t;
     wanted.set(name, colon > 0 ? Number(t.slice(colon + 1)) : o.count);
     out.received[name] = [];
+    out.stamps[name] = [];
   }
   const readers = new Map();  // subscription id -> {topic, reader}
   const client = new FoxgloveClient({ ws: new WebSocket(o.url, [FoxgloveClient.SUPPORTED_SUBPROTOCOL]) });
@@ -130,9 +134,11 @@ function main() {
       if (o.goal && ch.topic === o.goalTopic) publishGoal(ch);
     }
   });
-  client.on("message", ({ subscriptionId, data }) => {
+  client.on("time", ({ timestamp }) => out.times.push(Number(timestamp)));
+  client.on("message", ({ subscriptionId, timestamp, data }) => {
     const r = readers.get(subscriptionId);
     if (!r) return;
+    out.stamps[r.topic].push(Number(timestamp));
     const bytes = new Uint8Array(data.buffer, data.byteOffset, data.byteLength);
     out.received[r.topic].push(plain(r.reader.readMessage(bytes)));
     if (done()) finish(0);

@@ -44,6 +44,11 @@ TEST(ViewProtocol, MessageDataIsLittleEndianAfterItsOpcode) {
   EXPECT_EQ(frame, expected);
 }
 
+TEST(ViewProtocol, TimeIsItsOpcodeAndEightBytes) {
+  const std::vector<uint8_t> expected{0x02, 0x08, 0x07, 0x06, 0x05, 0x04, 0x03, 0x02, 0x01};
+  EXPECT_EQ(time_message(0x0102030405060708ull), expected);
+}
+
 TEST(ViewProtocol, SubscribesAndUnsubscribesPerChannel) {
   Session s = goal_session();
   EXPECT_TRUE(s.on_text(R"({"op":"subscribe","subscriptions":[{"id":5,"channelId":2},{"id":6,"channelId":2}]})", exists).empty());

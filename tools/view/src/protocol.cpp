@@ -11,6 +11,7 @@ namespace {
 using nlohmann::json;
 
 constexpr uint8_t kMessageDataOpcode = 0x01;        // server -> client
+constexpr uint8_t kTimeOpcode = 0x02;               // server -> client
 constexpr uint8_t kClientMessageDataOpcode = 0x01;  // client -> server
 constexpr size_t kClientHeader = 1 + 4;             // opcode, channel id
 
@@ -81,6 +82,12 @@ std::vector<uint8_t> message_data(uint32_t subscription_id, uint64_t timestamp_n
   put_le(out, subscription_id, 4);
   put_le(out, timestamp_ns, 8);
   out.insert(out.end(), payload.begin(), payload.end());
+  return out;
+}
+
+std::vector<uint8_t> time_message(uint64_t timestamp_ns) {
+  std::vector<uint8_t> out{kTimeOpcode};
+  put_le(out, timestamp_ns, 8);
   return out;
 }
 

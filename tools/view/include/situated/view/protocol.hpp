@@ -50,6 +50,8 @@ std::string advertise_message(std::span<const Channel> channels);
 std::string unadvertise_message(std::span<const uint32_t> channel_ids);
 std::string status_message(StatusLevel level, std::string_view message);
 std::vector<uint8_t> message_data(uint32_t subscription_id, uint64_t timestamp_ns, std::span<const uint8_t> payload);
+// The server's current time (capability "time"): opcode 0x02, u64 timestamp in ns.
+std::vector<uint8_t> time_message(uint64_t timestamp_ns);
 
 // A topic clients may publish on (with encoding cdr and this schema).
 struct Publishable {
