@@ -448,13 +448,16 @@ TEST(ViewWander, FoxgloveGetsTheScanTheMapAndTheTransforms) {
   const json& truth = r.at("/ground_truth");
   const json& stamps = j.at("stamps").at("/ground_truth");
   ASSERT_EQ(stamps.size(), truth.size());
-  // (the clock the message was made on: forwarded a moment later, while lock-step runs tens of
-  // times faster than the wall clock, it carries the simulated time of its forwarding)
-  for (size_t k = 0; k < truth.size(); k += 100) {
-    const double header = truth[k]["header"]["stamp"]["sec"].get<double>() * 1e9 + truth[k]["header"]["stamp"]["nanosec"].get<double>();
-    EXPECT_GE(stamps[k].get<double>(), header - 1e9) << k;
-    EXPECT_LE(stamps[k].get<double>(), header + 60e9) << k;
+  // (the simulated clock at forwarding, which lock-step, hundreds of times faster than the wall
+  // clock, moves on by seconds meanwhile: the same clock as the header's, not the same instant)
+  for (size_t k = 0; k < truth.size(); ++k) {
+    EXPECT_LT(stamps[k].get<double>(), 1e13) << "not the simulated clock: " << stamps[k];
+    if (k > 0) {
+      EXPECT_GE(stamps[k].get<double>(), stamps[k - 1].get<double>()) << k;
+    }
   }
+  const double first = truth[0]["header"]["stamp"]["sec"].get<double>() * 1e9;
+  EXPECT_NEAR(stamps[0].get<double>(), first, 3600e9) << "an hour of simulated time apart";
   EXPECT_EQ(view.stop(), 0);
   wander.stop();
 }

@@ -413,7 +413,8 @@ class ViewServer {
   }
 
   void forward() {
-    truth_.take_each([&](const msgs::Odometry& m, const dds_sample_info_t& info) {
+    // Every true pose first (not 64 at a time): the simulated clock of --sim-time is the newest.
+    while (truth_.take_each([&](const msgs::Odometry& m, const dds_sample_info_t& info) {
       sim_now_ = std::max<uint64_t>(sim_now_, static_cast<uint64_t>(m.header.stamp.sec) * 1000000000ull + m.header.stamp.nanosec);
       if (!tf_.advertised) return;
       const auto& p = m.pose.pose;
@@ -425,7 +426,8 @@ class ViewServer {
       const uint64_t stamp = static_cast<uint64_t>(m.header.stamp.sec) * 1000000000ull + m.header.stamp.nanosec;
       const std::vector<uint8_t> cdr = view::tf_message_cdr(tf, view::stamp_of_ns(stamp));
       send_to(tf_.channel.id, false, stamp_of(info), cdr);
-    });
+    }) > 0) {
+    }
     for (auto& b : bridged_) {
       if (!b->reader) continue;
       b->reader->take_each([&](std::span<const uint8_t> cdr, const dds_sample_info_t& info) {
