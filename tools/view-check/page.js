@@ -62,7 +62,9 @@ async function main() {
   const browser = await puppeteer.launch({
     executablePath: o.chromium,
     headless: true,
-    args: ["--no-sandbox", "--disable-gpu", "--disable-dev-shm-usage"],
+    // Loopback only: every host name but 127.0.0.1 fails to resolve, and no background traffic.
+    args: ["--no-sandbox", "--disable-gpu", "--disable-dev-shm-usage", "--host-resolver-rules=MAP * ~NOTFOUND, EXCLUDE 127.0.0.1",
+           "--disable-background-networking", "--disable-component-update", "--no-first-run"],
   });
   let code = 1;
   try {
