@@ -107,9 +107,10 @@ INSTANTIATE_TEST_SUITE_P(Shipped, WanderWorkspaces,
                                            // ends for this robot are the thin posts among the
                                            // shelves (x 16-26, y 8-13). Seed 1 starts the robot in
                                            // the open east and it meets none in 100 events; with the
-                                           // profile's defaults (tie margin 0.2 m, edge beams 2) seeds
-                                           // 2, 3, 7, 8 and 9 meet one (measured), seeds 4, 5, 6 none.
-                                           WanderCase{kShared + "/depot.yaml", 34, 8}),
+                                           // defaults (tie margin 0.2 m, edge beams 2, opening gap
+                                           // 0.3 m) seed 3 meets two, seeds 2, 4, 7, 9 and 10 one
+                                           // (measured), seeds 5, 6 and 8 none.
+                                           WanderCase{kShared + "/depot.yaml", 34, 3}),
                          [](const auto& param_info) {
                            std::string n = fs::path(param_info.param.workspace).stem().string();
                            for (char& ch : n)

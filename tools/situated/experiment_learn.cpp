@@ -490,7 +490,7 @@ std::vector<std::string> paper_literal_sets() {
           "chaotic_planner.cost.motor_input=raw", "chaotic_planner.csd.past_tau=none",
           "chaotic_planner.replan=false",         "chaotic_planner.monitor=false",
           "chaotic_planner.max_replans=3",        "chaotic_planner.csd.iterations=2500",
-          "chaotic_planner.cost.goal_context_weight=0"};
+          "chaotic_planner.cost.goal_context_weight=0", "branch_detector.opening_gap=0"};
 }
 
 void apply_recipe(LearnOptions& o) {

@@ -1,6 +1,7 @@
 #include "situated/branch_detector/detector.hpp"
 
 #include <algorithm>
+#include <array>
 #include <cmath>
 #include <limits>
 #include <numbers>
@@ -19,6 +20,36 @@ double wrap(double a) {
   while (a > kPi) a -= 2.0 * kPi;
   while (a < -kPi) a += 2.0 * kPi;
   return a;
+}
+
+// The end point of beam i in the robot frame.
+std::array<double, 2> end_point(const ProfileView& p, int i) {
+  const double a = p.angle_min + i * p.angle_increment, r = p.ranges[static_cast<size_t>(i)];
+  return {r * std::cos(a), r * std::sin(a)};
+}
+
+// An occlusion edge from beam `near` to its neighbour `far`: far's end point lies at least `gap`
+// beyond the point where the wall line through near's and `behind`'s end points meets far's ray
+// (or the line never meets it ahead). A concave corner's far beam meets the other wall before
+// that line, and a grazing wall's meets the line itself.
+bool occlusion_edge(const ProfileView& p, int behind, int near, int far, double gap) {
+  const int n = static_cast<int>(p.ranges.size());
+  if (behind < 0 || behind >= n) return false;
+  if (p.ranges[static_cast<size_t>(far)] - p.ranges[static_cast<size_t>(near)] < gap) return false;
+  const auto b = end_point(p, behind), q = end_point(p, near);
+  const double a = p.angle_min + far * p.angle_increment;
+  const double ux = std::cos(a), uy = std::sin(a), dx = q[0] - b[0], dy = q[1] - b[1];
+  // The ray t * u meets the line b + s * d at t = cross(b, d) / cross(u, d).
+  const double den = ux * dy - uy * dx;
+  const double t = std::abs(den) > 1e-9 ? (b[0] * dy - b[1] * dx) / den : -1.0;
+  return t <= 0.0 || p.ranges[static_cast<size_t>(far)] > t + gap;
+}
+
+// Both edges between beams j and j + 1: near j (far j + 1) and near j + 1 (far j).
+template <class F>
+void each_edge(const ProfileView& p, int j, double gap, F&& found) {
+  if (occlusion_edge(p, j - 1, j, j + 1, gap)) found(j);
+  if (occlusion_edge(p, j + 2, j + 1, j, gap)) found(j + 1);
 }
 
 void require(bool ok, const char* field, const std::string& why) {
@@ -40,6 +71,8 @@ void validate(const DetectorConfig& c) {
   require(c.turning_gate > 0.0, "turning_gate", "must be > 0 rad");
   require(c.focus_tie >= 0.0, "focus_tie", "must be >= 0 rad");
   require(c.side_tie >= 0.0, "side_tie", "must be >= 0 rad");
+  require(c.opening_gap >= 0.0 && std::isfinite(c.opening_gap), "opening_gap", "must be >= 0 m");
+  require(c.opening_memory >= 0.0 && std::isfinite(c.opening_memory), "opening_memory", "must be >= 0 m");
   require(c.terminal_range > 0.0, "terminal_range", "must be > 0 m");
   require(c.terminal_half_angle > 0.0, "terminal_half_angle", "must be > 0 rad");
   require(c.turn_rate > 0.0, "turn_rate", "must be > 0 rad/s");
@@ -94,6 +127,50 @@ std::vector<double> Detector::maxima_angles(const ProfileView& p) const {
     a.push_back(p.angle_min + sensor_driver::refine_peak(p.profile, m) * p.angle_increment);
   }
   return a;
+}
+
+void Detector::remember_corners(const ProfileView& p, const Odometry& odom) {
+  const int n = static_cast<int>(p.ranges.size());
+  const double c = std::cos(odom.yaw), s = std::sin(odom.yaw);
+  for (int j = 0; j + 1 < n; ++j)
+    each_edge(p, j, cfg_.opening_gap, [&](int near) {
+      const auto q = end_point(p, near);
+      corners_.push_back({odom.x + c * q[0] - s * q[1], odom.y + s * q[0] + c * q[1], path_});
+    });
+  while (!corners_.empty() && path_ - corners_.front().path > cfg_.opening_memory) corners_.pop_front();
+}
+
+bool Detector::is_opening(const ProfileView& p, int32_t peak, const Odometry& odom) const {
+  const int n = static_cast<int>(p.profile.size());
+  // The maximum's basin: down the profile on both sides to its cols.
+  int lo = peak, hi = peak;
+  while (lo > 0 && p.profile[static_cast<size_t>(lo - 1)] <= p.profile[static_cast<size_t>(lo)]) --lo;
+  while (hi + 1 < n && p.profile[static_cast<size_t>(hi + 1)] <= p.profile[static_cast<size_t>(hi)]) ++hi;
+  bool edge = false;
+  for (int j = lo; j < hi && !edge; ++j) each_edge(p, j, cfg_.opening_gap, [&](int) { edge = true; });
+  if (edge || (lo > 0 && hi < n - 1)) return edge;
+  // A basin that runs out of the arc: an occluding corner seen before, from other poses, that
+  // now lies beyond the arc's end on that side.
+  const double right_end = p.angle_min, left_end = p.angle_min + (n - 1) * p.angle_increment;
+  for (const Corner& k : corners_) {
+    const double bearing = wrap(std::atan2(k.y - odom.y, k.x - odom.x) - odom.yaw);
+    if ((lo == 0 && bearing < right_end) || (hi == n - 1 && bearing > left_end)) return true;
+  }
+  return false;
+}
+
+void Detector::mark_openings(const ProfileView& p, const Odometry& odom) {
+  if (cfg_.opening_gap <= 0.0) return;
+  // Without the ranges beside the profile there is nothing to judge by: every maximum counts.
+  const bool judged = p.ranges.size() == p.profile.size();
+  if (judged) remember_corners(p, odom);
+  size_t c = 0;  // tracks_ follow the valid maxima in order (match_tracks)
+  for (int32_t m : p.maxima) {
+    if (m < 0 || static_cast<size_t>(m) >= p.profile.size()) continue;
+    if (c >= tracks_.size()) break;
+    Track& t = tracks_[c++];
+    if (!t.known && !t.opening) t.opening = !judged || is_opening(p, m, odom);
+  }
 }
 
 void Detector::reset_tracks(const std::vector<double>& angles, bool focus_ahead) {
@@ -387,6 +464,7 @@ StepResult Detector::step(const ProfileView& p, const Odometry& odom) {
   last_stamp_ = p.stamp;
 
   match_tracks(angles, dyaw, p.stamp);
+  mark_openings(p, odom);
 
   // Terminal point: a concave dead end straight ahead.
   if (forward_range(p) < cfg_.terminal_range) {
@@ -414,6 +492,11 @@ StepResult Detector::step(const ProfileView& p, const Odometry& odom) {
     Track& t = tracks_[c];
     const bool young = cfg_.interpolate_events ? path_ - t.born + 1e-9 < lag : p.stamp - t.born_stamp + 1e-9 < cfg_.confirm_lag;
     if (t.known || young) continue;
+    // No opening by the end of its Delta T: given up.
+    if (cfg_.opening_gap > 0.0 && !t.opening) {
+      t.known = true;
+      continue;
+    }
     if (chosen < 0 || (cfg_.prefer_rightmost ? t.angle < tracks_[static_cast<size_t>(chosen)].angle
                                              : t.angle > tracks_[static_cast<size_t>(chosen)].angle))
       chosen = static_cast<int>(c);

@@ -45,6 +45,8 @@ void declare(service::Params& p, NodeConfig& c) {
   p.add("turn_tolerance", &d.turn_tolerance, "rad, the turn ends this close to pi");
   p.add("prefer_rightmost", &d.prefer_rightmost, "with several new maxima at once take the right-most (false: left-most)");
   p.add("side_tie", &d.side_tie, "rad, where the new maximum and the focus are this close to equally far off the heading (a fork), x = 1 takes the left one and x = 0 the right (0: x = 1 transfers, the paper)");
+  p.add("opening_gap", &d.opening_gap, "m, a new maximum is a branch only if its basin showed an occlusion edge this deep during its Delta T (or, running out of the arc, an occluding corner seen within opening_memory lies beyond it); the far corner of a room or bend is none (0: every new maximum, the paper)");
+  p.add("opening_memory", &d.opening_memory, "m of travel over which occluding corners are remembered for a maximum whose basin runs out of the arc");
   p.add("safety_distance", &d.safety_distance, "m, beams closer than this push the robot away");
   p.add("k_repulse", &d.k_repulse, "rad/s per 1/m, gain of the potential-field push");
   p.add("robot_radius", &d.robot_radius, "m, robot radius for the clear-path test of a heading");

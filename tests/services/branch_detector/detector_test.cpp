@@ -37,6 +37,27 @@ double beam_angle(int i) { return -0.5 * kArc + i * kInc; }
 bd::DetectorConfig config() {
   bd::DetectorConfig c;
   c.refractory_distance = 0.0;
+  c.opening_gap = 0.0;  // the synthetic scenes have no walls to judge openings by
+  return c;
+}
+
+// A scene whose profile is its ranges (a room of radius 3 m by default), for the opening test:
+// the maxima are given, the focus a smooth rise at beam 11 (3.4 m).
+Scene shaped(std::vector<std::pair<int, float>> ranges, std::vector<int32_t> maxima) {
+  Scene s;
+  s.ranges.assign(kBeams, 3.0f);
+  s.ranges[10] = 3.2f;
+  s.ranges[11] = 3.4f;
+  s.ranges[12] = 3.2f;
+  for (auto [i, r] : ranges) s.ranges[static_cast<size_t>(i)] = r;
+  s.profile = s.ranges;
+  s.maxima = std::move(maxima);
+  return s;
+}
+bd::DetectorConfig opening_config() {
+  bd::DetectorConfig c = config();
+  c.opening_gap = 0.3;
+  c.opening_memory = 1.0;
   return c;
 }
 // The body whose base tracks set-points between scans and whose branch places are interpolated.
@@ -61,6 +82,12 @@ struct Runner {
     return r;
   }
 };
+// Steps through `s` n times; the number of branch events.
+int branches(Runner& run, const Scene& s, int n) {
+  int events = 0;
+  for (int k = 0; k < n; ++k) events += run.step(s).event ? 1 : 0;
+  return events;
+}
 }  // namespace
 
 TEST(Detector, FollowsTheSingleMaximumWithoutEvents) {
@@ -114,6 +141,54 @@ TEST(Detector, AFlickerIsNotABranch) {
   run.step(scene({11}));
   run.step(scene({11, 20}));
   for (int k = 0; k < 10; ++k) EXPECT_FALSE(run.step(scene({11})).event);
+}
+
+// A bump in a continuous wall (the far corner of a room or bend) against a maximum seen past an
+// occlusion edge (a side opening): beams 17-19, with a col at beam 21 so its basin stays inside
+// the arc.
+TEST(Detector, AMaximumWithoutAnOcclusionEdgeIsNoOpening) {
+  const std::vector<std::pair<int, float>> col = {{20, 3.0f}, {21, 2.8f}, {22, 3.0f}, {23, 3.0f}};
+  auto with = [&](std::vector<std::pair<int, float>> r) {
+    r.insert(r.end(), col.begin(), col.end());
+    return shaped(r, {11, 18});
+  };
+  const Scene corner = with({{17, 3.2f}, {18, 3.4f}, {19, 3.2f}});
+  const Scene opening = with({{18, 4.5f}, {19, 4.5f}});
+  {
+    Runner run(opening_config());
+    run.step(shaped({}, {11}));
+    EXPECT_EQ(branches(run, corner, 10), 0);  // given up after its Delta T
+  }
+  {
+    Runner run(config());  // the paper: every new maximum
+    run.step(shaped({}, {11}));
+    EXPECT_EQ(branches(run, corner, 10), 1);
+  }
+  for (double gap : {0.15, 0.3, 1.0}) {
+    auto cfg = opening_config();
+    cfg.opening_gap = gap;
+    Runner run(cfg);
+    run.step(shaped({}, {11}));
+    EXPECT_EQ(branches(run, opening, 10), 1) << "gap " << gap;
+  }
+}
+
+// A maximum born at the arc's end with no edge of its own counts when an occluding corner seen
+// within opening_memory of travel now lies beyond it (the edge went out of the arc first).
+TEST(Detector, AnOcclusionEdgeLeftBehindStillMakesAnOpeningAtTheArcsEnd) {
+  // The corner: beam 20 ends 1.2 m away (59 deg left), beams past it reach 3 m.
+  const Scene edge = shaped({{20, 1.2f}, {21, 1.2f}, {22, 1.2f}, {23, 1.2f}}, {11});
+  const Scene plain = shaped({}, {11});
+  // The new maximum rises smoothly to the left end of the arc.
+  const Scene rising = shaped({{21, 3.1f}, {22, 3.2f}, {23, 3.3f}}, {11, 23});
+  for (double memory : {1.0, 0.5}) {
+    auto cfg = opening_config();
+    cfg.opening_memory = memory;
+    Runner run(cfg);
+    run.step(edge, 0.0);
+    for (int k = 0; k < 20; ++k) run.step(plain);  // 0.9 m on: the corner is 105 deg to the left
+    EXPECT_EQ(branches(run, rising, 10), memory > 0.9 ? 1 : 0) << "memory " << memory;
+  }
 }
 
 TEST(Detector, PlannedDecisionsTransferOrKeepTheFocus) {
@@ -431,4 +506,10 @@ TEST(Detector, RejectsBadConfigNamingTheField) {
   } catch (const std::invalid_argument& e) {
     EXPECT_NE(std::string(e.what()).find("wheel_base"), std::string::npos);
   }
+  cfg = config();
+  cfg.opening_gap = -0.1;
+  EXPECT_THROW(bd::Detector{cfg}, std::invalid_argument);
+  cfg = config();
+  cfg.opening_memory = std::nan("");
+  EXPECT_THROW(bd::Detector{cfg}, std::invalid_argument);
 }

@@ -55,6 +55,17 @@ struct DetectorConfig {
   // |theta_focus| within side_tie), which of them the focus was on changes from visit to visit,
   // so there x = 1 takes the left one (the more counter-clockwise) and x = 0 the right one.
   double side_tie = 0.0;              // rad (0: always the paper's transfer; >= pi: always by side)
+  // Which new maxima are openings (beyond the paper, which takes every new maximum). An occlusion
+  // edge lies between two neighbouring beams where the far one's end point is at least
+  // opening_gap beyond the wall line through the near one's end point and its other
+  // neighbour's. The near end point is then an occluding corner. The far corner of a room or a
+  // bend has no such edge, because its walls are continuous. A side corridor, a T's arm or the
+  // space past a wall's end has one. With opening_gap > 0, a new maximum becomes a branch only
+  // if, during its Delta T, its basin in the profile (between its cols) showed an edge. A basin
+  // that runs out of the arc also counts when an occluding corner seen within the last
+  // opening_memory of travel lies beyond its inner col on that side. Otherwise it is given up.
+  double opening_gap = 0.3;           // m (0: every new maximum, the paper)
+  double opening_memory = 1.0;        // m of travel
   double safety_distance = 0.45;      // m, beams closer than this push the robot away
   double k_repulse = 0.12;            // rad/s per 1/m, gain of that push
   double robot_radius = 0.18;         // m, for the clear-path test of a heading
@@ -138,11 +149,19 @@ class Detector {
     double born;        // m, odometric path where it was born
     double born_stamp;  // s, scan time of its first sighting
     bool known;         // already accounted for: never becomes a branch
+    bool opening = false;  // an occlusion edge was seen for it (opening_gap)
+  };
+  struct Corner {
+    double x, y;        // m, odometric frame
+    double path;        // m, odometric path where it was seen
   };
   enum class Recovery : uint8_t { None, Backing, Turning };
   uint8_t decide(DecisionSource& source);
   Event make_event(EventKind kind, uint8_t decision, DecisionSource source, const ProfileView& p, double place);
   std::vector<double> maxima_angles(const ProfileView& p) const;
+  void remember_corners(const ProfileView& p, const Odometry& odom);
+  bool is_opening(const ProfileView& p, int32_t peak, const Odometry& odom) const;
+  void mark_openings(const ProfileView& p, const Odometry& odom);
   void reset_tracks(const std::vector<double>& angles, bool focus_ahead);
   void match_tracks(const std::vector<double>& angles, double dyaw, double stamp);
   std::optional<StepResult> recover(const ProfileView& p, const Odometry& odom, double dyaw,
@@ -160,6 +179,7 @@ class Detector {
   Rng rng_;
   std::deque<uint8_t> plan_;
   std::vector<Track> tracks_;
+  std::deque<Corner> corners_;   // occluding corners of the last opening_memory of travel
   int focus_ = -1;
   bool initialised_ = false;
   bool turning_ = false;
