@@ -315,9 +315,9 @@ TEST(Scenario, DrivesServicesStartedByHand) {
 }
 
 // --paper-literal gives every service the paper's literal reading (docs/DEFAULTS.md): the
-// paper's training of its 12 / 4 net, no near-tie rule, no recovery, the paper's planner; a
-// later --set wins, and --recipe together with it is refused. Without it the trainer gets the
-// improved recipe and its 20 / 6 net.
+// paper's training of its 12 / 4 net, no near-tie rule, no recovery, every new maximum a
+// branch, the paper's planner; a later --set wins, and --recipe together with it is refused.
+// Without it the trainer gets the improved recipe and its 20 / 6 net.
 TEST(Up, PaperLiteralGivesTheServicesThePapersReading) {
   const fs::path out = out_dir("paper_literal");
   const auto services = [&](const std::string& log, std::vector<std::string> extra) {
@@ -340,7 +340,7 @@ TEST(Up, PaperLiteralGivesTheServicesThePapersReading) {
   for (const char* flag : {"--train.adam", "--sizes.hidden", "--sizes.c", "--train.weight_decay"})
     EXPECT_EQ(literal["model_trainer"].find(flag), std::string::npos) << flag << ' ' << literal["model_trainer"];
   EXPECT_NE(literal["sensor_driver"].find("--profile.tie_margin 0 "), std::string::npos) << literal["sensor_driver"];
-  for (const char* flag : {"--contact_distance 0 ", "--stall_fraction 0 "})
+  for (const char* flag : {"--contact_distance 0 ", "--stall_fraction 0 ", "--opening_gap 0 "})
     EXPECT_NE(literal["branch_detector"].find(flag), std::string::npos) << flag << ' ' << literal["branch_detector"];
   for (const char* flag : {"--cost.tau_rule full ", "--cost.motor_input raw ", "--csd.past_tau none ", "--replan false ",
                            "--cost.goal_context_weight 0 ", "--csd.iterations 2500 ", "--max_replans 3 ", "--monitor true "})
