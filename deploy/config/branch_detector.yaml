@@ -28,6 +28,8 @@ max_wall_skew: 0.5  # rad, a fitted end wall more oblique than this is ignored (
 turn_tolerance: 0.05  # rad, the turn ends this close to pi
 prefer_rightmost: true  # with several new maxima at once take the right-most (false: left-most)
 side_tie: 0  # rad, where the new maximum and the focus are this close to equally far off the heading (a fork), x = 1 takes the left one and x = 0 the right (0: x = 1 transfers, the paper)
+opening_gap: 0.3  # m, a new maximum is a branch only if its basin showed an occlusion edge this deep during its Delta T (or, running out of the arc, an occluding corner seen within opening_memory lies beyond it); the far corner of a room or bend is none (0: every new maximum, the paper)
+opening_memory: 1  # m of travel over which occluding corners are remembered for a maximum whose basin runs out of the arc
 safety_distance: 0.45  # m, beams closer than this push the robot away
 k_repulse: 0.12  # rad/s per 1/m, gain of the potential-field push
 robot_radius: 0.18  # m, robot radius for the clear-path test of a heading
