@@ -15,6 +15,8 @@ namespace situated::branch_detector {
 namespace {
 constexpr double kPi = std::numbers::pi;
 constexpr double kMinExpectedSpeed = 0.02;  // m/s, below it no progress is expected, so none is missed
+constexpr double kStillPath = 1e-4;         // m, less path than this since the last scan is standing still
+constexpr size_t kMaxCorners = 4096;        // occluding corners remembered at most (odometry jitter)
 
 double wrap(double a) {
   while (a > kPi) a -= 2.0 * kPi;
@@ -130,6 +132,8 @@ std::vector<double> Detector::maxima_angles(const ProfileView& p) const {
 }
 
 void Detector::remember_corners(const ProfileView& p, const Odometry& odom) {
+  // A robot that has not moved (held at an event) sees the corners it has already seen.
+  if (!corners_.empty() && path_ - corners_.back().path < kStillPath) return;
   const int n = static_cast<int>(p.ranges.size());
   const double c = std::cos(odom.yaw), s = std::sin(odom.yaw);
   for (int j = 0; j + 1 < n; ++j)
@@ -137,7 +141,8 @@ void Detector::remember_corners(const ProfileView& p, const Odometry& odom) {
       const auto q = end_point(p, near);
       corners_.push_back({odom.x + c * q[0] - s * q[1], odom.y + s * q[0] + c * q[1], path_});
     });
-  while (!corners_.empty() && path_ - corners_.front().path > cfg_.opening_memory) corners_.pop_front();
+  while (!corners_.empty() && (path_ - corners_.front().path > cfg_.opening_memory || corners_.size() > kMaxCorners))
+    corners_.pop_front();
 }
 
 bool Detector::is_opening(const ProfileView& p, int32_t peak, const Odometry& odom) const {

@@ -191,6 +191,21 @@ TEST(Detector, AnOcclusionEdgeLeftBehindStillMakesAnOpeningAtTheArcsEnd) {
   }
 }
 
+// A robot held at an event keeps scanning: the corners it sees again are not remembered again,
+// and the memory ends opening_memory behind the robot.
+TEST(Detector, RemembersEachCornerOncePerPlaceAndForgetsThemBehind) {
+  const Scene edge = shaped({{20, 1.2f}, {21, 1.2f}, {22, 1.2f}, {23, 1.2f}}, {11});
+  Runner run(opening_config());
+  run.step(edge);
+  run.step(edge);
+  const size_t seen = run.det.remembered_corners();
+  EXPECT_GT(seen, 0u);
+  for (int k = 0; k < 1000; ++k) run.step(edge, 0.0);
+  EXPECT_EQ(run.det.remembered_corners(), seen);
+  for (int k = 0; k < 40; ++k) run.step(shaped({}, {11}));  // 1.8 m on, past no corner
+  EXPECT_EQ(run.det.remembered_corners(), 0u);
+}
+
 TEST(Detector, PlannedDecisionsTransferOrKeepTheFocus) {
   Runner run(config());
   std::vector<uint8_t> plan{1, 0};

@@ -142,6 +142,7 @@ class Detector {
   bool turning() const { return turning_; }
   uint32_t recoveries() const { return recoveries_; }
   double focus_angle() const;  // rad, current focus direction (0 if none)
+  size_t remembered_corners() const { return corners_.size(); }  // occluding corners (opening_memory)
 
  private:
   struct Track {
