@@ -3,6 +3,7 @@
 #include <algorithm>
 #include <array>
 #include <cmath>
+#include <cstddef>
 #include <limits>
 #include <numbers>
 #include <stdexcept>
@@ -24,9 +25,14 @@ double wrap(double a) {
   return a;
 }
 
+// Direction of beam i, rad, robot frame.
+double beam_angle(const ProfileView& p, std::ptrdiff_t i) {
+  return p.angle_min + static_cast<double>(i) * p.angle_increment;
+}
+
 // The end point of beam i in the robot frame.
 std::array<double, 2> end_point(const ProfileView& p, int i) {
-  const double a = p.angle_min + i * p.angle_increment, r = p.ranges[static_cast<size_t>(i)];
+  const double a = beam_angle(p, i), r = p.ranges[static_cast<size_t>(i)];
   return {r * std::cos(a), r * std::sin(a)};
 }
 
@@ -39,7 +45,7 @@ bool occlusion_edge(const ProfileView& p, int behind, int near, int far, double 
   if (behind < 0 || behind >= n) return false;
   if (p.ranges[static_cast<size_t>(far)] - p.ranges[static_cast<size_t>(near)] < gap) return false;
   const auto b = end_point(p, behind), q = end_point(p, near);
-  const double a = p.angle_min + far * p.angle_increment;
+  const double a = beam_angle(p, far);
   const double ux = std::cos(a), uy = std::sin(a), dx = q[0] - b[0], dy = q[1] - b[1];
   // The ray t * u meets the line b + s * d at t = cross(b, d) / cross(u, d).
   const double den = ux * dy - uy * dx;
@@ -47,11 +53,15 @@ bool occlusion_edge(const ProfileView& p, int behind, int near, int far, double 
   return t <= 0.0 || p.ranges[static_cast<size_t>(far)] > t + gap;
 }
 
-// Both edges between beams j and j + 1: near j (far j + 1) and near j + 1 (far j).
-template <class F>
-void each_edge(const ProfileView& p, int j, double gap, F&& found) {
-  if (occlusion_edge(p, j - 1, j, j + 1, gap)) found(j);
-  if (occlusion_edge(p, j + 2, j + 1, j, gap)) found(j + 1);
+// Every occlusion edge of a scan, both ways between each two neighbouring beams (near j, far
+// j + 1, then near j + 1, far j).
+std::vector<OcclusionEdge> occlusion_edges(const ProfileView& p, double gap) {
+  std::vector<OcclusionEdge> edges;
+  for (int j = 0; j + 1 < static_cast<int>(p.ranges.size()); ++j) {
+    if (occlusion_edge(p, j - 1, j, j + 1, gap)) edges.push_back({j, j});
+    if (occlusion_edge(p, j + 2, j + 1, j, gap)) edges.push_back({j, j + 1});
+  }
+  return edges;
 }
 
 void require(bool ok, const char* field, const std::string& why) {
@@ -131,32 +141,31 @@ std::vector<double> Detector::maxima_angles(const ProfileView& p) const {
   return a;
 }
 
-void Detector::remember_corners(const ProfileView& p, const Odometry& odom) {
+void Detector::remember_corners(const std::vector<OcclusionEdge>& edges, const ProfileView& p, const Odometry& odom) {
   // A robot that has not moved (held at an event) sees the corners it has already seen.
   if (!corners_.empty() && path_ - corners_.back().path < kStillPath) return;
-  const int n = static_cast<int>(p.ranges.size());
   const double c = std::cos(odom.yaw), s = std::sin(odom.yaw);
-  for (int j = 0; j + 1 < n; ++j)
-    each_edge(p, j, cfg_.opening_gap, [&](int near) {
-      const auto q = end_point(p, near);
-      corners_.push_back({odom.x + c * q[0] - s * q[1], odom.y + s * q[0] + c * q[1], path_});
-    });
+  for (const OcclusionEdge& e : edges) {
+    const auto q = end_point(p, e.near);
+    corners_.push_back({odom.x + c * q[0] - s * q[1], odom.y + s * q[0] + c * q[1], path_});
+  }
   while (!corners_.empty() && (path_ - corners_.front().path > cfg_.opening_memory || corners_.size() > kMaxCorners))
     corners_.pop_front();
 }
 
-bool Detector::is_opening(const ProfileView& p, int32_t peak, const Odometry& odom) const {
+bool Detector::is_opening(const std::vector<OcclusionEdge>& edges, const ProfileView& p, int32_t peak,
+                          const Odometry& odom) const {
   const int n = static_cast<int>(p.profile.size());
   // The maximum's basin: down the profile on both sides to its cols.
   int lo = peak, hi = peak;
   while (lo > 0 && p.profile[static_cast<size_t>(lo - 1)] <= p.profile[static_cast<size_t>(lo)]) --lo;
   while (hi + 1 < n && p.profile[static_cast<size_t>(hi + 1)] <= p.profile[static_cast<size_t>(hi)]) ++hi;
-  bool edge = false;
-  for (int j = lo; j < hi && !edge; ++j) each_edge(p, j, cfg_.opening_gap, [&](int) { edge = true; });
-  if (edge || (lo > 0 && hi < n - 1)) return edge;
+  for (const OcclusionEdge& e : edges)
+    if (e.pair >= lo && e.pair < hi) return true;
+  if (lo > 0 && hi < n - 1) return false;
   // A basin that runs out of the arc: an occluding corner seen before, from other poses, that
   // now lies beyond the arc's end on that side.
-  const double right_end = p.angle_min, left_end = p.angle_min + (n - 1) * p.angle_increment;
+  const double right_end = beam_angle(p, 0), left_end = beam_angle(p, n - 1);
   for (const Corner& k : corners_) {
     const double bearing = wrap(std::atan2(k.y - odom.y, k.x - odom.x) - odom.yaw);
     if ((lo == 0 && bearing < right_end) || (hi == n - 1 && bearing > left_end)) return true;
@@ -168,13 +177,14 @@ void Detector::mark_openings(const ProfileView& p, const Odometry& odom) {
   if (cfg_.opening_gap <= 0.0) return;
   // Without the ranges beside the profile there is nothing to judge by: every maximum counts.
   const bool judged = p.ranges.size() == p.profile.size();
-  if (judged) remember_corners(p, odom);
+  const std::vector<OcclusionEdge> edges = judged ? occlusion_edges(p, cfg_.opening_gap) : std::vector<OcclusionEdge>{};
+  if (judged) remember_corners(edges, p, odom);
   size_t c = 0;  // tracks_ follow the valid maxima in order (match_tracks)
   for (int32_t m : p.maxima) {
     if (m < 0 || static_cast<size_t>(m) >= p.profile.size()) continue;
     if (c >= tracks_.size()) break;
     Track& t = tracks_[c++];
-    if (!t.known && !t.opening) t.opening = !judged || is_opening(p, m, odom);
+    if (!t.known && !t.opening) t.opening = !judged || is_opening(edges, p, m, odom);
   }
 }
 
@@ -220,7 +230,7 @@ double Detector::clear_heading(const ProfileView& p, double focus) const {
   // closer than `need` to the straight path.
   auto clear = [&](double h) {
     for (size_t i = 0; i < p.ranges.size(); ++i) {
-      const double a = p.angle_min + static_cast<double>(i) * p.angle_increment;
+      const double a = beam_angle(p, i);
       const double r = p.ranges[i];
       const double along = r * std::cos(a - h);
       const double lateral = std::abs(r * std::sin(a - h));
@@ -245,7 +255,7 @@ double Detector::clear_heading(const ProfileView& p, double focus) const {
 double Detector::forward_range(const ProfileView& p) const {
   double forward = std::numeric_limits<double>::infinity();
   for (size_t i = 0; i < p.ranges.size(); ++i) {
-    const double a = p.angle_min + static_cast<double>(i) * p.angle_increment;
+    const double a = beam_angle(p, i);
     if (std::abs(a) <= cfg_.terminal_half_angle) forward = std::min(forward, static_cast<double>(p.ranges[i]));
   }
   return forward;
@@ -257,7 +267,7 @@ MotionSetpoint Detector::steer(const ProfileView& p, double focus) const {
   const double forward = std::max(1e-3, forward_range(p));
   double left = std::numeric_limits<double>::infinity(), right = left;
   for (size_t i = 0; i < p.ranges.size(); ++i) {
-    const double a = p.angle_min + static_cast<double>(i) * p.angle_increment;
+    const double a = beam_angle(p, i);
     const double r = std::max(1e-3, static_cast<double>(p.ranges[i]));
     // Lateral distance of the walls beside the robot (beams more than 60 degrees off the heading).
     if (std::abs(a) >= kPi / 3.0) (a > 0.0 ? left : right) = std::min(a > 0.0 ? left : right, r * std::abs(std::sin(a)));
@@ -270,7 +280,7 @@ MotionSetpoint Detector::steer(const ProfileView& p, double focus) const {
   double yaw_rate = cfg_.base_tracking ? 0.0 : cfg_.k_p * heading / cfg_.wheel_base;
   // Potential-field repulsion: beams closer than the safety distance push away from their side.
   for (size_t i = 0; i < p.ranges.size(); ++i) {
-    const double a = p.angle_min + static_cast<double>(i) * p.angle_increment;
+    const double a = beam_angle(p, i);
     const double r = std::max(1e-3, static_cast<double>(p.ranges[i]));
     if (r < cfg_.safety_distance) yaw_rate -= cfg_.k_repulse * (1.0 / r - 1.0 / cfg_.safety_distance) * std::sin(a);
   }
@@ -301,7 +311,7 @@ double Detector::wall_skew(const ProfileView& p) const {
   double sx = 0.0, sy = 0.0, sxx = 0.0, syy = 0.0, sxy = 0.0;
   int n = 0;
   for (size_t i = 0; i < p.ranges.size(); ++i) {
-    const double a = p.angle_min + static_cast<double>(i) * p.angle_increment;
+    const double a = beam_angle(p, i);
     const double r = p.ranges[i];
     if (std::abs(a) > cfg_.wall_fit_half_angle || !std::isfinite(r)) continue;
     const double x = r * std::cos(a), y = r * std::sin(a);
@@ -379,7 +389,7 @@ std::optional<StepResult> Detector::recover(const ProfileView& p, const Odometry
     // A contact: a beam shorter than contact_distance, or the base not moving as commanded.
     double nearest = std::numeric_limits<double>::infinity(), side = 0.0;
     for (size_t i = 0; i < p.ranges.size(); ++i) {
-      const double a = p.angle_min + static_cast<double>(i) * p.angle_increment;
+      const double a = beam_angle(p, i);
       if (p.ranges[i] < nearest) { nearest = p.ranges[i]; side = a; }
     }
     // The speed the last set-point asked for over the scan interval, its stop included.

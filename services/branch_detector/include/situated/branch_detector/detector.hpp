@@ -63,7 +63,7 @@ struct DetectorConfig {
   // space past a wall's end has one. With opening_gap > 0, a new maximum becomes a branch only
   // if, during its Delta T, its basin in the profile (between its cols) showed an edge. A basin
   // that runs out of the arc also counts when an occluding corner seen within the last
-  // opening_memory of travel lies beyond its inner col on that side. Otherwise it is given up.
+  // opening_memory of travel now lies beyond that end of the arc. Otherwise it is given up.
   double opening_gap = 0.3;           // m (0: every new maximum, the paper)
   double opening_memory = 1.0;        // m of travel
   double safety_distance = 0.45;      // m, beams closer than this push the robot away
@@ -122,6 +122,13 @@ struct Event {
   std::vector<float> profile;         // m, R_i at the event
 };
 
+// An occlusion edge of one scan (see opening_gap): between beams pair and pair + 1, the
+// occluding corner at the end of beam near (pair or pair + 1).
+struct OcclusionEdge {
+  int pair;
+  int near;
+};
+
 struct StepResult {
   MotionSetpoint command;             // tracked by the base until the next scan
   std::optional<Event> event;
@@ -160,8 +167,9 @@ class Detector {
   uint8_t decide(DecisionSource& source);
   Event make_event(EventKind kind, uint8_t decision, DecisionSource source, const ProfileView& p, double place);
   std::vector<double> maxima_angles(const ProfileView& p) const;
-  void remember_corners(const ProfileView& p, const Odometry& odom);
-  bool is_opening(const ProfileView& p, int32_t peak, const Odometry& odom) const;
+  void remember_corners(const std::vector<OcclusionEdge>& edges, const ProfileView& p, const Odometry& odom);
+  bool is_opening(const std::vector<OcclusionEdge>& edges, const ProfileView& p, int32_t peak,
+                  const Odometry& odom) const;
   void mark_openings(const ProfileView& p, const Odometry& odom);
   void reset_tracks(const std::vector<double>& angles, bool focus_ahead);
   void match_tracks(const std::vector<double>& angles, double dyaw, double stamp);
