@@ -25,4 +25,5 @@ substep: 0.01  # s, integration and collision-check step
 max_sim_time: 0  # s, stop after this much simulated time (0: until stopped)
 step_timeout: 5  # s, lock-step: warn when a command takes longer than this
 resend_after: 0.5  # s, lock-step: send the scan again when no command came in this time
+wait_truth_subscribers: 1  # lock-step: send the first scan only once this many /ground_truth readers listen
 summary_file: ""  # write a JSON summary here at exit (steps, collisions, path)

@@ -1,5 +1,6 @@
 // Services over loopback DDS: temporary obstacles change what the range finder sees, and bad
-// messages are logged and dropped without a crash. Domains 40-41.
+// messages are logged and dropped without a crash, and a lock-step simulator waits for its
+// recorder of true poses. Domains 40, 41 and 86.
 #include <gtest/gtest.h>
 
 #include <chrono>
@@ -7,6 +8,7 @@
 #include <filesystem>
 #include <fstream>
 #include <limits>
+#include <optional>
 #include <thread>
 
 #include "situated/dds/dds.hpp"
@@ -164,4 +166,48 @@ TEST(BadMessages, ServicesLogAndDropThem) {
   EXPECT_NE(blog.find("dropped a range profile: NaN or inf"), std::string::npos) << blog;
   EXPECT_NE(blog.find("dropped a range profile: maxima index out of range"), std::string::npos) << blog;
   EXPECT_NE(blog.find("dropped an odometry message"), std::string::npos) << blog;
+}
+
+// A lock-step simulator with wait_truth_subscribers holds its first scan until that many readers
+// hear /ground_truth, though its scan reader and commander are there: the recorder of true poses
+// gets the pose of every scan from the first. Domain 86.
+TEST(LockStepStart, FirstScanWaitsForTheTruthReader) {
+  const int domain = 86;
+  const fs::path out = out_dir("lockstep-truth");
+  launch::Process sim = start("world_simulator", out, {"--domain", std::to_string(domain), "--lockstep", "--workspace",
+                                                        "paper-room", "--wait_truth_subscribers", "1"});
+  dds::Participant p(domain);
+  dds::Reader<msgs::LaserScan> scans(p, dds::ros_topic_name("", topics::kScan),
+                                     dds::QosProfile::reader_for(topics::qos(topics::kScan, true)));
+  // A commander as the branch detector is one: set-points and twists.
+  dds::Writer<msgs::Twist> cmd(p, dds::ros_topic_name("", topics::kCmdVel), topics::qos(topics::kCmdVel, true));
+  dds::Writer<msgs::MotionCommand> motion(p, dds::ros_topic_name("", topics::kCmdMotion),
+                                          topics::qos(topics::kCmdMotion, true));
+  ASSERT_TRUE(scans.wait_for_matched(1, 10s) && cmd.wait_for_matched(1, 10s) && motion.wait_for_matched(1, 10s))
+      << read_file(out / "world_simulator.log");
+  // All matched here, so without the hold the first scan would come within these 2 s.
+  size_t early = 0;
+  const auto until = std::chrono::steady_clock::now() + 2s;
+  while (std::chrono::steady_clock::now() < until) {
+    scans.take_each([&](const msgs::LaserScan&) { ++early; });
+    std::this_thread::sleep_for(20ms);
+  }
+  EXPECT_EQ(early, 0u) << "a scan before any /ground_truth reader";
+
+  dds::Reader<msgs::Odometry> truth(p, dds::ros_topic_name("", topics::kGroundTruth),
+                                    dds::QosProfile::reader_for(topics::qos(topics::kGroundTruth, true)));
+  std::optional<double> first_truth, first_scan;
+  const auto deadline = std::chrono::steady_clock::now() + 10s;
+  while ((!first_truth || !first_scan) && std::chrono::steady_clock::now() < deadline) {
+    truth.take_each([&](const msgs::Odometry& m) {
+      if (!first_truth) first_truth = m.header.stamp.sec + 1e-9 * m.header.stamp.nanosec;
+    });
+    scans.take_each([&](const msgs::LaserScan& m) {
+      if (!first_scan) first_scan = m.header.stamp.sec + 1e-9 * m.header.stamp.nanosec;
+    });
+    std::this_thread::sleep_for(10ms);
+  }
+  ASSERT_TRUE(first_truth && first_scan) << read_file(out / "world_simulator.log");
+  EXPECT_EQ(*first_truth, 0.0);  // the truth of the very first scan
+  EXPECT_EQ(*first_scan, 0.0);
 }

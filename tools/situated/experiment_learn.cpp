@@ -256,7 +256,8 @@ std::vector<learn::ServiceCommand> learn::service_commands(
   for (const auto& [name, args] : extra) add(name, args);
   add("branch_detector", {"--seed", s, "--wait_event_subscribers", "2"});
   add("sensor_driver", {});
-  add("world_simulator", {"--workspace", ws_path, "--seed", s, "--range_finder.noise_sigma", std::to_string(o.noise_sigma),
+  add("world_simulator", {"--workspace", ws_path, "--seed", s, "--wait_truth_subscribers", "1",
+                          "--range_finder.noise_sigma", std::to_string(o.noise_sigma),
                           "--slip_sigma", std::to_string(o.slip_sigma)});
   return out;
 }
@@ -316,7 +317,8 @@ json learn::run_seed(const LearnOptions& o, uint64_t seed, const fs::path& dir, 
     }
     for (const auto& extra : hooks.extra_services) start(extra.first);
     if (hooks.before_robot) hooks.before_robot();
-    // The branch detector holds the robot until the encoder and the experiment's truth listen.
+    // The branch detector holds the robot until the encoder and the experiment's truth listen to
+    // its events, the simulator until the truth listens to /ground_truth.
     start("branch_detector");
     start("sensor_driver");
     start("world_simulator");

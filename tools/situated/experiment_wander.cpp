@@ -89,7 +89,7 @@ int run_wander(const WanderOptions& o) {
 
   const std::string summary = (fs::path(o.out) / "sim_summary.json").string();
   fs::remove(summary);
-  std::vector<std::string> sim_args{"--workspace", ws_path, "--seed", seed, "--summary_file", summary,
+  std::vector<std::string> sim_args{"--workspace", ws_path, "--seed", seed, "--summary_file", summary, "--wait_truth_subscribers", "1",
                                     "--range_finder.noise_sigma", std::to_string(o.noise_sigma),
                                     "--slip_sigma", std::to_string(o.slip_sigma)};
   if (!o.start.empty()) sim_args.insert(sim_args.end(), {"--start", o.start});

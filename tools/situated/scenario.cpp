@@ -367,7 +367,8 @@ void add_scenario_command(CLI::App& app) {
       "The services must run the scenario's robot: the parameters `situated up` gives them (deploy/config/*.yaml "
       "are those). The clock (lock-step or real time) and the workspace are read from the world simulator's "
       "/health. Under lock-step, the branch detector holds the robot until this scenario listens "
-      "(branch_detector.wait_event_subscribers 2: the Kohonen encoder and the scenario).");
+      "(branch_detector.wait_event_subscribers 2: the Kohonen encoder and the scenario), the simulator until the "
+      "scenario hears /ground_truth (world_simulator.wait_truth_subscribers 1).");
   set_action(*c, [o] {
     apply_recipe(o->plan.learn);
     o->plan.learn.plot = false;

@@ -215,10 +215,13 @@ class ViewServer {
   uint16_t port() const { return endpoint_->port(); }
 
   // A lock-step branch detector holds the robot until enough readers hear /branch_event
-  // (wait_event_subscribers: the encoder and the experiment). The view must not be one of them,
-  // or the robot would start before the experiment listens: with --lockstep it joins
-  // /branch_event only once the branch detector's /health says it is ready (running).
-  static bool held_topic(std::string_view ros_name) { return ros_name == topics::kBranchEvent; }
+  // (wait_event_subscribers: the encoder and the experiment), a lock-step simulator until enough
+  // hear /ground_truth (wait_truth_subscribers: the experiment). The view must not be one of
+  // them, or the robot would start before the experiment listens: with --lockstep it joins both
+  // only once the branch detector's /health says it is ready (running).
+  static bool held_topic(std::string_view ros_name) {
+    return ros_name == topics::kBranchEvent || ros_name == topics::kGroundTruth;
+  }
 
   void open_reader(Bridged& b) {
     b.reader.emplace(participant_, b.descriptor, b.dds_name, b.qos);
@@ -226,12 +229,14 @@ class ViewServer {
   }
 
   void open_held_readers() {
-    if (held_open_) return;
+    if (truth_) return;  // opened already (with the held bridged readers)
     health_.take_each([&](const msgs::Health& h, const dds_sample_info_t&) {
       if (h.state == msgs::health::kReady && h.service != nullptr && std::string_view(h.service) == "branch_detector")
         held_open_ = true;
     });
     if (!held_open_) return;
+    truth_.emplace(participant_, dds::ros_topic_name(o_.ns, topics::kGroundTruth),
+                   dds::QosProfile::reader_for(topics::qos(topics::kGroundTruth, o_.lockstep)));
     for (auto& b : bridged_)
       if (!b->reader) open_reader(*b);
   }
@@ -384,7 +389,7 @@ class ViewServer {
     // The made channels, for cdr clients: /map with a workspace, /tf while /ground_truth is.
     std::vector<view::Channel> added_made;
     std::vector<uint32_t> removed_made;
-    const bool truth_live = truth_.matched() > 0;
+    const bool truth_live = truth_ && truth_->matched() > 0;
     for (auto [m, live] : {std::pair{&map_, !map_cdr_.empty()}, std::pair{&tf_, truth_live}}) {
       if (live == m->advertised) continue;
       m->advertised = live;
@@ -414,7 +419,7 @@ class ViewServer {
 
   void forward() {
     // Every true pose first (not 64 at a time): the simulated clock of --sim-time is the newest.
-    while (truth_.take_each([&](const msgs::Odometry& m, const dds_sample_info_t& info) {
+    while (truth_ && truth_->take_each([&](const msgs::Odometry& m, const dds_sample_info_t& info) {
       sim_now_ = std::max<uint64_t>(sim_now_, static_cast<uint64_t>(m.header.stamp.sec) * 1000000000ull + m.header.stamp.nanosec);
       if (!tf_.advertised) return;
       const auto& p = m.pose.pose;
@@ -497,8 +502,7 @@ class ViewServer {
   Clock::time_point next_time_{};
   std::vector<uint8_t> map_cdr_;  // the /map message (empty: no --workspace)
   Made map_, tf_;
-  dds::Reader<msgs::Odometry> truth_{participant_, dds::ros_topic_name(o_.ns, topics::kGroundTruth),
-                                     dds::QosProfile::reader_for(topics::qos(topics::kGroundTruth, o_.lockstep))};
+  std::optional<dds::Reader<msgs::Odometry>> truth_;  // the true pose (/tf): held like the bridged /ground_truth
   uint64_t dropped_by_gone_ = 0;  // frames dropped for clients since gone
   dds::Reader<msgs::Health> health_{participant_, dds::ros_topic_name(o_.ns, topics::kHealth),
                                     dds::QosProfile::reader_for(topics::qos(topics::kHealth, false))};

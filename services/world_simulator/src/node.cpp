@@ -45,6 +45,7 @@ void declare(service::Params& p, NodeConfig& c) {
   p.add("max_sim_time", &c.max_sim_time, "s, stop after this much simulated time (0: until stopped)");
   p.add("step_timeout", &c.step_timeout, "s, lock-step: warn when a command takes longer than this");
   p.add("resend_after", &c.resend_after, "s, lock-step: send the scan again when no command came in this time");
+  p.add("wait_truth_subscribers", &c.wait_truth_subscribers, "lock-step: send the first scan only once this many /ground_truth readers listen");
   p.add("summary_file", &c.summary_file, "write a JSON summary here at exit (steps, collisions, path)");
 }
 
@@ -215,10 +216,14 @@ int run(service::Context& ctx, const NodeConfig& cfg) {
   auto wall0 = std::chrono::steady_clock::now();
 
   if (ls) {
-    ctx.waiting(fmt::format("lock-step, workspace {}: waiting for a reader of {} and a writer of {} or {}", ws.name,
-                            scan_out.topic_name(), motion_in.topic_name(), cmd_in.topic_name()));
+    ctx.waiting(fmt::format("lock-step, workspace {}: waiting for a reader of {}, a writer of {} or {} and {} reader(s) of {}",
+                            ws.name, scan_out.topic_name(), motion_in.topic_name(), cmd_in.topic_name(),
+                            cfg.wait_truth_subscribers, truth_out.topic_name()));
     auto commanded = [&] { return cmd_in.matched() > 0 || motion_in.matched() > 0; };
-    while (!ctx.shutdown.requested() && !(scan_out.wait_for_matched(1, 200ms) && commanded())) cmd_in.wait_for_matched(1, 50ms);
+    // An experiment's recorder of true poses is heard from the first scan: no event without its pose.
+    auto heard = [&] { return truth_out.wait_for_matched(cfg.wait_truth_subscribers, 200ms); };
+    while (!ctx.shutdown.requested() && !(scan_out.wait_for_matched(1, 200ms) && commanded() && heard()))
+      cmd_in.wait_for_matched(1, 50ms);
     // A commander of set-points writes /cmd_motion and /cmd_vel from one participant: give the
     // second writer the moment its discovery takes, so that the first scan is answered by it.
     if (motion_in.matched() == 0) motion_in.wait_for_matched(1, 1000ms);

@@ -2,6 +2,7 @@
 // The world_simulator service: a workspace, the simulated YAMABICO and its range finder.
 // Subscribes /cmd_motion (a set-point its base tracks every substep) or /cmd_vel, and /obstacles; publishes /scan, /odom, /ground_truth (evaluation only)
 // and /collision. Parameters: docs/services/world_simulator.md.
+#include <cstdint>
 #include <string>
 
 #include "situated/service/service.hpp"
@@ -17,6 +18,7 @@ struct NodeConfig {
   double max_sim_time = 0.0;             // s, stop after this much simulated time (0: run until stopped)
   double step_timeout = 5.0;             // s, lock-step: warn when a command takes longer than this
   double resend_after = 0.5;             // s, lock-step: send the same scan again when no command came
+  uint32_t wait_truth_subscribers = 0;   // lock-step: send the first scan only once this many readers hear /ground_truth
   std::string summary_file;              // JSON written at exit: steps, collisions, path, times
 };
 NodeConfig default_node_config();
