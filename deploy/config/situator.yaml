@@ -7,6 +7,7 @@
 
 threshold: 0.15  # per-unit |p - p-hat| below which a prediction is good (paper: 0.15)
 successes: 2  # good predictions in succession to be situated (paper: 2)
+hypotheses: 1  # contexts followed at once while not situated: the carried one and fresh random draws; the first to predict `successes` times in a row is the situation (1: the paper's single context)
 context_lo: 0  # the random initial context is uniform in [lo, hi]
 context_hi: 1  # upper end of the random initial context
 seed: 1  # seeds the initial contexts

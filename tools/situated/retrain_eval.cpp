@@ -97,17 +97,20 @@ Evaluation evaluate(const std::vector<rnn::ForwardModel>& models, const std::vec
         break;
       }
       Eigen::VectorXd predicted = Eigen::VectorXd::Zero(P);
-      bool has_prediction = true;
+      bool has_prediction = true, own_rule = false;
       for (situator::Situator& s : members) {
         const situator::Observation o = s.observe(sequence[i].p, sequence[i].x);
         if (o.predicted) predicted += scale * *o.predicted;
         else has_prediction = false;
+        own_rule = o.situated;
       }
       if (has_prediction) {
         const double worst = (sequence[i].p - predicted).cwiseAbs().maxCoeff();
         streak = worst < cfg.situator.threshold ? streak + 1 : 0;
       }
-      if (streak >= cfg.situator.successes) {
+      // One member is judged by its own rule (the situator service's, which may follow several
+      // contexts); an ensemble by its mean prediction.
+      if (members.size() == 1 ? own_rule : streak >= cfg.situator.successes) {
         t.situated = true;
         t.steps = step;
         t.situated_at = i;

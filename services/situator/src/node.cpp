@@ -23,6 +23,9 @@ NodeConfig default_node_config() { return NodeConfig{}; }
 void declare(service::Params& p, NodeConfig& c) {
   p.add("threshold", &c.situator.threshold, "per-unit |p - p-hat| below which a prediction is good (paper: 0.15)");
   p.add("successes", &c.situator.successes, "good predictions in succession to be situated (paper: 2)");
+  p.add("hypotheses", &c.situator.hypotheses,
+        "contexts followed at once while not situated: the carried one and fresh random draws; the first to predict "
+        "`successes` times in a row is the situation (1: the paper's single context)");
   p.add("context_lo", &c.situator.context_lo, "the random initial context is uniform in [lo, hi]");
   p.add("context_hi", &c.situator.context_hi, "upper end of the random initial context");
   p.add("seed", &c.situator.seed, "seeds the initial contexts");

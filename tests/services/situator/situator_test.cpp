@@ -96,3 +96,68 @@ TEST(Situator, RejectsWrongSizesAndBadConfig) {
   cfg.successes = 0;
   EXPECT_THROW(sit::Situator(model(), cfg), std::invalid_argument);
 }
+
+namespace {
+// The k-th context a situator seeded with `seed` draws (k = 0: the one it starts from).
+Eigen::VectorXd drawn_context(uint64_t seed, int k, Eigen::Index units) {
+  situated::Rng rng(seed);
+  Eigen::VectorXd c(units);
+  for (int j = 0; j <= k; ++j)
+    for (Eigen::Index i = 0; i < units; ++i) c[i] = rng.uniform(0.0, 1.0);
+  return c;
+}
+}  // namespace
+
+// With several hypotheses, the context that explains the inputs is the situation though the
+// one carried from the start does not: the travel here is the model's own from the second draw,
+// and the threshold so tight that only its own context predicts it.
+TEST(Situator, AnotherHypothesisCanBeTheSituation) {
+  auto cfg = sit::default_situator_config();
+  cfg.threshold = 1e-9;
+  sit::Situator single(model(), cfg);
+  cfg.hypotheses = 2;
+  sit::Situator s(model(), cfg);
+  EXPECT_EQ(s.followed(), 2u);
+  const Eigen::VectorXd second = drawn_context(cfg.seed, 1, s.model().sizes().c);
+  const Sequence seq = generate(s.model(), second, 6);
+  sit::Observation o, one;
+  for (int k = 0; k < 3; ++k) {
+    o = s.observe(seq.p[static_cast<size_t>(k)], seq.x[static_cast<size_t>(k)]);
+    one = single.observe(seq.p[static_cast<size_t>(k)], seq.x[static_cast<size_t>(k)]);
+  }
+  EXPECT_FALSE(one.situated) << "the first draw alone must not explain this travel, or the test shows nothing";
+  EXPECT_TRUE(o.situated);
+  EXPECT_EQ(o.steps, 3);
+  EXPECT_EQ(s.followed(), 1u);  // the others dropped
+  // Its context is the travel's: the lookahead continues the travel exactly.
+  const rnn::Rollout r = s.lookahead({seq.x[2], seq.x[3]});
+  EXPECT_LT((r.p.col(0) - seq.p[3]).cwiseAbs().maxCoeff(), 1e-12);
+  EXPECT_LT((r.p.col(1) - seq.p[4]).cwiseAbs().maxCoeff(), 1e-12);
+}
+
+// Losing the situation brings fresh contexts beside the carried one; the reported prediction
+// is the carried one's until another has predicted better.
+TEST(Situator, LosingTheSituationAddsFreshHypotheses) {
+  auto cfg = sit::default_situator_config();
+  cfg.hypotheses = 3;
+  sit::Situator s(model(), cfg);
+  const Sequence seq = generate(s.model(), s.context(), 8);
+  for (int k = 0; k < 4; ++k) s.observe(seq.p[static_cast<size_t>(k)], seq.x[static_cast<size_t>(k)]);
+  ASSERT_TRUE(s.situated());
+  EXPECT_EQ(s.followed(), 1u);
+  const Eigen::VectorXd carried_prediction = s.lookahead({seq.x[3]}).p.col(0);  // p-hat_4
+  const Eigen::VectorXd wrong = Eigen::VectorXd::Constant(5, 0.95) - seq.p[4];
+  const sit::Observation o = s.observe(wrong, seq.x[4]);
+  EXPECT_FALSE(o.situated);
+  EXPECT_EQ(o.steps, 1);
+  EXPECT_EQ(s.followed(), 3u);
+  ASSERT_TRUE(o.predicted.has_value());
+  EXPECT_LT((*o.predicted - carried_prediction).cwiseAbs().maxCoeff(), 1e-12);
+}
+
+TEST(Situator, OneHypothesisIsThePapersSituator) {
+  auto cfg = sit::default_situator_config();
+  EXPECT_EQ(cfg.hypotheses, 1);
+  cfg.hypotheses = 0;
+  EXPECT_THROW(sit::Situator(model(), cfg), std::invalid_argument);
+}

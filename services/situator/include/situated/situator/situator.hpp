@@ -19,6 +19,13 @@ namespace situated::situator {
 struct SituatorConfig {
   double threshold = 0.15;     // per-unit |p - p-hat| below which a prediction is good (paper: 0.15)
   int successes = 2;           // good predictions in succession to be situated (paper: twice)
+  // Contexts followed at once while not situated (beyond the paper, which follows one): the one
+  // carried from the last step and hypotheses - 1 fresh random draws, made at a restart and when
+  // the situation is lost. Each predicts the next input from its own context; the first whose
+  // predictions are good `successes` times in a row is the situation, and the others are
+  // dropped. The prediction reported meanwhile is the one of the context that has predicted
+  // best so far, chosen before the input it predicts arrives. 1: the paper's single context.
+  int hypotheses = 1;
   double context_lo = 0.0;     // the random initial context is uniform in [lo, hi]
   double context_hi = 1.0;
   uint64_t seed = 1;           // seeds the initial context
@@ -49,21 +56,31 @@ class Situator {
   rnn::Rollout lookahead(const std::vector<double>& program) const;
 
   bool situated() const { return situated_; }
-  const Eigen::VectorXd& context() const { return c_; }
+  const Eigen::VectorXd& context() const { return h_[lead_].c; }
+  size_t followed() const { return h_.size(); }  // contexts followed now (1 while situated)
   const rnn::ForwardModel& model() const { return model_; }
   bool has_state() const { return have_p_; }
 
  private:
+  // One context followed in open loop.
+  struct Hypothesis {
+    Eigen::VectorXd c;          // c_n
+    Eigen::VectorXd predicted;  // p-hat_{n+1} (empty: none made yet)
+    Eigen::VectorXd c_next;     // c_{n+1}
+    int streak = 0;             // good predictions in a row
+    double last_error = 0.0;    // largest unit error of its last prediction
+  };
+  Hypothesis fresh();           // a random context with no prediction yet
+  size_t best() const;          // the hypothesis that has predicted best so far
+
   rnn::ForwardModel model_;
   SituatorConfig cfg_;
   Rng rng_;
-  Eigen::VectorXd c_;           // c_n
+  std::vector<Hypothesis> h_;   // the contexts followed; one while situated
+  size_t lead_ = 0;             // whose prediction and context are reported
   Eigen::VectorXd p_;           // p_n of the last observation
-  Eigen::VectorXd predicted_;   // p-hat_{n+1}
-  Eigen::VectorXd c_next_;      // c_{n+1}
   bool have_p_ = false;
   bool situated_ = false;
-  int streak_ = 0;
   int steps_ = 0;
 };
 
