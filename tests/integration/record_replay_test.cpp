@@ -182,8 +182,8 @@ Published record(const fs::path& out, const fs::path& file, dds_domainid_t domai
                                   "--namespace", ns, "--lockstep", "/scan", "/branch_event", "/goal"});
   EXPECT_TRUE(pub.wait_for_readers()) << read_file(out / "record.log");
   const Published published = publish(pub);
-  // Every sample is acknowledged, so it is in the recorder's reader; give it a moment to take.
-  std::this_thread::sleep_for(300ms);
+  // Every sample is acknowledged, so it is in the recorder's reader, which takes what it holds
+  // before it closes the file on SIGTERM.
   EXPECT_EQ(recorder.stop(), 0) << read_file(out / "record.log");
   return published;
 }
@@ -325,11 +325,11 @@ TEST(RecordReplayBadInput, TruncatedOrCorruptFileIsRefusedNamingTheFileAndPublis
       EXPECT_NE(err.find("offset"), std::string::npos) << err;
     }
   }
-  std::this_thread::sleep_for(500ms);
   sub.take();
   EXPECT_EQ(sub.total(), 0u) << "a bad file publishes nothing";
 
-  // The good file, for contrast, does reach the same readers.
+  // The good file, for contrast, does reach the same readers: exactly its messages, so nothing a
+  // bad file might have sent late is among them either.
   auto replay = start_situated(out, "good.log", {"replay", good.string(), "--domain", std::to_string(kDomain),
                                                  "--fast", "--lockstep", "--wait-timeout", "20"});
   ASSERT_EQ(replay.wait(kExitTimeout).value_or(-1), 0) << read_file(out / "good.log");

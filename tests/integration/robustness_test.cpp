@@ -3,6 +3,7 @@
 // recorder of true poses. Domains 40, 41 and 86.
 #include <gtest/gtest.h>
 
+#include <algorithm>
 #include <chrono>
 #include <cmath>
 #include <filesystem>
@@ -10,6 +11,8 @@
 #include <limits>
 #include <optional>
 #include <thread>
+#include <utility>
+#include <vector>
 
 #include "situated/dds/dds.hpp"
 #include "situated/launch/process.hpp"
@@ -153,19 +156,26 @@ TEST(BadMessages, ServicesLogAndDropThem) {
     });
   }
   EXPECT_TRUE(got) << "no profile after bad input:\n" << read_file(out / "sensor_driver.log");
-  std::this_thread::sleep_for(300ms);
+  // Every bad message logged as dropped, and both services still running after that.
+  const std::vector<std::pair<std::string, std::string>> drops{
+      {"sensor_driver.log", "dropped a scan: ranges is empty"},
+      {"sensor_driver.log", "dropped a scan: angle_min/angle_increment"},
+      {"branch_detector.log", "dropped a range profile: profile/ranges empty or of different sizes"},
+      {"branch_detector.log", "dropped a range profile: NaN or inf"},
+      {"branch_detector.log", "dropped a range profile: maxima index out of range"},
+      {"branch_detector.log", "dropped an odometry message"}};
+  auto all_logged = [&] {
+    return std::all_of(drops.begin(), drops.end(), [&](const auto& d) {
+      return read_file(out / d.first).find(d.second) != std::string::npos;
+    });
+  };
+  for (const auto until = std::chrono::steady_clock::now() + 10s; !all_logged() && std::chrono::steady_clock::now() < until;)
+    std::this_thread::sleep_for(20ms);
   EXPECT_TRUE(driver.running());
   EXPECT_TRUE(detector.running());
   EXPECT_EQ(driver.stop(), 0);
   EXPECT_EQ(detector.stop(), 0);
-  const std::string dlog = read_file(out / "sensor_driver.log");
-  EXPECT_NE(dlog.find("dropped a scan: ranges is empty"), std::string::npos) << dlog;
-  EXPECT_NE(dlog.find("dropped a scan: angle_min/angle_increment"), std::string::npos) << dlog;
-  const std::string blog = read_file(out / "branch_detector.log");
-  EXPECT_NE(blog.find("dropped a range profile: profile/ranges empty or of different sizes"), std::string::npos) << blog;
-  EXPECT_NE(blog.find("dropped a range profile: NaN or inf"), std::string::npos) << blog;
-  EXPECT_NE(blog.find("dropped a range profile: maxima index out of range"), std::string::npos) << blog;
-  EXPECT_NE(blog.find("dropped an odometry message"), std::string::npos) << blog;
+  for (const auto& [log, line] : drops) EXPECT_NE(read_file(out / log).find(line), std::string::npos) << read_file(out / log);
 }
 
 // A lock-step simulator with wait_truth_subscribers holds its first scan until that many readers
