@@ -155,5 +155,7 @@ add_test(NAME analysis.OracleMspe COMMAND /usr/bin/python3 ${CMAKE_CURRENT_SOURC
 add_test(NAME analysis.GoalKinds COMMAND /usr/bin/python3 ${CMAKE_CURRENT_SOURCE_DIR}/tools/analysis/goal_kinds_test.py)
 # tools/analysis/lookahead_errors.py on a synthetic retrain.json (lookahead error by how often a move was trained).
 add_test(NAME analysis.LookaheadErrors COMMAND /usr/bin/python3 ${CMAKE_CURRENT_SOURCE_DIR}/tools/analysis/lookahead_errors_test.py)
+# tools/analysis/uncertain_pairs.py on synthetic probe events (where a (node, decision) splits).
+add_test(NAME analysis.UncertainPairs COMMAND /usr/bin/python3 ${CMAKE_CURRENT_SOURCE_DIR}/tools/analysis/uncertain_pairs_test.py)
 # tools/plots/report_plot.py: Table 1 figures of recipes and of labelled sweeps.
 add_test(NAME plots.ReportPlot COMMAND /usr/bin/python3 ${CMAKE_CURRENT_SOURCE_DIR}/tools/plots/report_plot_test.py)

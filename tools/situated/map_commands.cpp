@@ -139,7 +139,7 @@ int run_map_graph(MapGraphOptions o) {
     nlohmann::json ev = nlohmann::json::array();
     for (const graph::ProbeEvent& e : r.events)
       ev.push_back({{"x", e.pose.x}, {"y", e.pose.y}, {"yaw", e.pose.yaw}, {"kind", graph::to_string(e.kind)}, {"node", e.node},
-                    {"from_event", e.from_event}, {"decision", e.decision}});
+                    {"from_event", e.from_event}, {"decision", e.decision}, {"focus", e.focus}});
     std::ofstream f(o.events_path);
     if (!f) throw std::runtime_error("cannot write " + o.events_path);
     f << ev.dump() << "\n";
@@ -327,7 +327,7 @@ void add_map_graph_command(CLI::App& map) {
   c->add_option("--workspace", o->workspace, "workspace name (deploy/workspaces) or path (.yaml map_server, .txtpb)")->required();
   c->add_option("--out", o->out, "graph.json to write")->capture_default_str();
   c->add_option("--plot", o->plot, "also draw the map and the graph into this PNG");
-  c->add_option("--events-out", o->events_path, "also write every probed event (pose, kind, node) as JSON");
+  c->add_option("--events-out", o->events_path, "also write every probed event as JSON: pose, kind, node, the event and decision that led to it and the focus (rad) that decision left (tools/analysis/uncertain_pairs.py reads it)");
   c->add_option("--seed", p.seed, "seed of the start poses and the random decisions")->capture_default_str();
   c->add_option("--starts", p.starts, "start poses: the workspace's own + seeded free poses")->capture_default_str();
   c->add_option("--start-clearance", p.start_clearance, "m, clearance of a seeded start pose")->capture_default_str();

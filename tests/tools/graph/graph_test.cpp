@@ -410,6 +410,15 @@ void check_RecordedEventsLocateToTheirNode(const Probed& p) {
     EXPECT_EQ(p.result.graph.locate(e.pose), e.node);  // the kind is not needed to tell them apart
   }
   EXPECT_EQ(p.result.graph.locate({100.0, 100.0, 0.0}), std::nullopt);
+  // The focus a trial's decision left is a direction within the profile's arc (80 degrees each
+  // side); transfers to a side branch make some of them far off the heading.
+  int off_heading = 0;
+  for (const ProbeEvent& e : p.result.events) {
+    if (e.from_event < 0) continue;
+    EXPECT_TRUE(std::isfinite(e.focus) && std::abs(e.focus) <= 1.4) << e.focus;
+    off_heading += std::abs(e.focus) > 0.5 ? 1 : 0;
+  }
+  EXPECT_GT(off_heading, 0);
 }
 
 void check_ShortestRoutesMatchBruteForce(const Probed& p) {

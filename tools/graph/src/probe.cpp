@@ -134,6 +134,7 @@ struct Visit {
   int node = -1;
   std::array<int, 2> trials_from{0, 0};  // trials started here, per decision
   std::optional<ChainState> before;
+  double focus_after = 0.0;  // rad, robot frame: the focus after the wandering decision taken here
 };
 
 struct Trial {
@@ -142,6 +143,7 @@ struct Trial {
   int to = -1;        // visit, -1: stuck
   double distance = 0.0;
   std::vector<Point> trail;
+  double focus = 0.0;  // rad, robot frame at `from`: the focus after its decision
 };
 
 struct Centre {
@@ -233,8 +235,10 @@ class Prober {
         if (!e) break;
         if (k < cfg_.warmup_events) continue;
         const int v = add_visit(*e);
+        visits_[static_cast<size_t>(v)].focus_after = chain.state().detector.focus_angle();
         ++stats_.wander_events;
-        if (prev >= 0) add_trial(prev, prev_decision, v, e->path - prev_path, std::move(trail));
+        if (prev >= 0)
+          add_trial(prev, prev_decision, v, e->path - prev_path, std::move(trail), visits_[static_cast<size_t>(prev)].focus_after);
         prev = v;
         prev_decision = e->event.kind == branch_detector::EventKind::Terminal ? 0 : e->event.decision;
         prev_path = e->path;
@@ -263,9 +267,9 @@ class Prober {
     return static_cast<int>(visits_.size()) - 1;
   }
 
-  void add_trial(int from, int decision, int to, double distance, std::vector<Point> trail) {
+  void add_trial(int from, int decision, int to, double distance, std::vector<Point> trail, double focus) {
     visits_[static_cast<size_t>(from)].trials_from[static_cast<size_t>(decision)]++;
-    trials_.push_back({from, decision, to, distance, std::move(trail)});
+    trials_.push_back({from, decision, to, distance, std::move(trail), focus});
   }
 
   int live_nodes() const {
@@ -439,17 +443,19 @@ class Prober {
         (e0->event.kind == branch_detector::EventKind::Terminal) != (saved_kind == NodeKind::Terminal))
       ++stats_.replay_mismatches;
     trail.clear();
+    const double focus = chain.state().detector.focus_angle();  // where the forced decision sent it
     std::optional<ChainEvent> e1;
     if (e0) e1 = chain.run_to_event(cfg_.max_scans_per_event, true, &trail);
     stats_.scans += chain.scans();
     count_collisions(chain);
     if (!e1) {
       ++stats_.stuck_trials;
-      add_trial(from, decision, -1, 0.0, std::move(trail));
+      add_trial(from, decision, -1, 0.0, std::move(trail), focus);
       return;
     }
     const int to = add_visit(*e1);
-    add_trial(from, decision, to, e1->path - e0->path, std::move(trail));
+    visits_[static_cast<size_t>(to)].focus_after = chain.state().detector.focus_angle();
+    add_trial(from, decision, to, e1->path - e0->path, std::move(trail), focus);
   }
 
   ProbeResult build(const std::string& name) {
@@ -588,6 +594,7 @@ class Prober {
       if (t.to >= 0) {
         r.events[static_cast<size_t>(t.to)].from_event = t.from;
         r.events[static_cast<size_t>(t.to)].decision = t.decision;
+        r.events[static_cast<size_t>(t.to)].focus = t.focus;
       }
     for (const Visit& v : visits_) {
       const std::optional<int> at = g.locate(v.pose, v.kind);

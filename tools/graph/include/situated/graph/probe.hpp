@@ -129,6 +129,7 @@ struct ProbeEvent {
   int node = 0;
   int from_event = -1;   // the event whose (node, decision) trial led here; -1 for a first event
   int decision = 0;      // that trial's decision
+  double focus = 0.0;    // rad, robot frame at that event: the focus its decision left (0 at a terminal's turn)
 };
 
 struct ProbeResult {
