@@ -17,6 +17,7 @@
 #include "situated/dds/dds.hpp"
 #include "situated/launch/process.hpp"
 #include "situated/msgs/borrow.hpp"
+#include "situated/msgs/stamp.hpp"
 #include "situated/msgs/topics.hpp"
 #include "situated/msgs/types.hpp"
 #include "support.hpp"
@@ -210,10 +211,10 @@ TEST(LockStepStart, FirstScanWaitsForTheTruthReader) {
   const auto deadline = std::chrono::steady_clock::now() + 10s;
   while ((!first_truth || !first_scan) && std::chrono::steady_clock::now() < deadline) {
     truth.take_each([&](const msgs::Odometry& m) {
-      if (!first_truth) first_truth = m.header.stamp.sec + 1e-9 * m.header.stamp.nanosec;
+      if (!first_truth) first_truth = msgs::from_stamp(m.header.stamp);
     });
     scans.take_each([&](const msgs::LaserScan& m) {
-      if (!first_scan) first_scan = m.header.stamp.sec + 1e-9 * m.header.stamp.nanosec;
+      if (!first_scan) first_scan = msgs::from_stamp(m.header.stamp);
     });
     std::this_thread::sleep_for(10ms);
   }

@@ -2,6 +2,7 @@
 
 #include <stdexcept>
 #include <string>
+#include <utility>
 
 namespace situated::situator {
 
@@ -74,7 +75,8 @@ Observation Situator::observe(const Eigen::Ref<const Eigen::VectorXd>& p, double
     lead_ = best();
     if (!situated_ && h_[lead_].streak >= cfg_.successes) {
       situated_ = true;
-      h_ = {std::move(h_[lead_])};
+      if (lead_ != 0) std::swap(h_.front(), h_[lead_]);  // the situation alone is followed on
+      h_.resize(1);
       lead_ = 0;
     }
   }

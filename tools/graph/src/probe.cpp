@@ -134,7 +134,7 @@ struct Visit {
   int node = -1;
   std::array<int, 2> trials_from{0, 0};  // trials started here, per decision
   std::optional<ChainState> before;
-  double focus_after = 0.0;  // rad, robot frame: the focus after the wandering decision taken here
+  double focus_after = 0.0;  // rad, robot frame: the focus after the wandering decision taken here (wander only)
 };
 
 struct Trial {
@@ -454,7 +454,6 @@ class Prober {
       return;
     }
     const int to = add_visit(*e1);
-    visits_[static_cast<size_t>(to)].focus_after = chain.state().detector.focus_angle();
     add_trial(from, decision, to, e1->path - e0->path, std::move(trail), focus);
   }
 
