@@ -11,6 +11,7 @@ option(SITUATED_WERROR "Treat warnings as errors (on in CI)" OFF)
 option(SITUATED_SANITIZE "Build with AddressSanitizer and UBSan" OFF)
 option(SITUATED_BUILD_TESTS "Build the tests" ON)
 option(SITUATED_BUILD_BENCH "Build the benchmarks" ON)
+option(SITUATED_FUZZ "Link the fuzz targets with libFuzzer (clang only: the fuzz preset)" OFF)
 
 # Every executable lands in build/<preset>/bin/.
 set(CMAKE_RUNTIME_OUTPUT_DIRECTORY ${CMAKE_BINARY_DIR}/bin)
@@ -24,6 +25,11 @@ target_compile_options(situated_warnings INTERFACE -Wall -Wextra -Wpedantic -Wsh
   $<$<AND:$<CXX_COMPILER_ID:GNU>,$<VERSION_LESS:$<CXX_COMPILER_VERSION>,13>>:-Wno-restrict>)
 if(SITUATED_SANITIZE)
   add_compile_options(-fsanitize=address,undefined -fno-omit-frame-pointer -fno-sanitize-recover=undefined)
+  add_link_options(-fsanitize=address,undefined)
+endif()
+if(SITUATED_FUZZ)
+  # Coverage for libFuzzer everywhere, the sanitizers to turn a bad access into a finding.
+  add_compile_options(-fsanitize=fuzzer-no-link,address,undefined -fno-omit-frame-pointer -fno-sanitize-recover=undefined)
   add_link_options(-fsanitize=address,undefined)
 endif()
 

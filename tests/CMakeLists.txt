@@ -37,6 +37,7 @@ function(situated_add_integration_test name)
   endif()
 endfunction()
 
+add_subdirectory(fuzz)
 add_subdirectory(common/geometry)
 add_subdirectory(common/workspace)
 add_subdirectory(common/dds)

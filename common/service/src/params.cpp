@@ -70,7 +70,12 @@ void Params::add(const std::string& name, std::string* f, const std::string& hel
 
 void Params::load_node(const YAML::Node& node, const std::string& prefix, const std::string& file) {
   for (const auto& kv : node) {
-    const std::string key = prefix + kv.first.as<std::string>();
+    if (!kv.first.IsScalar()) {
+      const std::string where = prefix.empty() ? "at the top" : "under '" + prefix.substr(0, prefix.size() - 1) + "'";
+      throw ConfigError(file + ": line " + std::to_string(kv.first.Mark().line + 1) + ": a key " + where +
+                        " is not a parameter name (a list or a map used as a key)");
+    }
+    const std::string key = prefix + kv.first.Scalar();
     const YAML::Node& v = kv.second;
     if (v.IsMap()) {
       load_node(v, key + ".", file);

@@ -148,7 +148,6 @@ MapImage read_pnm(const std::string& path, const std::vector<unsigned char>& byt
   img.channels = channels;
   img.has_alpha = false;
   const std::size_t count = static_cast<std::size_t>(pixels) * static_cast<std::size_t>(channels);
-  img.samples.resize(count);
 
   // Samples scale to the quantum as GraphicsMagick's PNM reader does: round(v * MaxRGB / maxval).
   auto to_quantum = [maxval](std::uint32_t v) {
@@ -170,6 +169,7 @@ MapImage read_pnm(const std::string& path, const std::vector<unsigned char>& byt
                            std::to_string(img.height) + " needs " + std::to_string(need) +
                            " bytes after the header, the file has " + std::to_string(have));
     }
+    img.samples.resize(count);  // only now: the header's size is backed by the file's bytes
     const unsigned char* p = bytes.data() + r.pos_;
     for (std::size_t k = 0; k < count; ++k) {
       std::uint32_t v = bytes_per_sample == 1 ? p[k] : (static_cast<std::uint32_t>(p[2 * k]) << 8) | p[2 * k + 1];
@@ -181,7 +181,9 @@ MapImage read_pnm(const std::string& path, const std::vector<unsigned char>& byt
     }
     return img;
   }
-  // ASCII raster: whitespace-separated decimal samples.
+  // ASCII raster: whitespace-separated decimal samples, at least two bytes each but the last, so
+  // memory grows with the samples the file really has, not with what its header claims.
+  img.samples.reserve(std::min(count, (bytes.size() - r.pos_) / 2 + 1));
   for (std::size_t k = 0; k < count; ++k) {
     r.skip_space_and_comments();
     if (r.pos_ >= bytes.size()) {
@@ -201,7 +203,7 @@ MapImage read_pnm(const std::string& path, const std::vector<unsigned char>& byt
       throw WorkspaceError(path + ": pixel data: sample " + std::to_string(v) + " exceeds maxval " +
                            std::to_string(maxval));
     }
-    img.samples[k] = to_quantum(static_cast<std::uint32_t>(v));
+    img.samples.push_back(to_quantum(static_cast<std::uint32_t>(v)));
   }
   return img;
 }

@@ -51,7 +51,12 @@ StoredCodebook load_codebook(const std::string& path) {
   StoredCodebook c;
   c.codebook.shape.dims = static_cast<int>(m.dims());
   c.codebook.shape.side = static_cast<int>(m.side());
-  const int nodes = som::node_count(c.codebook.shape);
+  int nodes = 0;
+  try {
+    nodes = som::node_count(c.codebook.shape);
+  } catch (const std::invalid_argument& e) {
+    fail("side/dims", e.what());
+  }
   const size_t expect = static_cast<size_t>(nodes) * m.input_dim();
   if (static_cast<size_t>(m.weights_size()) != expect)
     fail("weights", "has " + std::to_string(m.weights_size()) + " values, side^dims * input_dim = " + std::to_string(expect));

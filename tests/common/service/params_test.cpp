@@ -66,6 +66,11 @@ TEST(Params, YamlNestedAndDottedKeysAndErrorsNameTheFile) {
   EXPECT_NE(e.find("robot.wheels"), std::string::npos) << e;
   EXPECT_NE(error_of([&] { p.load_yaml_file("/nonexistent/situated.yaml"); }).find("/nonexistent/situated.yaml"),
             std::string::npos);
+  // A list or a map used as a key is named by its line, not thrown as a YAML conversion.
+  const std::string odd = write("odd.yaml", "robot:\n  radius: 0.3\n  ? [a, b]\n  : 1\n");
+  const std::string k = error_of([&] { p.load_yaml_file(odd); });
+  EXPECT_NE(k.find(odd + ": line 3"), std::string::npos) << k;
+  EXPECT_NE(k.find("under 'robot'"), std::string::npos) << k;
 }
 
 TEST(Params, PrintedConfigReadsBack) {

@@ -277,6 +277,9 @@ TEST(WorkspaceMapErrors, ImageData) {
       {"maxval too big", "P5\n3 2\n70000\n", {"bad PGM header", "field `maxval`"}},
       {"truncated P5", "P5\n3 2\n255\n\x01\x02\x03", {"truncated pixel data", "6 bytes", "has 3"}},
       {"truncated P2", "P2\n3 2\n255\n1 2 3 4\n", {"truncated pixel data", "6 samples", "has 4"}},
+      // The header alone claims 1.8 G pixels: named as truncated, with no allocation of that size.
+      {"P2 header too big for its data", "P2\n36 50999999\n15\n7 1\n", {"truncated pixel data", "1835999964 samples", "has 2"}},
+      {"P5 header too big for its data", "P5\n46340 46340\n255\n\x01", {"truncated pixel data", "has 1"}},
       {"P2 over maxval", "P2\n2 1\n15\n1 16\n", {"exceeds maxval"}},
       {"P2 junk", "P2\n2 1\n255\n1 x\n", {"not a number"}},
       {"not an image", "GIF89a....", {"unsupported image format"}},

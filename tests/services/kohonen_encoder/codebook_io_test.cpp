@@ -97,5 +97,12 @@ TEST(CodebookIo, TruncatedCorruptAndInconsistentFilesAreNamed) {
   write_proto(p, m);
   EXPECT_NE(error_of(p).find("field 'dims'"), std::string::npos);
 
+  m.set_dims(4);  // 38^4 nodes: each of side and dims in range, the lattice too large
+  m.set_side(38);
+  write_proto(p, m);
+  e = error_of(p);
+  EXPECT_NE(e.find("field 'side/dims'"), std::string::npos) << e;
+  EXPECT_NE(e.find("exceeds"), std::string::npos) << e;
+
   EXPECT_NE(error_of(temp("missing.bin")).find("missing.bin"), std::string::npos);
 }
