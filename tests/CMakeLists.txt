@@ -70,6 +70,11 @@ situated_add_integration_test(integration_wander_test SOURCES integration/wander
   add_dependencies(service_docs_test world_simulator sensor_driver branch_detector kohonen_encoder model_trainer situator chaotic_planner)
   gtest_discover_tests(service_docs_test DISCOVERY_TIMEOUT 30)
 
+# Faults: services killed in the middle of their work (DDS domain 87).
+situated_add_integration_test(integration_fault_test SOURCES integration/fault_test.cpp TIMEOUT 400
+  LIBS situated_msgs situated_dds situated_launch model_trainer_io model_trainer_ckpt
+  DEPENDS model_trainer)
+
 situated_add_integration_test(integration_robustness_test SOURCES integration/robustness_test.cpp TIMEOUT 120
   LIBS situated_msgs situated_dds situated_launch
   DEPENDS world_simulator sensor_driver branch_detector)
@@ -91,6 +96,7 @@ situated_add_test(view_protocol_test SOURCES tools/view/protocol_test.cpp tools/
 situated_add_test(goal_point_test SOURCES tools/situated/goal_point_test.cpp LIBS situated_goal_point nlohmann_json::nlohmann_json)
 situated_add_test(attractor_eval_test SOURCES tools/situated/attractor_eval_test.cpp LIBS situated_attractor_eval situated_core)
 situated_add_test(training_test SOURCES services/model_trainer/training_test.cpp LIBS model_trainer_kernel model_trainer_ckpt)
+situated_add_test(training_queue_test SOURCES services/model_trainer/queue_test.cpp LIBS model_trainer_kernel)
 
 situated_add_integration_test(integration_learn_test SOURCES integration/learn_test.cpp TIMEOUT 400
   LIBS situated_msgs situated_dds situated_launch situated_rnn nlohmann_json::nlohmann_json

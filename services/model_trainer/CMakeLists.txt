@@ -1,4 +1,4 @@
-situated_add_service(model_trainer KERNEL src/training.cpp NODE src/node.cpp KERNEL_LIBS situated_rnn
+situated_add_service(model_trainer KERNEL src/training.cpp src/queue.cpp NODE src/node.cpp KERNEL_LIBS situated_rnn
   NODE_LIBS model_trainer_io model_trainer_ckpt nlohmann_json::nlohmann_json)
 # Dataset and checkpoint files: protobuf at the edge, apart from the kernel.
 add_library(model_trainer_io STATIC src/dataset_io.cpp)

@@ -25,6 +25,8 @@ void save_checkpoint(const std::string& path, const Checkpoint& c) {
   m.set_restarts(c.restarts);
   m.set_train_seconds(c.train_seconds);
   m.set_request_id(c.request_id);
+  m.set_last_request_id(c.last_request.id);
+  m.set_last_request_samples(c.last_request.samples);
   m.set_mse_per_output_unit(c.mse_per_output_unit);
   m.set_samples(c.samples);
   m.set_seed(c.seed);
@@ -77,6 +79,7 @@ Checkpoint load_checkpoint(const std::string& path) {
   c.restarts = m.restarts();
   c.train_seconds = m.train_seconds();
   c.request_id = m.request_id();
+  c.last_request = {m.last_request_id(), m.last_request_samples()};
   c.mse_per_output_unit = m.mse_per_output_unit();
   c.samples = m.samples();
   c.seed = m.seed();

@@ -7,7 +7,6 @@
 #include <chrono>
 #include <cmath>
 #include <condition_variable>
-#include <deque>
 #include <filesystem>
 #include <fstream>
 #include <mutex>
@@ -96,13 +95,6 @@ int run(service::Context& ctx, const NodeConfig& cfg) {
   std::vector<SampleRecord> samples;
   std::unique_ptr<DatasetWriter> dataset;
   std::optional<Checkpoint> current;
-  std::set<size_t> done;           // sizes already trained at
-  struct Job {
-    size_t samples;
-    uint32_t request_id;           // 0: from train_at
-  };
-  std::deque<Job> jobs;            // trainings to run, in order
-  std::vector<Job> waiting;        // requests for more samples than there are yet
   uint32_t run_id = 0;
   int64_t last_seq = -1;
   uint64_t dropped = 0, duplicates = 0;
@@ -114,8 +106,6 @@ int run(service::Context& ctx, const NodeConfig& cfg) {
     dataset = std::make_unique<DatasetWriter>(path, static_cast<uint32_t>(cfg.sizes.p));
     if (dataset->torn_note()) ctx.log->warn("{}", *dataset->torn_note());
     if (fs::exists(dir / "model.ckpt")) current = load_checkpoint((dir / "model.ckpt").string());
-    for (size_t s : train_at)
-      if (s <= samples.size()) done.insert(s);
     if (!samples.empty()) {
       run_id = samples.back().run;
       last_seq = samples.back().seq;
@@ -144,6 +134,7 @@ int run(service::Context& ctx, const NodeConfig& cfg) {
     model_out.write(m);
   };
   if (current) publish(*current);
+  TrainingQueue queue(train_at, samples.size(), current ? current->last_request : RequestKey{});
 
   // Training on its own thread: the DDS delivery thread keeps accepting samples meanwhile.
   bool stopping = false;
@@ -151,10 +142,9 @@ int run(service::Context& ctx, const NodeConfig& cfg) {
   std::thread worker([&] {
     std::unique_lock<std::mutex> lock(mu);
     while (true) {
-      cv.wait(lock, [&] { return stopping || !jobs.empty(); });
+      cv.wait(lock, [&] { return stopping || queue.queued() > 0; });
       if (stopping) return;
-      const Job job = jobs.front();
-      jobs.pop_front();
+      const TrainingJob job = *queue.next();
       const size_t n = job.samples;
       rnn::Dataset data;
       data.p.resize(cfg.sizes.p, static_cast<Eigen::Index>(n));
@@ -178,6 +168,8 @@ int run(service::Context& ctx, const NodeConfig& cfg) {
       c.iterations = static_cast<uint64_t>(r.total_iterations);
       c.train_seconds = r.seconds;
       c.request_id = job.request_id;
+      queue.finished(job);
+      c.last_request = queue.last_request();
       c.restarts = static_cast<uint32_t>(r.runs - 1);
       c.mse_per_output_unit = r.best.mse_per_output_unit;
       c.samples = static_cast<uint32_t>(n);
@@ -202,30 +194,18 @@ int run(service::Context& ctx, const NodeConfig& cfg) {
     }
   });
 
-  // Requests wait until the dataset has the samples they ask for.
-  auto release_waiting = [&] {
-    for (auto it = waiting.begin(); it != waiting.end();) {
-      if (it->samples <= samples.size()) {
-        jobs.push_back(*it);
-        cv.notify_one();
-        it = waiting.erase(it);
-      } else {
-        ++it;
-      }
-    }
-  };
   dds::Reader<msgs::TrainRequest> requests(ctx.participant, ctx.topic(t::kTrainRequest), t::qos(t::kTrainRequest, ls));
   auto on_requests = [&] {
     std::lock_guard<std::mutex> lock(mu);
     requests.take_each([&](const msgs::TrainRequest& m) {
-      if (m.id == 0 || m.samples < 2) {
+      const RequestOutcome outcome = queue.request(m.id, m.samples);
+      if (outcome == RequestOutcome::kInvalid) {
         ++dropped;
-        ctx.log->warn("dropped train request {}: id must be > 0 and samples >= 2 (samples {})", m.id, m.samples);
+        ctx.log->warn("dropped train request {} ({} samples): {}", m.id, m.samples, to_string(outcome));
         return;
       }
-      ctx.log->info("train request {}: {} samples ({} now)", m.id, m.samples, samples.size());
-      waiting.push_back({m.samples, m.id});
-      release_waiting();
+      ctx.log->info("train request {}: {} samples ({} now): {}", m.id, m.samples, samples.size(), to_string(outcome));
+      if (outcome == RequestOutcome::kQueued) cv.notify_one();
     });
   };
   requests.on_data_available(on_requests);
@@ -260,12 +240,9 @@ int run(service::Context& ctx, const NodeConfig& cfg) {
       last_seq = m.seq;
       codebook_version = m.codebook_version;
       samples.push_back(std::move(s));
-      if (train_at.count(samples.size()) && !done.count(samples.size())) {
-        done.insert(samples.size());
-        jobs.push_back({samples.size(), 0});
-        cv.notify_one();
-      }
-      release_waiting();
+      const size_t queued = queue.queued();
+      queue.samples_now(samples.size());
+      if (queue.queued() > queued) cv.notify_one();
     });
   };
   in.on_data_available(on_inputs);

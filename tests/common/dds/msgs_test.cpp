@@ -53,7 +53,7 @@ TEST(MsgsTopics, RegistryHasEveryProjectTopicWithItsTypeAndQos) {
       {"/situation", &situated_msgs_msg_dds__Situation__desc, topics::QosClass::Event},
       {"/codebook", &situated_msgs_msg_dds__Codebook__desc, topics::QosClass::Latched},
       {"/model", &situated_msgs_msg_dds__Model__desc, topics::QosClass::Latched},
-      {"/train_request", &situated_msgs_msg_dds__TrainRequest__desc, topics::QosClass::Event},
+      {"/train_request", &situated_msgs_msg_dds__TrainRequest__desc, topics::QosClass::Latched},
       {"/situator_command", &situated_msgs_msg_dds__SituatorCommand__desc, topics::QosClass::Event},
       {"/detector_gate", &situated_msgs_msg_dds__DetectorGate__desc, topics::QosClass::Latched},
       {"/lookahead_request", &situated_msgs_msg_dds__LookaheadRequest__desc, topics::QosClass::Event},

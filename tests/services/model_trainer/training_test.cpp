@@ -67,6 +67,7 @@ TEST(Checkpoint, RoundTripAndNamedErrors) {
   c.restarts = 1;
   c.samples = 193;
   c.version = 3;
+  c.last_request = {7, 150};
   const fs::path p = temp("m.ckpt");
   mt::save_checkpoint(p.string(), c);
   const mt::Checkpoint r = mt::load_checkpoint(p.string());
@@ -74,6 +75,7 @@ TEST(Checkpoint, RoundTripAndNamedErrors) {
   EXPECT_EQ(r.c0, c.c0);
   EXPECT_EQ(r.sizes, c.sizes);
   EXPECT_EQ(r.version, 3u);
+  EXPECT_EQ(r.last_request, c.last_request);
   EXPECT_NO_THROW(mt::model_of(r));
 
   auto error_of = [&] {

@@ -84,7 +84,7 @@ inline constexpr std::tuple kRegistry{
     Spec<Situation>{kSituation, QosClass::Event},
     Spec<Codebook>{kCodebook, QosClass::Latched, 1},
     Spec<Model>{kModel, QosClass::Latched, 1},
-    Spec<TrainRequest>{kTrainRequest, QosClass::Event},
+    Spec<TrainRequest>{kTrainRequest, QosClass::Latched, 1},
     Spec<SituatorCommand>{kSituatorCommand, QosClass::Event},
     Spec<DetectorGate>{kDetectorGate, QosClass::Latched, 1},
     Spec<LookaheadRequest>{kLookaheadRequest, QosClass::Event},

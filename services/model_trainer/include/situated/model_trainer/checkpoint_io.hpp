@@ -6,6 +6,7 @@
 #include <stdexcept>
 #include <string>
 
+#include "situated/model_trainer/queue.hpp"
 #include "situated/rnn/model.hpp"
 
 namespace situated::model_trainer {
@@ -24,6 +25,7 @@ struct Checkpoint {
   uint32_t restarts = 0;           // runs - 1
   double train_seconds = 0.0;      // s, wall time of all runs
   uint32_t request_id = 0;         // the TrainRequest answered (0: train_at)
+  RequestKey last_request;         // the latest request answered by this model or an earlier one
   double mse_per_output_unit = 0.0;
   uint32_t samples = 0;
   uint64_t seed = 0;
