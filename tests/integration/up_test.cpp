@@ -72,7 +72,7 @@ TEST(Up, ScenarioServeRestartAndCleanStop) {
   auto up = start_situated(out, "up.log",
                            {"up", "--workspace", "t-maze", "--trials", "49", "--tests", "1", "--goals", "1", "--serve",
                             "-1", "--domain", std::to_string(kDomain), "--run-dir", run.string(), "--restart-backoff",
-                            "0.2", "--status-every", "0", "--view", "0",
+                            "0.2", "--hang-after", "5", "--status-every", "0", "--view", "0",
                             // supervision is under test, not the model: a short run keeps the ASan
                             // build, loaded by parallel tests, well inside the wait below
                             "--set", "model_trainer.train.iterations=3000"});
@@ -109,6 +109,20 @@ TEST(Up, ScenarioServeRestartAndCleanStop) {
   ASSERT_EQ(kill(situator, SIGKILL), 0);
   ASSERT_TRUE(wait_for([&] { return log().find("situator restarted") != std::string::npos; }, 30s)) << log();
   ASSERT_TRUE(wait_for([&] { const int p = pid_of(services_of(run), "situator"); return p > 0 && p != situator; }, 10s));
+
+  // A service that hangs (stopped: its heartbeat falls silent) is killed and started again. The
+  // trainer restarted receives the scenario's request again and knows it answered it.
+  const int trainer = pid_of(services_of(run), "model_trainer");
+  ASSERT_GT(trainer, 0);
+  ASSERT_EQ(kill(trainer, SIGSTOP), 0);
+  ASSERT_TRUE(wait_for([&] { return log().find("model_trainer hung (no heartbeat for") != std::string::npos; }, 60s))
+      << log();
+  ASSERT_TRUE(wait_for([&] { return log().find("model_trainer restarted") != std::string::npos; }, 30s)) << log();
+  ASSERT_TRUE(wait_for([&] { const int p = pid_of(services_of(run), "model_trainer"); return p > 0 && p != trainer; }, 10s));
+  EXPECT_TRUE(wait_for([&] {
+    return read_file(run / "logs" / "model_trainer.log").find("train request 1: 49 samples") != std::string::npos &&
+           read_file(run / "logs" / "model_trainer.log").find("answered already") != std::string::npos;
+  }, 30s)) << read_file(run / "logs" / "model_trainer.log");
 
   // It keeps serving goals: one of the robot's own events as a goal gets a plan.
   const json seq = json::parse(read_file(run / "sequence.json"));

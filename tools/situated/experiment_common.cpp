@@ -7,6 +7,7 @@
 #include "situated/service/params.hpp"
 #include "situated/world_simulator/node.hpp"
 
+#include <signal.h>
 #include <unistd.h>
 
 #include <algorithm>
@@ -130,6 +131,17 @@ std::string ServiceSet::failure() {
     }
   }
   return "";
+}
+
+bool ServiceSet::kill_hung(const std::string& name, pid_t pid, const std::string& why) {
+  for (Supervised& s : procs_) {
+    if (s.spec.name != name || !s.proc || s.proc->pid() != pid || !s.proc->running()) continue;
+    if (::kill(pid, SIGKILL) != 0) return false;
+    s.proc->wait(std::chrono::seconds(2));  // reaped: the next failure() restarts it, once
+    if (log_) log_(name + " hung (" + why + "): killed, pid " + std::to_string(pid));
+    return true;
+  }
+  return false;
 }
 
 bool ServiceSet::stop() {

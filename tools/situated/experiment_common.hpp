@@ -42,6 +42,10 @@ class ServiceSet {
   void supervise(const launch::RestartPolicy& policy, std::function<void(const std::string&)> log);
   // "" while all run (or wait for a restart); else which one exited and with what code.
   std::string failure();
+  // A supervised service that runs but is silent (`why`): killed by its PID, so that failure()
+  // restarts it. False if `pid` is not the running process of `name`.
+  bool kill_hung(const std::string& name, pid_t pid, const std::string& why);
+  const std::optional<launch::RestartPolicy>& policy() const { return policy_; }
   // Stops them in the reverse order of their start; returns true if all exited cleanly.
   bool stop();
   std::string log_dir() const { return log_dir_.string(); }

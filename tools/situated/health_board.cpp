@@ -35,7 +35,23 @@ bool HealthBoard::pump(int wait_ms, const std::function<void(const Entry&)>& on_
     seen_[e.instance] = e;
     if (news && on_change) on_change(e);
   });
+  forget_replaced();
   return changed;
+}
+
+void HealthBoard::forget_replaced() {
+  const double t = now();
+  auto started = [](const Entry& e) { return e.stamp - e.uptime; };
+  for (auto it = seen_.begin(); it != seen_.end();) {
+    const Entry& old = it->second;
+    const bool replaced = state_of(old, t) == "lost" &&
+                          std::any_of(seen_.begin(), seen_.end(), [&](const auto& kv) {
+                            const Entry& e = kv.second;
+                            return e.service == old.service && e.ns == old.ns && started(e) > started(old) &&
+                                   state_of(e, t) != "lost";
+                          });
+    it = replaced ? seen_.erase(it) : std::next(it);
+  }
 }
 
 std::string HealthBoard::state_of(const Entry& e, double now) {
@@ -58,6 +74,12 @@ const HealthBoard::Entry* HealthBoard::find(const std::string& service) const {
   for (const auto& [key, e] : seen_)
     if (e.service == service && e.state != msgs::health::kStopped && (best == nullptr || e.uptime < best->uptime)) best = &e;
   return best;
+}
+
+const HealthBoard::Entry* HealthBoard::find(const std::string& service, uint32_t pid) const {
+  for (const auto& [key, e] : seen_)
+    if (e.service == service && e.pid == pid && e.state != msgs::health::kStopped) return &e;
+  return nullptr;
 }
 
 void HealthBoard::keep_only(const std::vector<std::string>& services) {

@@ -64,6 +64,8 @@ class HealthBoard {
   }
   // The newest entry of a service that is not stopped (nullptr if none).
   const Entry* find(const std::string& service) const;
+  // The entry of the process `pid` of a service that is not stopped (nullptr if none).
+  const Entry* find(const std::string& service, uint32_t pid) const;
   // Keeps only the entries of these services (an empty list keeps all).
   void keep_only(const std::vector<std::string>& services);
   bool empty() const { return seen_.empty(); }
@@ -71,6 +73,9 @@ class HealthBoard {
   static double now();
 
  private:
+  // Drops a lost entry once a later instance of the same service and namespace reports: a
+  // restarted service is listed once.
+  void forget_replaced();
   std::optional<dds::Reader<msgs::Health>> in_;
   std::optional<dds::WaitSet> ws_;
   std::vector<std::string> only_;          // keep_only()

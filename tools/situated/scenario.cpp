@@ -54,6 +54,20 @@ std::string plan_line(const msgs::Plan& m) {
          " (" + std::to_string(static_cast<int>(m.plan_ms)) + " ms)";
 }
 
+// Services whose heartbeat stopped while their process runs (stopped by a signal, deadlocked)
+// are killed, so that the supervisor restarts them as it restarts a dead one.
+void kill_hung(ServiceSet& services, const HealthBoard& board) {
+  const std::optional<launch::RestartPolicy>& policy = services.policy();
+  if (!policy || policy->hang_after <= 0.0) return;
+  const double t = HealthBoard::now();
+  for (const ServiceSet::Member& m : services.members()) {
+    if (m.pid <= 0) continue;
+    const HealthBoard::Entry* e = board.find(m.name, static_cast<uint32_t>(m.pid));
+    if (e == nullptr || t - e->stamp <= policy->hang_after) continue;
+    services.kill_hung(m.name, m.pid, "no heartbeat for " + std::to_string(static_cast<int>(t - e->stamp)) + " s");
+  }
+}
+
 std::string joined(const std::vector<std::string>& v) {
   std::string out;
   for (const std::string& s : v) out += (out.empty() ? "" : ", ") + s;
@@ -200,6 +214,7 @@ int run_scenario(ScenarioOptions o, const std::optional<launch::RestartPolicy>& 
     if (launch::stop_requested()) throw StopRequested();
     if (!board) return;
     const bool changed = board->pump(kPumpWaitMs);
+    if (services != nullptr && !attach) kill_hung(*services, *board);
     if (!announced_ready && board->all_ready(names)) {
       announced_ready = true;
       write_members();

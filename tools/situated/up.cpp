@@ -27,6 +27,10 @@ void add_up_command(CLI::App& app) {
       ->capture_default_str();
   c->add_option("--restart-backoff", restart->initial_backoff, "s before the first restart (doubles, at most 30 s)")
       ->capture_default_str();
+  c->add_option("--hang-after", restart->hang_after,
+                "s without a heartbeat on /health after which a running service counts as hung: it is killed and "
+                "restarted (0: never)")
+      ->capture_default_str();
   c->add_option("--view", o->view_port,
                  "also start `situated view` on this port once the services run: the robot live in a browser at "
                  "http://127.0.0.1:PORT/ and in Foxglove (ws://127.0.0.1:PORT/); 0: any free port (see logs/view.log)")

@@ -18,6 +18,7 @@ void validate(const RestartPolicy& p) {
   require(std::isfinite(p.max_backoff) && p.max_backoff >= p.initial_backoff, "max_backoff", "must be >= initial_backoff");
   require(std::isfinite(p.stable_after) && p.stable_after > 0.0, "stable_after", "must be > 0 s");
   require(p.max_restarts >= 0, "max_restarts", "must be >= 0");
+  require(std::isfinite(p.hang_after) && p.hang_after >= 0.0, "hang_after", "must be >= 0 s");
 }
 
 RestartTracker::RestartTracker(const RestartPolicy& p) : policy_(p), backoff_(p.initial_backoff) { validate(policy_); }

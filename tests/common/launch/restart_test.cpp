@@ -58,4 +58,12 @@ TEST(RestartTracker, ZeroRestartsNeverRestartsAndBadPoliciesNameTheField) {
   } catch (const std::invalid_argument& e) {
     EXPECT_NE(std::string(e.what()).find("restart.factor"), std::string::npos) << e.what();
   }
+  p.factor = 2.0;
+  p.hang_after = -1.0;
+  try {
+    l::validate(p);
+    FAIL() << "expected a throw";
+  } catch (const std::invalid_argument& e) {
+    EXPECT_NE(std::string(e.what()).find("restart.hang_after"), std::string::npos) << e.what();
+  }
 }

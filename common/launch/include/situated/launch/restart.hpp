@@ -10,6 +10,8 @@ struct RestartPolicy {
   double max_backoff = 30.0;      // s, longest wait
   double stable_after = 60.0;     // s, a process that ran this long starts again from initial_backoff
   int max_restarts = 5;           // restarts in a row (without a stable run) before giving up; 0: never
+  double hang_after = 10.0;       // s without a heartbeat after which a running process counts as hung
+                                  // and is killed, then restarted as a dead one; 0: never
 };
 RestartPolicy default_restart_policy();
 void validate(const RestartPolicy& p);  // throws std::invalid_argument naming the field
