@@ -130,6 +130,11 @@ situated_add_integration_test(integration_recovery_test SOURCES integration/reco
 add_test(NAME DeployCompose.ConfigsAndCompose
   COMMAND bash ${SITUATED_SOURCE_DIR}/tests/deploy/compose_test.sh ${CMAKE_RUNTIME_OUTPUT_DIRECTORY} ${SITUATED_SOURCE_DIR})
 set_tests_properties(DeployCompose.ConfigsAndCompose PROPERTIES LABELS deploy TIMEOUT 60)
+# Three hosts in network namespaces made by the test (192.0.2.0/24, never routed out), a link cut
+# and restored during the scenario (DDS domain 89). Needs root: skipped elsewhere.
+add_test(NAME DeployNetns.ThreeHostsSurviveACutLink
+  COMMAND bash ${SITUATED_SOURCE_DIR}/tests/deploy/netns_test.sh ${CMAKE_RUNTIME_OUTPUT_DIRECTORY} ${SITUATED_SOURCE_DIR})
+set_tests_properties(DeployNetns.ThreeHostsSurviveACutLink PROPERTIES LABELS "deploy;e2e" TIMEOUT 300 SKIP_RETURN_CODE 77)
 
 # `situated experiment attractor` on checkpoints made by the test (no DDS), and once learning (DDS domain 65).
 situated_add_integration_test(integration_attractor_test SOURCES integration/attractor_test.cpp TIMEOUT 120

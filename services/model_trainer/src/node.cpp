@@ -97,7 +97,7 @@ int run(service::Context& ctx, const NodeConfig& cfg) {
   std::optional<Checkpoint> current;
   uint32_t run_id = 0;
   int64_t last_seq = -1;
-  uint64_t dropped = 0, duplicates = 0;
+  uint64_t dropped = 0, duplicates = 0, missing = 0;  // missing: sequence numbers skipped within a run
   const fs::path dir = cfg.state_dir;
   if (!cfg.state_dir.empty()) {
     fs::create_directories(dir);
@@ -227,6 +227,7 @@ int run(service::Context& ctx, const NodeConfig& cfg) {
           return;
         }
         ++run_id;
+        last_seq = -1;
       }
       s.run = run_id;
       try {
@@ -237,6 +238,7 @@ int run(service::Context& ctx, const NodeConfig& cfg) {
         ctx.log->warn("dropped: {}", e.what());
         return;
       }
+      missing += static_cast<uint64_t>(static_cast<int64_t>(m.seq) - last_seq - 1);  // 0 unless events were skipped
       last_seq = m.seq;
       codebook_version = m.codebook_version;
       samples.push_back(std::move(s));
@@ -257,7 +259,7 @@ int run(service::Context& ctx, const NodeConfig& cfg) {
   }
   cv.notify_one();
   worker.join();
-  ctx.log->info("{} samples, {} dropped, {} repeats ignored", samples.size(), dropped, duplicates);
+  ctx.log->info("{} samples, {} dropped, {} repeats ignored, {} missing", samples.size(), dropped, duplicates, missing);
   return 0;
 }
 
