@@ -11,6 +11,7 @@
 #                tools/mcap-check and tools/view-check, Chromium for the page test)
 #     --bench    the benchmark peers (libtorch-dev)
 #     --docker   a Docker engine for deploy/docker/check.sh (docker.io, debootstrap, docker-compose)
+#     --fuzz     clang and libFuzzer for tools/fuzz/run.sh
 set -euo pipefail
 
 BUILD=(
@@ -41,8 +42,9 @@ TEST=(
 )
 BENCH=(libtorch-dev)
 DOCKER=(docker.io debootstrap docker-compose)
+FUZZ=(clang)
 
-want_build=0 want_run=0 want_test=0 want_bench=0 want_docker=0 named=0
+want_build=0 want_run=0 want_test=0 want_bench=0 want_docker=0 want_fuzz=0 named=0
 for arg in "$@"; do
   case "$arg" in
     --build) want_build=1 named=1 ;;
@@ -50,8 +52,9 @@ for arg in "$@"; do
     --test) want_test=1 named=1 ;;
     --bench) want_bench=1 ;;
     --docker) want_docker=1 named=1 ;;
-    -h|--help) sed -n '2,12p' "$0" | sed 's/^# \{0,1\}//'; exit 0 ;;
-    *) echo "install-deps: unknown option '$arg' (--build, --run, --test, --bench, --docker, --help)" >&2; exit 2 ;;
+    --fuzz) want_fuzz=1 named=1 ;;
+    -h|--help) sed -n '2,14p' "$0" | sed 's/^# \{0,1\}//'; exit 0 ;;
+    *) echo "install-deps: unknown option '$arg' (--build, --run, --test, --bench, --docker, --fuzz, --help)" >&2; exit 2 ;;
   esac
 done
 if [[ $named -eq 0 ]]; then want_build=1 want_run=1 want_test=1; fi
@@ -62,6 +65,7 @@ PACKAGES=()
 [[ $want_test -eq 1 ]] && PACKAGES+=("${TEST[@]}")
 [[ $want_bench -eq 1 ]] && PACKAGES+=("${BENCH[@]}")
 [[ $want_docker -eq 1 ]] && PACKAGES+=("${DOCKER[@]}")
+[[ $want_fuzz -eq 1 ]] && PACKAGES+=("${FUZZ[@]}")
 
 SUDO=""
 if [[ $(id -u) -ne 0 ]]; then SUDO="sudo"; fi

@@ -70,8 +70,9 @@ situated_add_integration_test(integration_wander_test SOURCES integration/wander
   add_dependencies(service_docs_test world_simulator sensor_driver branch_detector kohonen_encoder model_trainer situator chaotic_planner)
   gtest_discover_tests(service_docs_test DISCOVERY_TIMEOUT 30)
 
-# Faults: services killed in the middle of their work (DDS domain 87).
-situated_add_integration_test(integration_fault_test SOURCES integration/fault_test.cpp TIMEOUT 400
+# Faults: services killed in the middle of their work (DDS domain 87). E2E: a full training runs
+# twice, over two minutes under the sanitizers.
+situated_add_integration_test(integration_fault_test SOURCES integration/fault_test.cpp TIMEOUT 400 E2E
   LIBS situated_msgs situated_dds situated_launch model_trainer_io model_trainer_ckpt
   DEPENDS model_trainer)
 

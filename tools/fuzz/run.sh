@@ -4,12 +4,12 @@
 #
 #   tools/fuzz/run.sh [-t SECONDS] [TARGET...]     SECONDS: 60 by default; TARGET: map_yaml, ...
 #
-# Builds the fuzz preset (clang, ASan + UBSan) in build/fuzz. The corpus each target grows is
-# kept in build/fuzz/work/corpus/TARGET and starts from tests/fuzz/corpus/TARGET; an input that
-# crashes, leaks, times out (10 s) or allocates beyond 2 GiB is written to
-# build/fuzz/work/findings/TARGET/ (emptied when TARGET runs again). Copy it to
-# tests/fuzz/regressions/TARGET/ with the fix: CTest runs every regression in every build.
-# Exit status 1 if anything was found.
+# Builds the fuzz preset (clang, ASan + UBSan; deploy/install-deps.sh --fuzz) in build/fuzz.
+# The corpus each target grows is kept in build/fuzz/work/corpus/TARGET and starts from
+# tests/fuzz/corpus/TARGET; an input that crashes, leaks, times out (10 s) or allocates beyond
+# 2 GiB is written to build/fuzz/work/findings/TARGET/ (emptied when TARGET runs again). Copy
+# it to tests/fuzz/regressions/TARGET/ with the fix: CTest runs every regression in every
+# build. Exit status 1 if anything was found.
 set -euo pipefail
 root=$(cd "$(dirname "$0")/../.." && pwd)
 seconds=60
@@ -34,6 +34,7 @@ for t in "${targets[@]}"; do
 done
 
 cd "$root"
+command -v clang++ > /dev/null || { echo "run.sh: no clang++: deploy/install-deps.sh --fuzz installs it" >&2; exit 2; }
 mkdir -p build
 cmake --preset fuzz > build/fuzz-configure.log 2>&1 || { cat build/fuzz-configure.log >&2; exit 1; }
 cmake --build --preset fuzz
