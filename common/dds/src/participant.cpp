@@ -82,7 +82,14 @@ Participant::Participant(dds_domainid_t domain) : domain_(domain) {
   if (pp < 0) {
     if (holds_domain_ref_) release_domain(domain);
     holds_domain_ref_ = false;
-    check(pp, "dds_create_participant(" + std::to_string(domain) + ")");
+    std::string what = "dds_create_participant(" + std::to_string(domain) + ")";
+    if (const char* uri = std::getenv("CYCLONEDDS_URI"); uri != nullptr && *uri != '\0') {
+      // Cyclone's own line (above, on stderr) says what is wrong with it; this names where.
+      const std::string text(uri);
+      what += " with the configuration of CYCLONEDDS_URI='" + (text.size() > 200 ? text.substr(0, 200) + "...'" : text + "'") +
+              " (unset it for the project's loopback configuration)";
+    }
+    check(pp, what);
   }
   participant_ = pp;
 }

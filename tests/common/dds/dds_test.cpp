@@ -209,6 +209,23 @@ TEST(DdsParticipant, ADomainWhosePortsDoNotFitIsRefusedNamingIt) {
   EXPECT_GT(last.handle(), 0);
 }
 
+TEST(DdsParticipant, ABrokenCycloneddsUriIsNamed) {
+  const char* old = std::getenv("CYCLONEDDS_URI");
+  const std::string saved = old != nullptr ? old : "";
+  const std::string broken = "<CycloneDDS><Domain><General><NoSuchElement>1</NoSuchElement></General></Domain></CycloneDDS>";
+  ::setenv("CYCLONEDDS_URI", broken.c_str(), 1);
+  std::string what;
+  try {
+    dds::Participant p(229);  // no other test uses it
+  } catch (const dds::DdsError& e) {
+    what = e.what();
+  }
+  if (saved.empty()) ::unsetenv("CYCLONEDDS_URI"); else ::setenv("CYCLONEDDS_URI", saved.c_str(), 1);
+  ASSERT_FALSE(what.empty()) << "the broken configuration was accepted";
+  EXPECT_NE(what.find("CYCLONEDDS_URI='<CycloneDDS><Domain><General><NoSuchElement>"), std::string::npos) << what;
+  EXPECT_NE(what.find("unset it"), std::string::npos) << what;
+}
+
 // ---- writer/reader
 
 TEST(DdsRoundTrip, ReliableLaserScanWithSequencesAndStrings) {

@@ -1,0 +1,69 @@
+// A service started on a state directory it cannot use stops at once, naming the file, and
+// leaves the file as it was (DDS domain 85).
+#include <gtest/gtest.h>
+
+#include <random>
+
+#include "situated/model_trainer/dataset_io.hpp"
+#include "situated/rnn/model.hpp"
+#include "support.hpp"
+
+namespace fs = std::filesystem;
+namespace mt = situated::model_trainer;
+using namespace std::chrono_literals;
+using namespace situated;
+using situated::test::out_dir;
+using situated::test::read_file;
+using situated::test::start_service;
+
+namespace {
+
+constexpr int kDomain = 85;
+
+const std::vector<std::string> trainer_args(const fs::path& state) {
+  return {"--domain", std::to_string(kDomain), "--state_dir", state.string(), "--train_at", ""};
+}
+
+TEST(BadState, ACorruptDatasetStopsTheTrainerNamingTheFileAndTouchesNothing) {
+  const fs::path out = out_dir("bad_state_dataset");
+  const fs::path state = out / "state";
+  fs::create_directories(state);
+  {
+    mt::DatasetWriter writer((state / "dataset.rec").string(), static_cast<uint32_t>(rnn::sizes_defaults().p));
+    for (uint32_t k = 0; k < 5; ++k) {
+      mt::SampleRecord s;
+      s.seq = k;
+      s.p.assign(static_cast<size_t>(rnn::sizes_defaults().p), 0.25 * (k % 4));
+      writer.append(s);
+    }
+  }
+  std::string bytes = read_file(state / "dataset.rec");
+  bytes[bytes.size() / 2] = static_cast<char>(bytes[bytes.size() / 2] ^ 0x20);  // inside a middle record
+  std::ofstream(state / "dataset.rec", std::ios::binary | std::ios::trunc) << bytes;
+
+  auto trainer = start_service("model_trainer", out, trainer_args(state));
+  const std::optional<int> rc = trainer.wait(30s);
+  ASSERT_TRUE(rc.has_value()) << "the trainer kept running on a corrupt dataset";
+  EXPECT_NE(*rc, 0);
+  const std::string log = read_file(out / "model_trainer.log");
+  EXPECT_NE(log.find("fatal"), std::string::npos) << log;
+  EXPECT_NE(log.find((state / "dataset.rec").string()), std::string::npos) << log;
+  EXPECT_NE(log.find("CRC"), std::string::npos) << log;
+  EXPECT_EQ(read_file(state / "dataset.rec"), bytes) << "the corrupt file was changed";
+}
+
+TEST(BadState, AStateDirectoryThatIsAFileIsNamed) {
+  const fs::path out = out_dir("bad_state_file");
+  const fs::path state = out / "state";
+  std::ofstream(state) << "not a directory\n";
+  auto trainer = start_service("model_trainer", out, trainer_args(state));
+  const std::optional<int> rc = trainer.wait(30s);
+  ASSERT_TRUE(rc.has_value()) << "the trainer ran with a file as its state directory";
+  EXPECT_NE(*rc, 0);
+  const std::string log = read_file(out / "model_trainer.log");
+  EXPECT_NE(log.find("fatal"), std::string::npos) << log;
+  EXPECT_NE(log.find(state.string()), std::string::npos) << log;
+  EXPECT_EQ(read_file(state), "not a directory\n");
+}
+
+}  // namespace
