@@ -78,7 +78,7 @@ situated_add_integration_test(integration_fault_test SOURCES integration/fault_t
 
 # A service started on a state directory it cannot use (DDS domain 85).
 situated_add_integration_test(integration_bad_state_test SOURCES integration/bad_state_test.cpp TIMEOUT 120
-  LIBS situated_launch model_trainer_io model_trainer_ckpt DEPENDS model_trainer)
+  LIBS situated_launch situated_store model_trainer_io model_trainer_ckpt DEPENDS model_trainer kohonen_encoder)
 
 situated_add_integration_test(integration_robustness_test SOURCES integration/robustness_test.cpp TIMEOUT 120
   LIBS situated_msgs situated_dds situated_launch

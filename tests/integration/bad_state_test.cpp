@@ -6,6 +6,7 @@
 
 #include "situated/model_trainer/dataset_io.hpp"
 #include "situated/rnn/model.hpp"
+#include "situated/store/record_file.hpp"
 #include "support.hpp"
 
 namespace fs = std::filesystem;
@@ -64,6 +65,21 @@ TEST(BadState, AStateDirectoryThatIsAFileIsNamed) {
   EXPECT_NE(log.find("fatal"), std::string::npos) << log;
   EXPECT_NE(log.find(state.string()), std::string::npos) << log;
   EXPECT_EQ(read_file(state), "not a directory\n");
+}
+
+TEST(BadState, AProfileLogRecordThatIsNoProfileStopsTheEncoderNamingTheFile) {
+  const fs::path out = out_dir("bad_state_profiles");
+  const fs::path state = out / "state";
+  fs::create_directories(state);
+  store::RecordWriter((state / "profiles.rec").string()).append(std::string(4, '\xff'));  // a CRC-valid record, no protobuf
+  const std::string bytes = read_file(state / "profiles.rec");
+  auto encoder = start_service("kohonen_encoder", out, {"--domain", std::to_string(kDomain), "--state_dir", state.string()});
+  const std::optional<int> rc = encoder.wait(30s);
+  ASSERT_TRUE(rc.has_value()) << "the encoder kept running on a bad profile log";
+  EXPECT_NE(*rc, 0);
+  const std::string log = read_file(out / "kohonen_encoder.log");
+  EXPECT_NE(log.find((state / "profiles.rec").string() + ": a record is not a ProfileRecord"), std::string::npos) << log;
+  EXPECT_EQ(read_file(state / "profiles.rec"), bytes) << "the profile log was changed";
 }
 
 }  // namespace
