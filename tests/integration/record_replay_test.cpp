@@ -10,6 +10,7 @@
 #include <unistd.h>
 
 #include <algorithm>
+#include <array>
 #include <chrono>
 #include <cmath>
 #include <filesystem>
@@ -335,6 +336,42 @@ TEST(RecordReplayBadInput, TruncatedOrCorruptFileIsRefusedNamingTheFileAndPublis
   ASSERT_EQ(replay.wait(kExitTimeout).value_or(-1), 0) << read_file(out / "good.log");
   sub.take_until(count(published), 10s);
   EXPECT_EQ(sub.total(), count(published));
+}
+
+// Channels this build cannot replay: an unregistered topic and a non-cdr one are skipped by
+// name; a registered topic recorded with another type stops the replay before anything is sent.
+TEST(RecordReplayBadInput, UnknownTopicsAreSkippedAndAnotherTypeIsRefused) {
+  constexpr dds_domainid_t kDomain = 61;  // shared with the test above: this one publishes nothing
+  const fs::path out = out_dir("record_replay_schema");
+  const std::vector<uint8_t> payload{0, 1, 0, 0, 1, 2, 3, 4};
+  auto write_file = [&](const fs::path& file, const std::vector<std::array<std::string, 3>>& channels) {
+    mcap::Writer w(file.string());
+    const uint16_t schema = w.add_schema("any", "omgidl", payload);
+    for (const auto& [topic, encoding, type] : channels) {
+      mcap::StringMap meta{{"ros_topic", topic}};
+      if (!type.empty()) meta["dds_type"] = type;
+      w.write(w.add_channel(schema, "rt" + topic, encoding, meta), 0, 1000, 1000, payload);
+    }
+    w.close();
+  };
+  const fs::path unknown = out / "unknown.mcap";
+  write_file(unknown, {{"/no_such_topic", "cdr", ""}, {"/goal", "json", ""}});
+  auto skip = start_situated(out, "unknown.log", {"replay", unknown.string(), "--domain", std::to_string(kDomain),
+                                                  "--fast", "--wait-timeout", "0.5"});
+  ASSERT_EQ(skip.wait(kExitTimeout).value_or(-1), 0) << read_file(out / "unknown.log");
+  const std::string said = read_file(out / "unknown.log");
+  EXPECT_NE(said.find("skipping channel 0 (rt/no_such_topic, encoding 'cdr'): not a registered topic"), std::string::npos) << said;
+  EXPECT_NE(said.find("skipping channel 1 (rt/goal, encoding 'json')"), std::string::npos) << said;
+  EXPECT_NE(said.find("nothing to replay (2 messages on 2 channels, none selected)"), std::string::npos) << said;
+
+  const fs::path other = out / "other_type.mcap";
+  write_file(other, {{"/goal", "cdr", "situated_msgs::msg::dds_::NotAGoal_"}});
+  auto refuse = start_situated(out, "other.log", {"replay", other.string(), "--domain", std::to_string(kDomain),
+                                                  "--fast", "--wait-timeout", "0.5"});
+  EXPECT_EQ(refuse.wait(kExitTimeout).value_or(-1), 1);
+  const std::string why = read_file(out / "other.log");
+  EXPECT_NE(why.find("carries situated_msgs::msg::dds_::NotAGoal_, but /goal is situated_msgs::msg::dds_::Goal_ in this build"),
+            std::string::npos) << why;
 }
 
 TEST(McapCheck, ReferenceReaderAgreesOnChannelsCountsAndBytes) {
