@@ -25,6 +25,15 @@ const std::vector<std::string> trainer_args(const fs::path& state) {
   return {"--domain", std::to_string(kDomain), "--state_dir", state.string(), "--train_at", ""};
 }
 
+// The service stops by itself with a non-zero status, and its log holds every part.
+void expect_stops_naming(launch::Process& service, const fs::path& log, const std::vector<std::string>& parts) {
+  const std::optional<int> rc = service.wait(30s);
+  ASSERT_TRUE(rc.has_value()) << service.name() << " kept running";
+  EXPECT_NE(*rc, 0);
+  const std::string text = read_file(log);
+  for (const std::string& part : parts) EXPECT_NE(text.find(part), std::string::npos) << part << "\n" << text;
+}
+
 TEST(BadState, ACorruptDatasetStopsTheTrainerNamingTheFileAndTouchesNothing) {
   const fs::path out = out_dir("bad_state_dataset");
   const fs::path state = out / "state";
@@ -43,13 +52,7 @@ TEST(BadState, ACorruptDatasetStopsTheTrainerNamingTheFileAndTouchesNothing) {
   std::ofstream(state / "dataset.rec", std::ios::binary | std::ios::trunc) << bytes;
 
   auto trainer = start_service("model_trainer", out, trainer_args(state));
-  const std::optional<int> rc = trainer.wait(30s);
-  ASSERT_TRUE(rc.has_value()) << "the trainer kept running on a corrupt dataset";
-  EXPECT_NE(*rc, 0);
-  const std::string log = read_file(out / "model_trainer.log");
-  EXPECT_NE(log.find("fatal"), std::string::npos) << log;
-  EXPECT_NE(log.find((state / "dataset.rec").string()), std::string::npos) << log;
-  EXPECT_NE(log.find("CRC"), std::string::npos) << log;
+  expect_stops_naming(trainer, out / "model_trainer.log", {"fatal", (state / "dataset.rec").string(), "CRC"});
   EXPECT_EQ(read_file(state / "dataset.rec"), bytes) << "the corrupt file was changed";
 }
 
@@ -58,12 +61,7 @@ TEST(BadState, AStateDirectoryThatIsAFileIsNamed) {
   const fs::path state = out / "state";
   std::ofstream(state) << "not a directory\n";
   auto trainer = start_service("model_trainer", out, trainer_args(state));
-  const std::optional<int> rc = trainer.wait(30s);
-  ASSERT_TRUE(rc.has_value()) << "the trainer ran with a file as its state directory";
-  EXPECT_NE(*rc, 0);
-  const std::string log = read_file(out / "model_trainer.log");
-  EXPECT_NE(log.find("fatal"), std::string::npos) << log;
-  EXPECT_NE(log.find(state.string()), std::string::npos) << log;
+  expect_stops_naming(trainer, out / "model_trainer.log", {"fatal", state.string()});
   EXPECT_EQ(read_file(state), "not a directory\n");
 }
 
@@ -74,11 +72,8 @@ TEST(BadState, AProfileLogRecordThatIsNoProfileStopsTheEncoderNamingTheFile) {
   store::RecordWriter((state / "profiles.rec").string()).append(std::string(4, '\xff'));  // a CRC-valid record, no protobuf
   const std::string bytes = read_file(state / "profiles.rec");
   auto encoder = start_service("kohonen_encoder", out, {"--domain", std::to_string(kDomain), "--state_dir", state.string()});
-  const std::optional<int> rc = encoder.wait(30s);
-  ASSERT_TRUE(rc.has_value()) << "the encoder kept running on a bad profile log";
-  EXPECT_NE(*rc, 0);
-  const std::string log = read_file(out / "kohonen_encoder.log");
-  EXPECT_NE(log.find((state / "profiles.rec").string() + ": a record is not a ProfileRecord"), std::string::npos) << log;
+  expect_stops_naming(encoder, out / "kohonen_encoder.log",
+                      {"fatal", (state / "profiles.rec").string() + ": a record is not a ProfileRecord"});
   EXPECT_EQ(read_file(state / "profiles.rec"), bytes) << "the profile log was changed";
 }
 
