@@ -245,6 +245,7 @@ void png_read_from_memory(png_structp png, png_bytep out, png_size_t n) {
 struct PngHeader {
   png_uint_32 width = 0;
   png_uint_32 height = 0;
+  std::size_t file_row_bytes = 0;  // a row as the file holds it (before the expansions below)
   int channels = 0;
   int bit_depth = 0;
   bool alpha = false;
@@ -255,6 +256,7 @@ bool png_read_header(PngState& s, PngHeader& h) {
   if (setjmp(png_jmpbuf(s.png))) return false;
   png_set_read_fn(s.png, &s, png_read_from_memory);
   png_read_info(s.png, s.info);
+  h.file_row_bytes = png_get_rowbytes(s.png, s.info);
   const int color = png_get_color_type(s.png, s.info);
   const int depth = png_get_bit_depth(s.png, s.info);
   if (color == PNG_COLOR_TYPE_PALETTE) png_set_palette_to_rgb(s.png);
@@ -289,6 +291,13 @@ MapImage read_png(const std::string& path, const std::vector<unsigned char>& byt
   if (!png_read_header(s, h)) throw WorkspaceError(path + ": bad PNG: " + s.message);
   if (static_cast<std::uint64_t>(h.width) * h.height > kMaxPixels) {
     throw WorkspaceError(path + ": bad PNG: image too large");
+  }
+  // Deflate expands at most about 1032:1: a header whose rows the file's bytes cannot hold is
+  // refused before the raster is allocated.
+  constexpr std::uint64_t kMaxInflation = 1100;
+  if (static_cast<std::uint64_t>(h.file_row_bytes) * h.height > kMaxInflation * bytes.size()) {
+    throw WorkspaceError(path + ": bad PNG: " + std::to_string(h.width) + " x " + std::to_string(h.height) +
+                         " pixels need more data than a file of " + std::to_string(bytes.size()) + " bytes holds");
   }
   const std::size_t bytes_per_sample = h.bit_depth == 16 ? 2 : 1;
   const std::size_t row_bytes = static_cast<std::size_t>(h.width) * static_cast<std::size_t>(h.channels) * bytes_per_sample;

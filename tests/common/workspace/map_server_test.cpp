@@ -16,6 +16,8 @@
 
 #include <gtest/gtest.h>
 
+#include <zlib.h>
+
 #include <functional>
 #include <vector>
 
@@ -30,6 +32,25 @@ using Cells = std::vector<std::int8_t>;
 
 // The 3 x 2 test image: top row 0, 254, 205; bottom row 100, 128, 255.
 const std::vector<int> kPixels = {0, 254, 205, 100, 128, 255};
+
+// A PNG as bytes, whatever its header says: the signature, IHDR, one IDAT of `raw` deflated, IEND.
+std::string png_bytes(std::uint32_t width, std::uint32_t height, std::uint8_t color, std::uint8_t depth,
+                      const std::string& raw) {
+  auto be32 = [](std::uint32_t v) {
+    return std::string{static_cast<char>(v >> 24), static_cast<char>(v >> 16), static_cast<char>(v >> 8), static_cast<char>(v)};
+  };
+  auto chunk = [&](const std::string& type, const std::string& data) {
+    const std::string body = type + data;
+    const auto crc = static_cast<std::uint32_t>(::crc32(0L, reinterpret_cast<const Bytef*>(body.data()), static_cast<uInt>(body.size())));
+    return be32(static_cast<std::uint32_t>(data.size())) + body + be32(crc);
+  };
+  uLongf size = compressBound(static_cast<uLong>(raw.size()));
+  std::string deflated(size, '\0');
+  compress(reinterpret_cast<Bytef*>(deflated.data()), &size, reinterpret_cast<const Bytef*>(raw.data()), static_cast<uLong>(raw.size()));
+  deflated.resize(size);
+  const std::string ihdr = be32(width) + be32(height) + std::string{static_cast<char>(depth), static_cast<char>(color), 0, 0, 0};
+  return std::string("\x89PNG\r\n\x1a\n", 8) + chunk("IHDR", ihdr) + chunk("IDAT", deflated) + chunk("IEND", "");
+}
 
 geometry::OccupancyGrid load(const TempDir& dir, const std::string& image_name,
                              const std::string& image_bytes, const std::string& yaml) {
@@ -301,6 +322,15 @@ TEST(WorkspaceMapErrors, ImageData) {
   const std::string cut = dir.write("cut.png", png.substr(0, png.size() / 2));
   const std::string yaml = dir.write("c.yaml", map_yaml("cut.png", "negate: 0\n"));
   expect_error([&] { load_map_server_yaml(yaml); }, {cut, "bad PNG"});
+
+  // A header claiming 30000 x 30000 RGBA pixels over 16 bytes of data: refused before its
+  // 3.6 GB raster is allocated.
+  const std::string bomb = dir.write("bomb.png", png_bytes(30000, 30000, 6, 8, std::string(16, '\0')));
+  const std::string bomb_yaml = dir.write("b.yaml", map_yaml("bomb.png", "negate: 0\n"));
+  expect_error([&] { load_map_server_yaml(bomb_yaml); }, {bomb, "bad PNG", "30000 x 30000 pixels need more data than a file of"});
+  // The same shape at a size its data does hold is read (the bound refuses no real image).
+  const std::string small = dir.write("small.png", png_bytes(2, 1, 0, 8, std::string("\0\x10\xf0", 3)));
+  EXPECT_EQ(read_map_image(small).samples.size(), 2u);
 }
 
 }  // namespace
