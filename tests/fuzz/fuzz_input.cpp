@@ -50,18 +50,24 @@ std::string write_input(const std::string& name, std::span<const uint8_t> bytes)
   return path;
 }
 
+std::span<const uint8_t> take_chunk(std::span<const uint8_t> bytes, size_t& off) {
+  if (off + 2 > bytes.size()) {
+    off = bytes.size();
+    return {};
+  }
+  const size_t n = std::min<size_t>(bytes[off] | static_cast<size_t>(bytes[off + 1]) << 8, bytes.size() - off - 2);
+  const std::span<const uint8_t> chunk = bytes.subspan(off + 2, n);
+  off += 2 + n;
+  return chunk;
+}
+
 std::string as_record_file(std::span<const uint8_t> bytes) {
   const std::string path = scratch_path("records.rec");
   fs::remove(path);
   store::RecordWriter writer(path);
-  size_t off = 0;
-  while (off < bytes.size()) {
-    size_t n = bytes[off];
-    if (off + 1 < bytes.size()) n |= static_cast<size_t>(bytes[off + 1]) << 8;
-    off += 2;
-    n = std::min(n, bytes.size() - std::min(off, bytes.size()));
-    writer.append(std::string(reinterpret_cast<const char*>(bytes.data()) + off, n));
-    off += n;
+  for (size_t off = 0; off < bytes.size();) {
+    const std::span<const uint8_t> chunk = take_chunk(bytes, off);
+    writer.append(std::string(reinterpret_cast<const char*>(chunk.data()), chunk.size()));
   }
   return path;
 }

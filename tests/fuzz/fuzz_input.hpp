@@ -15,6 +15,10 @@ std::string write_input(const std::string& name, std::span<const uint8_t> bytes)
 // The path <scratch>/<name> without writing it (for a second file next to the input).
 std::string scratch_path(const std::string& name);
 
+// The next [u16 length, little-endian][bytes] chunk of `bytes` from `off` (moved past it), the
+// length cut to what is left; empty once fewer than 2 bytes are left.
+std::span<const uint8_t> take_chunk(std::span<const uint8_t> bytes, size_t& off);
+
 // A record file (common/store) whose CRCs are right, so the fuzzer reaches the payload parser:
 // the input is read as [u16 length][payload] pairs, little-endian, the last one cut short.
 std::string as_record_file(std::span<const uint8_t> bytes);

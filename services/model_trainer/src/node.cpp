@@ -242,9 +242,7 @@ int run(service::Context& ctx, const NodeConfig& cfg) {
       last_seq = m.seq;
       codebook_version = m.codebook_version;
       samples.push_back(std::move(s));
-      const size_t queued = queue.queued();
-      queue.samples_now(samples.size());
-      if (queue.queued() > queued) cv.notify_one();
+      if (queue.samples_now(samples.size())) cv.notify_one();
     });
   };
   in.on_data_available(on_inputs);

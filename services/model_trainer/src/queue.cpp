@@ -37,10 +37,12 @@ RequestOutcome TrainingQueue::request(uint32_t id, uint32_t samples) {
   return RequestOutcome::kWaiting;
 }
 
-void TrainingQueue::samples_now(size_t n) {
+bool TrainingQueue::samples_now(size_t n) {
+  const size_t before = jobs_.size();
   samples_ = n;
   if (train_at_.count(n) != 0 && trained_at_.insert(n).second) jobs_.push_back({n, 0});
   release();
+  return jobs_.size() > before;
 }
 
 void TrainingQueue::release() {

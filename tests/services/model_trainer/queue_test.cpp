@@ -13,7 +13,7 @@ TEST(TrainingQueue, RequestsWaitForTheirSamplesAndRunInOrder) {
   EXPECT_EQ(q.request(2, 12), RequestOutcome::kWaiting);
   EXPECT_EQ(q.request(3, 11), RequestOutcome::kWaiting);
   EXPECT_EQ(q.waiting(), 2u);
-  q.samples_now(11);
+  EXPECT_TRUE(q.samples_now(11));
   ASSERT_EQ(q.queued(), 2u);
   EXPECT_EQ(q.next()->request_id, 1u);
   EXPECT_EQ(q.next()->request_id, 3u);
@@ -27,7 +27,7 @@ TEST(TrainingQueue, RequestsWaitForTheirSamplesAndRunInOrder) {
 
 TEST(TrainingQueue, TrainAtSizesOnceAndNotThoseAlreadyPassed) {
   mt::TrainingQueue q({5, 20, 30}, 20, {});  // restarted with 20 samples: 5 and 20 are done
-  q.samples_now(21);
+  EXPECT_FALSE(q.samples_now(21));
   EXPECT_EQ(q.queued(), 0u);
   q.samples_now(30);
   q.samples_now(30);

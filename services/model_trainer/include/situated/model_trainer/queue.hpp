@@ -44,8 +44,8 @@ class TrainingQueue {
 
   RequestOutcome request(uint32_t id, uint32_t samples);
   // The dataset grew to n samples: a train_at size reached and the requests it now satisfies
-  // are queued.
-  void samples_now(size_t n);
+  // are queued. True if that queued a training.
+  bool samples_now(size_t n);
   // The next training to run, removed from the queue.
   std::optional<TrainingJob> next();
   // The training of `job` is over and its model saved with last_request() after this call.
