@@ -96,7 +96,8 @@ TEST(Report, RunsEveryExperimentCollectsAndResumes) {
     EXPECT_NE(md.find(row), std::string::npos) << row;
   }
   // The summary's verdicts follow the runs: Fig. 8 is met only when every lost disturbance was
-  // regained within 4 events (median) of the removal, the paper's 2 and a few; Fig. 15 gives the
+  // regained, the prediction correct again within 4 events (median) of the removal, the paper's
+  // 2 and a few; Fig. 15 gives the
   // share of orbit steps predicting an input the robot really meets.
   {
     const json rec = load(out / "runs" / "recovery" / "seed-1" / "recovery.json");
@@ -107,7 +108,7 @@ TEST(Report, RunsEveryExperimentCollectsAndResumes) {
       lost += d.value("lost", false) ? 1 : 0;
       if (d.value("recovered", false)) {
         ++recovered;
-        after.push_back(d["steps_to_recover_after_removal"].get<double>());
+        after.push_back(d["steps_to_correct_after_removal"].get<double>());
       }
     }
     std::sort(after.begin(), after.end());
@@ -115,7 +116,7 @@ TEST(Report, RunsEveryExperimentCollectsAndResumes) {
                        : after.size() % 2 ? after[after.size() / 2]
                                           : 0.5 * (after[after.size() / 2 - 1] + after[after.size() / 2]);
     const std::string verdict = lost > 0 && recovered == lost && med <= 4.0 ? "met" : recovered > 0 ? "partly" : "not met";
-    const size_t row = md.find("| Fig. 8: recovered within 4 events");
+    const size_t row = md.find("| Fig. 8: prediction correct again within 4 events");
     ASSERT_NE(row, std::string::npos) << md;
     const std::string line = md.substr(row, md.find('\n', row) - row);
     EXPECT_NE(line.find("| " + verdict + " |"), std::string::npos) << line << " (median " << med << ", " << recovered << " of " << lost << ")";

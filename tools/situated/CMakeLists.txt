@@ -34,6 +34,7 @@ add_executable(situated
   record.cpp
   replay.cpp
   experiment_plan.cpp
+  held_robot.cpp
   experiment_recovery.cpp
   experiment_csd.cpp
   experiment_attractor.cpp

@@ -5,6 +5,7 @@
 #include "situated/branch_detector/node.hpp"
 #include "situated/sensor_driver/node.hpp"
 #include "situated/service/params.hpp"
+#include "situated/situator/node.hpp"
 #include "situated/world_simulator/node.hpp"
 
 #include <signal.h>
@@ -253,6 +254,18 @@ graph::ChainConfig chain_config_from_sets(const std::vector<std::string>& sets) 
   c.profile = profile.profile;
   c.detector = detector.detector;
   return c;
+}
+
+situator::SituatorConfig situator_config_from_sets(const std::vector<std::string>& sets) {
+  situator::NodeConfig cfg = situator::default_node_config();
+  service::Params params;
+  situator::declare(params, cfg);
+  for (const std::string& s : sets) {
+    const SetEntry e = parse_set_entry(s);
+    if (e.service == "situator") params.set(e.name, e.value, "--set " + s);
+  }
+  situator::validate(cfg.situator);
+  return cfg.situator;
 }
 
 double median(std::vector<double> v) {

@@ -15,6 +15,7 @@
 #include "situated/graph/probe.hpp"
 #include "situated/launch/process.hpp"
 #include "situated/launch/restart.hpp"
+#include "situated/situator/situator.hpp"
 
 namespace situated::tools {
 
@@ -111,6 +112,10 @@ std::vector<std::string> service_args(const std::vector<std::string>& sets, cons
 // applied, so that the true graph is probed for the robot the run has. Bad entries throw
 // service::ConfigError naming the entry.
 graph::ChainConfig chain_config_from_sets(const std::vector<std::string>& sets);
+// The situator's rule (threshold, successes, hypotheses) a run's situator starts with: its
+// defaults with the run's --set entries for situator applied. Bad entries throw
+// service::ConfigError naming the entry.
+situator::SituatorConfig situator_config_from_sets(const std::vector<std::string>& sets);
 // Whether `service` is one of the robot's body (world_simulator, sensor_driver, branch_detector):
 // the services `experiment wander` runs and chain_config_from_sets reads.
 bool is_body_service(const std::string& service);

@@ -23,6 +23,7 @@
 #include "command.hpp"
 #include "plots.hpp"
 #include "experiment_common.hpp"
+#include "held_robot.hpp"
 #include "learn_session.hpp"
 #include "true_poses.hpp"
 #include "situated/core/random.hpp"
@@ -202,57 +203,6 @@ json input_spread(const std::vector<LocatedInput>& located) {
   for (const auto& [key, members] : by_edge) events += members.size();
   return json{{"per_edge", spread(by_edge)}, {"per_node", spread(by_node)}, {"edges_seen", by_edge.size()}, {"events", events}};
 }
-
-// A /detector_gate command: the robot stops after every event beyond `through` while `enabled`;
-// the release takes effect once goal `goal_id` is the active one (0: once none is).
-void write_gate(dds::Writer<msgs::DetectorGate>& out, bool enabled, uint32_t through, uint32_t goal_id) {
-  msgs::DetectorGate m{};
-  m.enabled = enabled;
-  m.through_seq = through;
-  m.goal_id = goal_id;
-  out.write(m);
-}
-
-// The robot held at events (/detector_gate): every goal is given at an event, and each event of
-// its travel is let go once its plan is in, so where the robot is when a goal comes and what it
-// does then depend on the seed alone, not on how long the training or the search took.
-class HeldRobot {
- public:
-  HeldRobot(learn::Observer& obs, ServiceSet& services, TruePoses& truth, dds::Writer<msgs::DetectorGate>& out,
-            uint32_t through)
-      : obs_(obs), services_(services), truth_(truth), out_(out), through_(through) {}
-  ~HeldRobot() { write_gate(out_, false, 0, 0); }
-
-  // The event the robot is held at, once its true pose, its sensory input and its situation are
-  // in (what the goals are drawn from is then the same in every run).
-  uint32_t held() {
-    obs_.pump_until(services_, [&] {
-      const std::optional<uint32_t> at = waiting_at();
-      return at && !obs_.inputs.empty() && obs_.inputs.back().seq >= *at && !obs_.sits.empty() &&
-             obs_.sits.back().seq >= *at;
-    });
-    return *waiting_at();
-  }
-  // The robot at an event beyond the release, if it is there yet.
-  std::optional<uint32_t> waiting_at() const {
-    if (truth_.events.empty() || truth_.events.rbegin()->first <= through_ || !truth_.events.rbegin()->second.pose)
-      return std::nullopt;
-    return truth_.events.rbegin()->first;
-  }
-  // Let it go through `events` more events, once goal `goal_id` is active at the detector (0:
-  // once none is).
-  void go_on(uint32_t events, uint32_t goal_id = 0) {
-    through_ = truth_.events.rbegin()->first + events - 1;
-    write_gate(out_, true, through_, goal_id);
-  }
-
- private:
-  learn::Observer& obs_;
-  ServiceSet& services_;
-  TruePoses& truth_;
-  dds::Writer<msgs::DetectorGate>& out_;
-  uint32_t through_;
-};
 
 json run_pairs(const PlanOptions& o, const graph::Graph& g, const graph::Reachability& reach, learn::Observer& obs,
                ServiceSet& services, TruePoses& truth, dds::Writer<msgs::Goal>& goal_out,

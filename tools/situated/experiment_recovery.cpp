@@ -15,12 +15,12 @@
 
 #include "command.hpp"
 #include "experiment_common.hpp"
+#include "held_robot.hpp"
 #include "learn_session.hpp"
 #include "plots.hpp"
 #include "situated/workspace/workspace.hpp"
 #include "true_poses.hpp"
 #include "situated/graph/probe.hpp"
-#include "situated/msgs/borrow.hpp"
 
 namespace situated::tools {
 
@@ -59,38 +59,68 @@ std::optional<graph::Point> on_edge(const graph::Edge& e, const geometry::World&
   return best;
 }
 
+// Whether the one-step prediction of an event was good by the situator's rule: every unit's
+// error below its threshold.
+bool good_prediction(const learn::Sit& st, double threshold) {
+  return std::all_of(st.error.begin(), st.error.end(), [&](double e) { return e < threshold; });
+}
+
+// The first event of the run of good predictions that ends at `recovered`, the event at which
+// the situator is situated again, but not before `remove`: where the prediction "returns to
+// the correct value" (the paper's reading of Fig. 8 b, which has no situated flag).
+int64_t correct_again(const learn::Observer& obs, uint32_t version, int64_t recovered, uint32_t remove, double threshold) {
+  int64_t s = recovered;
+  while (s > static_cast<int64_t>(remove)) {
+    const learn::Sit* before = situation(obs, static_cast<uint32_t>(s - 1), version);
+    if (before == nullptr || !good_prediction(*before, threshold)) break;
+    --s;
+  }
+  return s;
+}
+
+// The newest model the observer has heard of: the final trial's, once the trials are done.
+uint32_t newest_model(const learn::Observer& obs) {
+  uint32_t v = 0;
+  for (const auto& [request, m] : obs.models) v = std::max(v, m.version);
+  return v;
+}
+
+// The situation of event `seq` under `version`, once it is in.
+const learn::Sit& situation_of(learn::Observer& obs, ServiceSet& services, uint32_t seq, uint32_t version) {
+  obs.pump_until(services, [&] { return situation(obs, seq, version) != nullptr; });
+  return *situation(obs, seq, version);
+}
+
+// Writes an obstacle command and waits until the simulator has stepped with it, so that it is
+// in every scan the robot, released next, moves on. The simulator takes obstacles at each step;
+// the robot stands meanwhile and each of its scans is answered at once. Once the simulator has
+// the command (acknowledged), a step that began before may still publish; the steps after it
+// hold the obstacle. Waiting for kStepsAfter more ground-truth scans than were heard then leaves
+// a margin for scans still on their way (in lock-step at most one: each waits for a command).
+void send_obstacle(dds::Writer<msgs::Obstacle>& out, const msgs::Obstacle& m, learn::Observer& obs, ServiceSet& services,
+                   const TruePoses& truth) {
+  constexpr uint64_t kStepsAfter = 3;
+  out.write(m);
+  if (!out.wait_for_acks(std::chrono::seconds(20))) throw std::runtime_error("the simulator did not take /obstacles");
+  obs.pump(services);
+  const uint64_t heard = truth.scans_seen();
+  obs.pump_until(services, [&] { return truth.scans_seen() >= heard + kStepsAfter; });
+}
+
+// One disturbance, with the robot held at every event until the obstacle is gone, so that
+// where it is put down and taken away depends on the seed alone.
 json disturb(const RecoveryOptions& o, int k, const graph::Graph& g, const geometry::World& world, learn::Observer& obs,
-             ServiceSet& services, TruePoses& truth, dds::Writer<msgs::Obstacle>& obstacle_out,
-             dds::Writer<msgs::Goal>& goal_out) {
-  const uint32_t version = obs.sits.back().model_version;
-  // Situated first, on the final model.
-  obs.pump_until(services, [&] { return !obs.sits.empty() && obs.sits.back().model_version == version && obs.sits.back().situated; });
-  // A goal no planner answers: the branch detector then stops the robot after each event for
-  // plan_wait, which gives this experiment the time to put the obstacle down and take it away
-  // while the robot stands (in lock-step the robot is otherwise far faster than a reaction).
-  const uint32_t goal_id = static_cast<uint32_t>(1000 + k);
-  msgs::Goal hold{};
-  hold.id = goal_id;
-  hold.active = true;
-  std::vector<float> zeros(obs.inputs.back().p.size(), 0.0f);
-  msgs::borrow(hold.p, zeros);
-  std::string why = "recovery experiment: stop at each event";
-  hold.source = why.data();
-  const uint32_t asked = truth.events.empty() ? 0 : truth.events.rbegin()->first;
-  goal_out.write(hold);
-  uint32_t first = 0;
-  obs.pump_until(services, [&] {
-    for (auto it = truth.events.upper_bound(asked); it != truth.events.end(); ++it)
-      if (it->second.awaiting) {
-        first = it->first;
-        return true;
-      }
-    return false;
-  });
-  // The 1st stop is the 1st branch: the obstacle goes down at the 2nd, on the edge the robot
-  // takes from there, and away at the 4th.
+             ServiceSet& services, TruePoses& truth, HeldRobot& robot, dds::Writer<msgs::Obstacle>& obstacle_out,
+             double threshold) {
+  const uint32_t version = newest_model(obs);
+  // Situated first, on the final model, one event at a time.
+  while (!situation_of(obs, services, robot.held(), version).situated) robot.go_on(1);
+  // The 1st event after it is the 1st branch: the obstacle goes down at the 2nd, on the edge
+  // the robot takes from there, and away at the 4th.
+  const uint32_t first = robot.held() + 1;
   const uint32_t place = first + static_cast<uint32_t>(o.place_after - 1), remove = first + static_cast<uint32_t>(o.remove_at - 1);
-  obs.pump_until(services, [&] { return truth.events.count(place) > 0 && truth.events.at(place).pose.has_value(); });
+  robot.go_on(place - first + 1);
+  robot.held();
   const TruePoses::Event& pe = truth.events.at(place);
   const std::optional<int> node = g.locate(*pe.pose);
   const graph::Edge* edge = nullptr;
@@ -104,50 +134,40 @@ json disturb(const RecoveryOptions& o, int k, const graph::Graph& g, const geome
   if (spot) {
     ob.x = spot->x;
     ob.y = spot->y;
-    obstacle_out.write(ob);
+    send_obstacle(obstacle_out, ob, obs, services, truth);
   }
-  std::cerr << "  disturbance " << k + 1 << ": stops from event " << first;
+  std::cerr << "  disturbance " << k + 1 << ": from event " << first;
   if (spot) std::cerr << ", obstacle at (" << ob.x << ", " << ob.y << ") after event " << place;
   else std::cerr << ", no edge of the true graph from event " << place << " (node not located): no obstacle";
-  obs.pump_until(services, [&] { return truth.events.count(remove) > 0; });
-  msgs::Obstacle off{};
-  off.id = ob.id;
-  off.action = msgs::obstacle::kRemove;
-  obstacle_out.write(off);
-  msgs::Goal go{};
-  go.id = goal_id;
-  go.active = false;
-  std::string cancel = "cancel";
-  go.source = cancel.data();
-  goal_out.write(go);
+  robot.go_on(remove - place);
+  robot.held();
+  if (spot) {
+    msgs::Obstacle off{};
+    off.id = ob.id;
+    off.action = msgs::obstacle::kRemove;
+    send_obstacle(obstacle_out, off, obs, services, truth);
+  }
   if (!spot) {
     std::cerr << "\n";
-    const uint32_t next = remove + kEventsBetween;
-    obs.pump_until(services, [&] { return truth.events.count(next) > 0; });
+    robot.go_on(kEventsBetween);
     return json{{"disturbance", k + 1}, {"placed", false}, {"lost", false}, {"recovered", false}, {"steps", json::array()}};
   }
-  const uint32_t e0 = first;
   // Until situated again after the removal (having lost it), or max_events.
   constexpr int64_t kNone = -1;
   int64_t lost = kNone, recovered = kNone;  // event numbers
   const uint32_t last = remove + static_cast<uint32_t>(o.max_events);
-  obs.pump_until(services, [&] {
-    lost = recovered = kNone;  // each look scans the events from the placement again
-    for (uint32_t s = place + 1; s <= last; ++s) {
-      const learn::Sit* st = situation(obs, s, version);
-      if (st == nullptr) return false;
-      if (lost == kNone && !st->situated) lost = s;
-      if (lost != kNone && s >= remove && st->situated) {
-        recovered = s;
-        return true;
-      }
-    }
-    return true;
-  });
+  for (uint32_t s = place + 1; s <= last && recovered == kNone; ++s) {
+    if (s > remove) robot.go_on(1);  // held at s
+    const learn::Sit& st = situation_of(obs, services, s, version);
+    if (lost == kNone && !st.situated) lost = s;
+    if (lost != kNone && s >= remove && st.situated) recovered = s;
+  }
   const uint32_t end = recovered != kNone ? static_cast<uint32_t>(recovered) + 2 : last;
-  obs.pump_until(services, [&] { return situation(obs, end, version) != nullptr; });
+  const uint32_t at = robot.held();
+  if (end > at) robot.go_on(end - at);
+  situation_of(obs, services, end, version);
   json steps = json::array();
-  for (uint32_t s = e0; s <= end; ++s) {
+  for (uint32_t s = first; s <= end; ++s) {
     const learn::Sit* st = situation(obs, s, version);
     if (st == nullptr) continue;
     double err = 0.0;
@@ -157,7 +177,7 @@ json disturb(const RecoveryOptions& o, int k, const graph::Graph& g, const geome
   }
   json row{{"disturbance", k + 1},
            {"placed", true},
-           {"situated_at", e0},
+           {"situated_at", first},
            {"placed_after", place},
            {"removed_at", remove},
            {"obstacle", {{"x", ob.x}, {"y", ob.y}, {"radius", o.radius}, {"node", *node}, {"edge_to", edge->to}}},
@@ -167,6 +187,9 @@ json disturb(const RecoveryOptions& o, int k, const graph::Graph& g, const geome
            {"recovered_at", recovered != kNone ? json(recovered) : json(nullptr)},
            {"steps", steps}};
   if (recovered != kNone) {
+    const int64_t correct = correct_again(obs, version, recovered, remove, threshold);
+    row["correct_again_at"] = correct;
+    row["steps_to_correct_after_removal"] = correct - static_cast<int64_t>(remove);
     row["steps_to_recover_after_removal"] = recovered - static_cast<int64_t>(remove);
     row["steps_lost"] = recovered - lost;
   }
@@ -176,13 +199,12 @@ json disturb(const RecoveryOptions& o, int k, const graph::Graph& g, const geome
                               : ", situatedness never lost")
             << "\n";
   // Quiet travel before the next one.
-  const uint32_t next = end + kEventsBetween;
-  obs.pump_until(services, [&] { return truth.events.count(next) > 0; });
+  robot.go_on(kEventsBetween);
   return row;
 }
 
 json summarise(const json& rows) {
-  std::vector<double> after, lost_steps;
+  std::vector<double> after, correct, lost_steps;
   int placed = 0, lost = 0, recovered = 0;
   for (const json& r : rows) {
     if (!r["placed"].get<bool>()) continue;
@@ -191,6 +213,7 @@ json summarise(const json& rows) {
     if (r.contains("steps_to_recover_after_removal")) {
       ++recovered;
       after.push_back(r["steps_to_recover_after_removal"].get<double>());
+      correct.push_back(r["steps_to_correct_after_removal"].get<double>());
       lost_steps.push_back(r["steps_lost"].get<double>());
     }
   }
@@ -204,11 +227,14 @@ json summarise(const json& rows) {
               {"recovered", recovered},
               {"median_steps_to_recover_after_removal", after.empty() ? json(nullptr) : json(median(after))},
               {"range_steps_to_recover_after_removal", range(after)},
+              {"median_steps_to_correct_after_removal", correct.empty() ? json(nullptr) : json(median(correct))},
+              {"range_steps_to_correct_after_removal", range(correct)},
               {"median_steps_lost", lost_steps.empty() ? json(nullptr) : json(median(lost_steps))},
               {"range_steps_lost", range(lost_steps)}};
 }
-// "6 placed of 6, 6 lost the situation, 6 regained it; events lost 7.5 [6, 11], events to
-// recover after the removal 6.5 [5, 10]" (medians [min, max]) from a summary.
+// "6 placed of 6, 6 lost the situation, 6 regained it; events lost 7.5 [6, 11], events from the
+// removal to the prediction correct again 5.5 [4, 9], situated again 6.5 [5, 10]" (medians
+// [min, max]) from a summary.
 std::string summary_line(const json& s) {
   auto spread = [&](const char* median_key, const char* range_key) {
     const json& m = s[median_key];
@@ -221,7 +247,8 @@ std::string summary_line(const json& s) {
   };
   return s["placed"].dump() + " placed of " + s["disturbances"].dump() + ", " + s["lost"].dump() +
          " lost the situation, " + s["recovered"].dump() + " regained it; events lost " +
-         spread("median_steps_lost", "range_steps_lost") + ", events to recover after the removal " +
+         spread("median_steps_lost", "range_steps_lost") + ", events from the removal to the prediction correct again " +
+         spread("median_steps_to_correct_after_removal", "range_steps_to_correct_after_removal") + ", situated again " +
          spread("median_steps_to_recover_after_removal", "range_steps_to_recover_after_removal");
 }
 
@@ -230,15 +257,17 @@ std::string summary_line(const json& s) {
 int run_recovery(const RecoveryOptions& options) {
   RecoveryOptions o = options;
   if (o.place_after < 1 || o.remove_at <= o.place_after) throw std::invalid_argument("--place-after/--remove-at: need 1 <= place < remove");
-  if (!(o.hold_s > 0.0)) throw std::invalid_argument("--hold: must be > 0 s");
   const std::string ws_path = workspace::resolve_workspace(o.learn.workspace, workspace::default_search_dirs()).string();
   const workspace::Workspace ws = workspace::load_workspace(ws_path);
   const fs::path out(o.learn.out);
   fs::create_directories(out);
-  // The robot's stops at events while the experiment holds it (see disturb()).
-  o.learn.set.insert(o.learn.set.begin(), "branch_detector.plan_wait=" + std::to_string(o.hold_s));
   graph::ProbeConfig probe_cfg = graph::default_probe_config();
   probe_cfg.chain = chain_config_from_sets(o.learn.set);
+  const double threshold = situator_config_from_sets(o.learn.set).threshold;
+  // The robot wanders freely through the training set and the test travels of the last trial
+  // (each at most max_steps + lookahead inputs), and is then held at every event.
+  const uint32_t held_through = parse_size_list(o.learn.trials, "--trials", 2).back() +
+                                static_cast<uint32_t>(o.learn.tests * (o.learn.max_steps + o.learn.lookahead + 1)) + 10;
   std::cerr << "recovery: probing the true graph of " << ws.name << "\n";
   const graph::ProbeResult probe = graph::probe(ws.world, ws.name, ws.start, probe_cfg);
   const std::vector<uint64_t> seeds = o.learn.seeds.empty() ? std::vector<uint64_t>{o.learn.seed} : parse_seed_range(o.learn.seeds);
@@ -251,14 +280,16 @@ int run_recovery(const RecoveryOptions& options) {
     TruePoses truth(participant);
     namespace t = msgs::topics;
     dds::Writer<msgs::Obstacle> obstacle_out(participant, dds::ros_topic_name("", t::kObstacles), t::qos(t::kObstacles, true));
-    dds::Writer<msgs::Goal> goal_out(participant, dds::ros_topic_name("", t::kGoal), t::qos(t::kGoal, true));
+    dds::Writer<msgs::DetectorGate> gate_out(participant, dds::ros_topic_name("", t::kDetectorGate), t::qos(t::kDetectorGate, true));
     learn::Hooks hooks;
     hooks.truth = &truth;  // pumped with every Observer::pump
+    hooks.before_robot = [&] { write_gate(gate_out, true, held_through, 0); };
     hooks.after_trials = [&](learn::Observer& obs, ServiceSet& services) {
       if (!obstacle_out.wait_for_matched(1, 20s)) throw std::runtime_error("the simulator does not hear /obstacles");
+      HeldRobot robot(obs, services, truth, gate_out, held_through);
       json rows = json::array();
       for (int k = 0; k < o.disturbances; ++k)
-        rows.push_back(disturb(o, k, probe.graph, ws.world, obs, services, truth, obstacle_out, goal_out));
+        rows.push_back(disturb(o, k, probe.graph, ws.world, obs, services, truth, robot, obstacle_out, threshold));
       return rows;
     };
     json run = learn::run_seed(o.learn, seed, dir, ws_path, participant, domain, hooks);
@@ -267,7 +298,7 @@ int run_recovery(const RecoveryOptions& options) {
     json result{{"workspace", ws.name},
                 {"seed", seed},
                 {"settings", {{"disturbances", o.disturbances}, {"place_after", o.place_after}, {"remove_at", o.remove_at},
-                              {"hold_s", o.hold_s}, {"radius_m", o.radius}, {"max_events", o.max_events},
+                              {"radius_m", o.radius}, {"max_events", o.max_events},
                               {"trials", o.learn.trials}, {"recipe", o.learn.recipe}, {"set", o.learn.set}}},
                 {"model", run["trials"].back()["mspe"]},
                 {"summary", summarise(rows)},
@@ -308,8 +339,6 @@ void add_experiment_recovery_command(CLI::App& experiment) {
   c->add_option("--disturbances", o->disturbances, "obstacles per seed")->capture_default_str();
   c->add_option("--place-after", o->place_after, "events after situated at which the obstacle is put down")->capture_default_str();
   c->add_option("--remove-at", o->remove_at, "events after situated at which it is taken away")->capture_default_str();
-  c->add_option("--hold", o->hold_s, "s the robot stands after each event while disturbed (branch_detector.plan_wait)")
-      ->capture_default_str();
   c->add_option("--radius", o->radius, "m, radius of the disc obstacle")->capture_default_str();
   c->add_option("--max-events", o->max_events, "events after removal before giving up on recovery")->capture_default_str();
   c->add_option("--set", o->learn.set, "service.param=value for one service (repeatable)");

@@ -18,7 +18,6 @@ struct RecoveryOptions {
   int disturbances = 6;                     // obstacles per seed, one after another
   int place_after = 2;                      // events after the situated one at which the obstacle is put down
   int remove_at = 4;                        // events after the situated one at which it is taken away
-  double hold_s = 1.0;                      // s of wall time the robot stands after each event while disturbed
   double radius = 0.25;                     // m, the obstacle is a disc
   int max_events = 40;                      // events after removal before a disturbance counts as not recovered
   bool figures = true;

@@ -411,7 +411,7 @@ class Report {
     const ReportStep* s = step("recovery");
     if (!s || !fs::exists(fs::path(s->dir) / s->result)) return missing("recovery");
     int placed = 0, lost = 0, recovered = 0;
-    Spread after, lost_steps;
+    Spread after, correct, lost_steps;
     for (uint64_t seed : parse_seed_range(o_.recovery_seeds)) {
       const std::optional<json>& r = file(fs::path(s->dir) / seed_dir(seed) / "recovery.json");
       if (!r) continue;
@@ -422,19 +422,23 @@ class Report {
         if (d.value("recovered", false)) {
           ++recovered;
           after.add(number_or_nan(d, "steps_to_recover_after_removal"));
+          correct.add(number_or_nan(d, "steps_to_correct_after_removal"));
         }
         lost_steps.add(number_or_nan(d, "steps_lost"));
       }
     }
     body_ << "\nOurs (seeds " << o_.recovery_seeds << ", " << placed << " disturbances): situatedness lost in " << lost << ", regained in "
-          << recovered << "; events from removal to regained " << after.str(1) << "; events without situatedness " << lost_steps.str(1)
-          << ".\n";
-    // Met when every lost disturbance recovered, within a few branches of the paper's 2 (median).
+          << recovered << "; events from the removal to the prediction correct again (every unit within the situator's threshold, "
+          << "from there on until situated) " << correct.str(1) << ", to situated again (the situator's rule, twice in a row) "
+          << after.str(1) << "; events without situatedness " << lost_steps.str(1) << ".\n";
+    // Met when every lost disturbance recovered, the prediction correct again within a few
+    // branches of the paper's 2 (median): the paper reads Fig. 8 b's predictions, not a flag.
     const bool all_back = lost > 0 && recovered == lost;
-    const bool soon = !after.v.empty() && after.med() <= kFig8MetWithin;
-    claim("Fig. 8: recovered within " + fixed(kFig8MetWithin, 0) + " events of the obstacle's removal (median)",
+    const bool soon = !correct.v.empty() && correct.med() <= kFig8MetWithin;
+    claim("Fig. 8: prediction correct again within " + fixed(kFig8MetWithin, 0) + " events of the obstacle's removal (median)",
           "yes, 2 branches after removal (one travel)",
-          std::to_string(recovered) + " of " + std::to_string(lost) + " lost; " + after.str(1) + " events after removal",
+          std::to_string(recovered) + " of " + std::to_string(lost) + " lost; correct again " + correct.str(1) +
+              " events after removal, situated again " + after.str(1),
           all_back && soon ? "met" : recovered > 0 ? "partly" : "not met");
     command("recovery");
     figure(fs::path(s->dir) / seed_dir(first_seed(o_.recovery_seeds)) / "recovery_fig8.png",

@@ -41,6 +41,7 @@ class TruePoses {
     gt_->take_each([&](const msgs::Odometry& m) {
       const double yaw = msgs::yaw_of(m.pose.pose.orientation);
       recent_.push_back({msgs::from_stamp(m.header.stamp), {m.pose.pose.position.x, m.pose.pose.position.y, yaw}});
+      ++scans_seen_;
       while (recent_.size() > kKeep) recent_.pop_front();
     });
     ev_->take_each([&](const msgs::BranchEvent& m) {
@@ -102,6 +103,8 @@ class TruePoses {
   std::optional<graph::Pose> latest() const {
     return recent_.empty() ? std::nullopt : std::optional<graph::Pose>(recent_.back().second);
   }
+  // How many scans of ground truth have been taken: the simulator's steps, as far as heard.
+  uint64_t scans_seen() const { return scans_seen_; }
   std::map<uint32_t, Event> events;
   std::deque<PlanMsg> plans;  // a deque: what points into it stays valid while more arrive
 
@@ -117,6 +120,7 @@ class TruePoses {
   std::deque<std::pair<double, graph::Pose>> recent_;
   std::vector<std::pair<uint32_t, double>> pending_;  // (seq, stamp) of events without a pose yet
   std::vector<std::pair<uint32_t, graph::Pose>> resolved_;
+  uint64_t scans_seen_ = 0;
 };
 
 }  // namespace situated::tools
