@@ -58,10 +58,12 @@ TEST(Recovery, DisturbancesAreConsistentAndRepeatFromTheSeed) {
     if (!d["placed"].get<bool>()) continue;
     ++placed;
     lost += d["lost"].get<bool>() ? 1 : 0;
-    const int first = d["situated_at"], place = d["placed_after"], remove = d["removed_at"];
-    EXPECT_EQ(place, first + 1);   // the 2nd stop
-    EXPECT_EQ(remove, first + 3);  // the 4th
+    const int situated = d["situated_at"], place = d["placed_after"], remove = d["removed_at"];
+    EXPECT_EQ(place, situated + 2);   // the 2nd event after the situated one
+    EXPECT_EQ(remove, situated + 4);  // the 4th
     ASSERT_FALSE(d["steps"].empty());
+    EXPECT_EQ(d["steps"][0]["seq"].get<int>(), situated);
+    EXPECT_TRUE(d["steps"][0]["situated"].get<bool>());
     for (const json& s : d["steps"]) {
       EXPECT_EQ(s["p"].size(), 5u);
       EXPECT_EQ(s["predicted"].size(), 5u);

@@ -117,7 +117,7 @@ json disturb(const RecoveryOptions& o, int k, const graph::Graph& g, const geome
   while (!situation_of(obs, services, robot.held(), version).situated) robot.go_on(1);
   // The 1st event after it is the 1st branch: the obstacle goes down at the 2nd, on the edge
   // the robot takes from there, and away at the 4th.
-  const uint32_t first = robot.held() + 1;
+  const uint32_t situated_at = robot.held(), first = situated_at + 1;
   const uint32_t place = first + static_cast<uint32_t>(o.place_after - 1), remove = first + static_cast<uint32_t>(o.remove_at - 1);
   robot.go_on(place - first + 1);
   robot.held();
@@ -167,7 +167,7 @@ json disturb(const RecoveryOptions& o, int k, const graph::Graph& g, const geome
   if (end > at) robot.go_on(end - at);
   situation_of(obs, services, end, version);
   json steps = json::array();
-  for (uint32_t s = first; s <= end; ++s) {
+  for (uint32_t s = situated_at; s <= end; ++s) {
     const learn::Sit* st = situation(obs, s, version);
     if (st == nullptr) continue;
     double err = 0.0;
@@ -177,7 +177,7 @@ json disturb(const RecoveryOptions& o, int k, const graph::Graph& g, const geome
   }
   json row{{"disturbance", k + 1},
            {"placed", true},
-           {"situated_at", first},
+           {"situated_at", situated_at},
            {"placed_after", place},
            {"removed_at", remove},
            {"obstacle", {{"x", ob.x}, {"y", ob.y}, {"radius", o.radius}, {"node", *node}, {"edge_to", edge->to}}},
@@ -326,7 +326,8 @@ void add_experiment_recovery_command(CLI::App& experiment) {
   CLI::App* c = experiment.add_subcommand(
       "recovery",
       "learn, then disturb the situated robot: an obstacle in its way after the 2nd branch, removed at the 4th (Fig. 8); "
-      "steps to regain situatedness per disturbance; write recovery.json and recovery_fig8.png");
+      "the robot held at events so that a seed repeats; events to the prediction correct again and to situated again per "
+      "disturbance; write recovery.json and recovery_fig8.png");
   c->add_option("--workspace", o->learn.workspace, "workspace name or path")->required();
   c->add_option("--seed", o->learn.seed, "seed of everything random")->capture_default_str();
   c->add_option("--seeds", o->learn.seeds, "A..B: seeds A to B, one sub-folder each, and summary.json");

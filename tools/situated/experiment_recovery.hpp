@@ -3,8 +3,10 @@
 // learning, the robot travels in open-loop mode; once situated, a temporary obstacle is put in
 // its way after the 2nd branch (through the simulator's /obstacles) and taken away at the 4th.
 // The situator's predictions against what the robot meets show it losing and regaining
-// situatedness; the number of steps to recover is measured per disturbance, over placements
-// and seeds. Writes DIR/recovery.json and figures.
+// situatedness; the events from the removal to the prediction correct again and to situated
+// again are measured per disturbance, over placements and seeds. The robot is held at events
+// (/detector_gate) while the experiment acts, so a seed repeats. Writes DIR/recovery.json and
+// figures.
 #include <string>
 
 #include "experiment_learn.hpp"
