@@ -21,6 +21,7 @@ add_library(situated_dds STATIC
   src/shutdown.cpp
   src/waitset.cpp
   src/serialized.cpp
+  src/security.cpp
   ${CMAKE_CURRENT_BINARY_DIR}/loopback_config.cpp)
 target_include_directories(situated_dds PUBLIC ${CMAKE_CURRENT_SOURCE_DIR}/include)
 target_link_libraries(situated_dds PUBLIC CycloneDDS::ddsc Threads::Threads PRIVATE situated_warnings)

@@ -35,6 +35,7 @@ add_executable(situated
   replay.cpp
   experiment_plan.cpp
   held_robot.cpp
+  security_init.cpp
   experiment_recovery.cpp
   experiment_csd.cpp
   experiment_attractor.cpp

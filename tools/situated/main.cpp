@@ -21,15 +21,40 @@
 #include "goal.hpp"
 #include "report.hpp"
 #include "scenario.hpp"
+#include "security_init.hpp"
 #include "up.hpp"
 #include "view.hpp"
 
+#include <cstdlib>
+#include <cstring>
 #include <exception>
 #include <iostream>
+#include <string>
+
+namespace {
+
+// --security DIR (anywhere on the line) as SITUATED_SECURITY before any subcommand runs: every
+// participant of this process and of the services it starts then uses it (dds::Participant).
+void export_security(int argc, char** argv) {
+  for (int i = 1; i < argc; ++i) {
+    const char* a = argv[i];
+    if (std::strcmp(a, "--security") == 0 && i + 1 < argc) setenv("SITUATED_SECURITY", argv[i + 1], 1);
+    else if (std::strncmp(a, "--security=", 11) == 0) setenv("SITUATED_SECURITY", a + 11, 1);
+  }
+}
+
+}  // namespace
 
 int main(int argc, char** argv) {
   CLI::App app{"situated: tools for the situated mobile-robot system (Cyclone DDS, ROS 2 topics)"};
   app.require_subcommand(1);
+  // Options of the whole tool, given before or after the subcommand.
+  app.fallthrough();
+  std::string security;
+  app.add_option("--security", security,
+                 "DDS Security: the directory of `situated security init` (env SITUATED_SECURITY); this tool authenticates as "
+                 "`situated` (env SITUATED_SECURITY_IDENTITY: another), the services it starts as themselves");
+  export_security(argc, argv);
 
   situated::tools::add_echo_command(app);
   situated::tools::add_status_command(app);
@@ -54,6 +79,7 @@ int main(int argc, char** argv) {
   situated::tools::add_bench_train_command(bench);
   situated::tools::add_bench_plan_command(bench);
   situated::tools::add_report_command(app);
+  situated::tools::add_security_command(app);
 
   try {
     app.parse(argc, argv);

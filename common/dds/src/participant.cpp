@@ -2,6 +2,7 @@
 
 #include "situated/dds/config.hpp"
 #include "situated/dds/error.hpp"
+#include "situated/dds/security.hpp"
 
 #include <cstdlib>
 #include <map>
@@ -73,16 +74,38 @@ void release_domain(dds_domainid_t domain) noexcept {
 
 }  // namespace
 
-Participant::Participant(dds_domainid_t domain) : domain_(domain) {
+Participant::Participant(dds_domainid_t domain) : Participant(domain, security_from_env()) {}
+
+Participant::Participant(dds_domainid_t domain, const std::optional<Security>& security) : domain_(domain) {
+  // The security properties first: a missing file is named before any domain is made.
+  dds_qos_t* qos = nullptr;
+  if (security) {
+    qos = dds_create_qos();
+    try {
+      add_security(qos, *security, domain);
+    } catch (...) {
+      dds_delete_qos(qos);
+      throw;
+    }
+  }
   if (use_loopback_config()) {
-    acquire_domain(domain);
+    try {
+      acquire_domain(domain);
+    } catch (...) {
+      if (qos != nullptr) dds_delete_qos(qos);
+      throw;
+    }
     holds_domain_ref_ = true;
   }
-  const dds_entity_t pp = dds_create_participant(domain, nullptr, nullptr);
+  const dds_entity_t pp = dds_create_participant(domain, qos, nullptr);
+  if (qos != nullptr) dds_delete_qos(qos);
   if (pp < 0) {
     if (holds_domain_ref_) release_domain(domain);
     holds_domain_ref_ = false;
     std::string what = "dds_create_participant(" + std::to_string(domain) + ")";
+    if (security)
+      what += " with DDS Security (identity '" + security->identity + "' of " + security->dir.string() +
+              "; Cyclone's reason is on stderr)";
     if (const char* uri = std::getenv("CYCLONEDDS_URI"); uri != nullptr && *uri != '\0') {
       // Cyclone's own line (above, on stderr) says what is wrong with it; this names where.
       const std::string text(uri);

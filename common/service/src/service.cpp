@@ -1,5 +1,7 @@
 #include "situated/service/service.hpp"
 
+#include <optional>
+
 #include <CLI/CLI.hpp>
 #include <spdlog/cfg/env.h>
 #include <spdlog/sinks/stdout_color_sinks.h>
@@ -71,6 +73,11 @@ int run_service(int argc, char** argv, const ServiceSpec& spec) {
   app.add_flag("--lockstep", lockstep, "lock-step clock: reliable sensor streams, one step per command (env SITUATED_LOCKSTEP=1)")
       ->envname("SITUATED_LOCKSTEP");
   app.add_option("--log-level", log_level, "trace, debug, info, warn, error (env SPDLOG_LEVEL)");
+  std::string security_dir;
+  app.add_option("--security", security_dir,
+                 "DDS Security: the directory of `situated security init`; the service authenticates as its own name "
+                 "(env SITUATED_SECURITY)")
+      ->envname("SITUATED_SECURITY");
   app.add_flag("--print-config", print_config, "print the effective parameters as YAML and exit");
 
   Params params;
@@ -107,10 +114,13 @@ int run_service(int argc, char** argv, const ServiceSpec& spec) {
   try {
     // Signals are blocked before the DDS threads start, so that they inherit the mask.
     dds::ShutdownGuard shutdown;
-    dds::Participant participant(static_cast<dds_domainid_t>(domain));
+    std::optional<dds::Security> security;
+    if (!security_dir.empty()) security = dds::Security{security_dir, spec.name};
+    dds::Participant participant(static_cast<dds_domainid_t>(domain), security);
     Health health(participant, spec.name, ns);
     Context ctx{spec.name, ns, lockstep, participant, shutdown, log, &health};
-    log->info("starting on domain {} namespace '{}' ({} clock)", domain, ns, lockstep ? "lock-step" : "real-time");
+    log->info("starting on domain {} namespace '{}' ({} clock{})", domain, ns, lockstep ? "lock-step" : "real-time",
+              security ? ", DDS Security as '" + spec.name + "'" : std::string());
     int rc = 1;
     try {
       rc = spec.run(ctx);

@@ -6,6 +6,7 @@
 #include "situated/dds/participant.hpp"
 #include "situated/dds/qos.hpp"
 #include "situated/dds/reader.hpp"
+#include "situated/dds/security.hpp"
 #include "situated/dds/serialized.hpp"
 #include "situated/dds/shutdown.hpp"
 #include "situated/dds/topic.hpp"

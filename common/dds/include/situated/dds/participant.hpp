@@ -3,6 +3,10 @@
 
 #include <dds/dds.h>
 
+#include <optional>
+
+#include "situated/dds/security.hpp"
+
 namespace situated::dds {
 
 // Move-only owner of a DDS participant; the destructor deletes it (and with it every entity
@@ -13,9 +17,14 @@ namespace situated::dds {
 // by all Participants of that domain in the process (reference counted) and deleted with the
 // last of them. If the domain already exists in this process for another reason, it is used
 // as it is. With CYCLONEDDS_URI set, Cyclone configures the domain from it as usual.
+//
+// With a Security, the participant authenticates as that identity and encrypts what it sends
+// (security.hpp). The one-argument form takes it from the environment (security_from_env():
+// SITUATED_SECURITY), so every participant of a process is secured when that is set.
 class Participant {
  public:
   explicit Participant(dds_domainid_t domain);
+  Participant(dds_domainid_t domain, const std::optional<Security>& security);
   ~Participant();
   Participant(Participant&& other) noexcept;
   Participant& operator=(Participant&& other) noexcept;
