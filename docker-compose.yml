@@ -14,6 +14,10 @@
 #   SITUATED_LOCKSTEP=0 docker compose up -d    real time (the robot at its own pace: ~7 min to
 #                                               49 samples) instead of lock-step (~1 min in all)
 #   SITUATED_DOMAIN=5 docker compose up -d      another DDS domain
+#   SITUATED_SECURITY=$PWD/sec docker compose up -d
+#                                               DDS Security (`situated security init $PWD/sec`
+#                                               first; an absolute path, mounted read-only at
+#                                               the same path; the host's tools then need it too)
 #   docker compose down -v                      stop, and forget the robot's state and results
 #
 # Parameters: deploy/config/<service>.yaml (mounted read-only; edit, then `docker compose
@@ -38,13 +42,16 @@ x-situated: &situated
     SITUATED_DOMAIN: ${SITUATED_DOMAIN:-0}
     SITUATED_LOCKSTEP: ${SITUATED_LOCKSTEP:-1}
     SPDLOG_LEVEL: ${SPDLOG_LEVEL:-info}
+    SITUATED_SECURITY: ${SITUATED_SECURITY:-}
   volumes:
     - ./deploy/config:/situated/deploy/config:ro
+    - ${SITUATED_SECURITY:-./deploy/config}:${SITUATED_SECURITY:-/situated/no-security}:ro
 
 x-situated-stateful: &situated-stateful
   <<: *situated
   volumes:
     - ./deploy/config:/situated/deploy/config:ro
+    - ${SITUATED_SECURITY:-./deploy/config}:${SITUATED_SECURITY:-/situated/no-security}:ro
     - situated-state:/situated/state
 
 x-health: &health
@@ -115,6 +122,7 @@ services:
               "--status-every", "0"]
     volumes:
       - ./deploy/config:/situated/deploy/config:ro
+      - ${SITUATED_SECURITY:-./deploy/config}:${SITUATED_SECURITY:-/situated/no-security}:ro
       - situated-results:/situated/results
     healthcheck:
       test: ["NONE"]
@@ -141,6 +149,7 @@ services:
     command: ["status"]
     volumes:
       - ./deploy/config:/situated/deploy/config:ro
+      - ${SITUATED_SECURITY:-./deploy/config}:${SITUATED_SECURITY:-/situated/no-security}:ro
       - situated-results:/situated/results
 
 volumes:

@@ -11,14 +11,18 @@
 #   5. one container restarted (the model trainer): it rejoins, ready, with the state it kept
 #      (its samples and model from the volume), and a goal given afterwards gets a plan;
 #   6. `docker compose down -v`: no container, volume or service is left.
+# With --security, all of it under DDS Security (`situated security init` in the work
+# directory, SITUATED_SECURITY for compose and the host's tools), and a tool without it hears
+# no service.
 # It stops whatever it started (containers, volumes, dockerd); the images stay, as a cache.
-# Usage: deploy/docker/check.sh [--binaries DIR] [--domain N] [--compose CMD] [--nice N] [--help]
+# Usage: deploy/docker/check.sh [--binaries DIR] [--domain N] [--compose CMD] [--nice N] [--security] [--help]
 #   --binaries DIR  use these binaries (a Debian 12 release build, e.g. build/release/bin)
 #                   instead of compiling them in the image; also the host's situated tool
 #   --domain N      the DDS domain of the check (default 88, or $SITUATED_CHECK_DOMAIN)
 #   --compose CMD   "docker compose" or "docker-compose" (default: the first that works)
 #   --nice N        niceness of dockerd (so of the containers), debootstrap and the builds
 #                   (default 15: the machine stays responsive; 0 beside other CPU-bound work)
+#   --security      run it under DDS Security
 # Needs root (dockerd, debootstrap); installs the engine with deploy/install-deps.sh --docker
 # if it is missing. Exits non-zero, naming the step, on the first failure.
 set -euo pipefail
@@ -28,17 +32,19 @@ BINARIES=""
 DOMAIN=${SITUATED_CHECK_DOMAIN:-88}
 COMPOSE_CMD=""
 NICE=15
+SECURITY=0
 PROJECT=situated-check
 BINS=(situated world_simulator sensor_driver branch_detector kohonen_encoder model_trainer situator chaotic_planner)
 SERVICES=(world_simulator sensor_driver branch_detector kohonen_encoder model_trainer situator chaotic_planner)
 
-usage() { sed -n '2,23p' "${BASH_SOURCE[0]}" | sed 's/^# \{0,1\}//'; }
+usage() { sed -n '2,27p' "${BASH_SOURCE[0]}" | sed 's/^# \{0,1\}//'; }
 while [[ $# -gt 0 ]]; do
   case "$1" in
     --binaries) BINARIES=${2:?--binaries: a directory}; shift 2 ;;
     --domain) DOMAIN=${2:?--domain: a number}; shift 2 ;;
     --compose) COMPOSE_CMD=${2:?--compose: a command}; shift 2 ;;
     --nice) NICE=${2:?--nice: a number}; shift 2 ;;
+    --security) SECURITY=1; shift ;;
     -h|--help) usage; exit 0 ;;
     *) echo "check.sh: unknown option '$1'" >&2; usage >&2; exit 2 ;;
   esac
@@ -118,6 +124,11 @@ if [[ -n "$BINARIES" ]]; then HOST_SITUATED=("$BINARIES/situated")
 elif [[ -x "$REPO/build/release/bin/situated" ]]; then HOST_SITUATED=("$REPO/build/release/bin/situated")
 else HOST_SITUATED=(docker run --rm --init --network host situated:latest situated); fi
 situated() { "${HOST_SITUATED[@]}" "$@"; }
+if [[ "$SECURITY" == 1 ]]; then
+  situated security init "$WORK/sec" >"$WORK/security.log" 2>&1 || { cat "$WORK/security.log" >&2; die "situated security init"; }
+  export SITUATED_SECURITY="$WORK/sec"
+  step "DDS Security: identities in $SITUATED_SECURITY"
+fi
 
 # no_service: `situated status` hears no service on the domain (its exit status 1).
 no_service() {
@@ -184,6 +195,12 @@ seven_ready() {
 wait_for 180 "situated status: 7 services ready" seven_ready >"$WORK/status.txt"
 ok "situated status on the host: 7 services ready"
 cat "$WORK/status.txt"
+if [[ "$SECURITY" == 1 ]]; then
+  stranger_rc=0
+  SITUATED_SECURITY= situated status --domain "$DOMAIN" --wait 5 >"$WORK/stranger.txt" 2>&1 || stranger_rc=$?
+  [[ $stranger_rc -ne 0 ]] || die "a situated status without DDS Security heard the services: $(cat "$WORK/stranger.txt")"
+  ok "a situated status without DDS Security hears no service"
+fi
 
 scenario_done() {
   local state
