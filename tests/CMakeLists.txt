@@ -80,9 +80,12 @@ situated_add_integration_test(integration_fault_test SOURCES integration/fault_t
 situated_add_integration_test(integration_bad_state_test SOURCES integration/bad_state_test.cpp TIMEOUT 120
   LIBS situated_launch situated_store model_trainer_io model_trainer_ckpt DEPENDS model_trainer kohonen_encoder)
 
-# DDS Security: `situated security init`, strangers, permissions, the wire (DDS domains 77, 78).
+# DDS Security: `situated security init`, strangers, permissions, the wire (DDS domains 77, 78);
+# the whole system secured (79).
 situated_add_integration_test(integration_security_test SOURCES integration/security_test.cpp TIMEOUT 240
   LIBS situated_msgs situated_dds situated_launch)
+situated_add_integration_test(integration_security_up_test SOURCES integration/security_up_test.cpp TIMEOUT 700 E2E
+  LIBS situated_launch nlohmann_json::nlohmann_json)
 
 situated_add_integration_test(integration_robustness_test SOURCES integration/robustness_test.cpp TIMEOUT 120
   LIBS situated_msgs situated_dds situated_launch

@@ -76,6 +76,19 @@ msgs::Plan plan(uint32_t id, std::string& planner) {
   return m;
 }
 
+// Writes plans carrying the marker, one per `period`, until `listener` exits; its exit code.
+int write_plans_until_exit(dds::Writer<msgs::Plan>& w, situated::launch::Process& listener, std::chrono::milliseconds period) {
+  std::string planner = kMarker;
+  uint32_t id = 0;
+  EXPECT_TRUE(situated::test::wait_for(
+      [&] {
+        w.write(plan(++id, planner));
+        return !listener.running();
+      },
+      60s, period));
+  return listener.exit_code().value_or(-1);
+}
+
 
 constexpr const char* kSentinel = "SITUATED-CAPTURE-SENTINEL";
 
@@ -189,15 +202,7 @@ TEST(Security, AStrangerGetsNoPlanAndItsGoalNeverArrivesWhileAuthenticatedOnesDo
   auto user = start_tool(out, "user-echo", {"echo", "/plan", "--count", "3", "--timeout", "60", "--domain", domain}, true);
   auto stranger = start_tool(out, "stranger-echo", {"echo", "/plan", "--count", "1", "--timeout", "6", "--domain", domain}, false);
   // Plans go out until the authenticated user has heard 3 of them.
-  std::string planner_name = kMarker;
-  uint32_t id = 0;
-  EXPECT_TRUE(situated::test::wait_for(
-      [&] {
-        plans_out.write(plan(++id, planner_name));
-        return !user.running();
-      },
-      60s, 50ms));
-  EXPECT_EQ(user.exit_code().value_or(-1), 0) << situated::test::read_file(out / "user-echo.log");
+  EXPECT_EQ(write_plans_until_exit(plans_out, user, 50ms), 0) << situated::test::read_file(out / "user-echo.log");
   EXPECT_NE(situated::test::read_file(out / "user-echo.log").find(kMarker), std::string::npos);
   // The stranger, on the same domain all the while, heard none.
   const std::optional<int> rc = stranger.wait(30s);
@@ -228,20 +233,28 @@ TEST(Security, AnObserverHearsPlansButMayNotPublishAGoal) {
   const std::string domain = std::to_string(kSecure);
   auto observer = start_tool(out, "observer-echo", {"echo", "/plan", "--count", "2", "--timeout", "60", "--domain", domain}, true,
                              "observer");
-  std::string planner_name = kMarker;
-  uint32_t id = 0;
-  EXPECT_TRUE(situated::test::wait_for(
-      [&] {
-        plans_out.write(plan(++id, planner_name));
-        return !observer.running();
-      },
-      60s, 50ms));
-  EXPECT_EQ(observer.exit_code().value_or(-1), 0) << situated::test::read_file(out / "observer-echo.log");
+  EXPECT_EQ(write_plans_until_exit(plans_out, observer, 50ms), 0) << situated::test::read_file(out / "observer-echo.log");
   auto goal = start_tool(out, "observer-goal", {"goal", "--p", "0.1,0.2,0.3,0.4,0.5", "--id", "9", "--wait", "3", "--domain", domain},
                          true, "observer");
   EXPECT_NE(goal.wait(30s).value_or(0), 0);
   const std::string log = situated::test::read_file(out / "observer-goal.log");
   EXPECT_NE(log.find("Not Allowed By Security"), std::string::npos) << log;
+}
+
+TEST(Security, AServiceIdentityMayUseOnlyItsOwnTopics) {
+  const fs::path out = security_dir().parent_path();
+  // The simulator's identity publishes /scan, not /goal.
+  auto goal = start_tool(out, "simulator-goal",
+                         {"goal", "--p", "0.1,0.2,0.3,0.4,0.5", "--id", "9", "--wait", "3", "--domain", std::to_string(kSecure)}, true,
+                         "world_simulator");
+  EXPECT_NE(goal.wait(30s).value_or(0), 0);
+  const std::string log = situated::test::read_file(out / "simulator-goal.log");
+  EXPECT_NE(log.find("Not Allowed By Security"), std::string::npos) << log;
+  // Its permissions name its own topics, in any namespace, and /health.
+  const std::string permissions = situated::test::read_file(security_dir() / "identities" / "world_simulator" / "permissions.xml");
+  for (const char* topic : {"<topic>rt/scan</topic>", "<topic>rt/*/scan</topic>", "<topic>rt/health</topic>", "<topic>rt/obstacles</topic>"})
+    EXPECT_NE(permissions.find(topic), std::string::npos) << topic;
+  EXPECT_EQ(permissions.find("rt/goal"), std::string::npos);
 }
 
 TEST(Security, APlansBytesAreNotInClearOnTheWire) {
@@ -259,15 +272,7 @@ TEST(Security, APlansBytesAreNotInClearOnTheWire) {
     const std::string name = secure ? "wire-secure" : "wire-clear";
     auto listener = start_tool(out, name, {"echo", "/plan", "--count", "20", "--timeout", "60", "--domain", std::to_string(domain)},
                                secure);
-    std::string planner_name = kMarker;
-    uint32_t id = 0;
-    EXPECT_TRUE(situated::test::wait_for(
-        [&] {
-          w.write(plan(++id, planner_name));
-          return !listener.running();
-        },
-        60s, 20ms));
-    EXPECT_EQ(listener.exit_code().value_or(-1), 0) << situated::test::read_file(out / (name + ".log"));
+    EXPECT_EQ(write_plans_until_exit(w, listener, 20ms), 0) << situated::test::read_file(out / (name + ".log"));
     EXPECT_TRUE(situated::test::wait_for(
         [&] {
           capture.sentinel();

@@ -22,8 +22,34 @@ namespace fs = std::filesystem;
 
 namespace {
 
-constexpr const char* kServices[] = {"world_simulator", "sensor_driver", "branch_detector", "kohonen_encoder",
-                                     "model_trainer",   "situator",      "chaotic_planner"};
+// What each service publishes and subscribes (ROS names; the topic map of ARCHITECTURE.md).
+// Every service also publishes /health.
+struct ServiceTopics {
+  const char* name;
+  std::vector<std::string> publish, subscribe;
+};
+const std::vector<ServiceTopics>& service_topics() {
+  static const std::vector<ServiceTopics> table = {
+      {"world_simulator", {"/scan", "/odom", "/ground_truth", "/collision"}, {"/cmd_motion", "/cmd_vel", "/obstacles"}},
+      {"sensor_driver", {"/range_profile"}, {"/scan"}},
+      {"branch_detector", {"/cmd_motion", "/cmd_vel", "/branch_event"}, {"/range_profile", "/odom", "/goal", "/plan", "/detector_gate"}},
+      {"kohonen_encoder", {"/sensory_input", "/codebook"}, {"/branch_event"}},
+      {"model_trainer", {"/model"}, {"/sensory_input", "/train_request"}},
+      {"situator", {"/situation", "/lookahead_reply"}, {"/model", "/sensory_input", "/situator_command", "/lookahead_request"}},
+      {"chaotic_planner", {"/plan"}, {"/model", "/situation", "/goal"}},
+  };
+  return table;
+}
+
+// The DDS topics of ROS names, with any namespace: "/scan" -> "rt/scan", "rt/*/scan".
+std::vector<std::string> dds_topics(const std::vector<std::string>& ros_names) {
+  std::vector<std::string> out;
+  for (const std::string& n : ros_names) {
+    out.push_back("rt" + n);
+    out.push_back("rt/*" + n);
+  }
+  return out;
+}
 
 std::string find_openssl() {
   const char* path = std::getenv("PATH");
@@ -98,7 +124,11 @@ void sign(const OpenSsl& openssl, const fs::path& dir, const fs::path& in, const
 
 std::vector<Grant> default_grants() {
   std::vector<Grant> g;
-  for (const char* s : kServices) g.push_back({s, {"*"}, {"*"}});
+  for (const ServiceTopics& s : service_topics()) {
+    std::vector<std::string> publish = s.publish;
+    publish.push_back("/health");
+    g.push_back({s.name, dds_topics(publish), dds_topics(s.subscribe)});
+  }
   g.push_back({"situated", {"*"}, {"*"}});
   g.push_back({"observer", {}, {"*"}});
   return g;
@@ -188,8 +218,11 @@ int run_security_init(const SecurityInitOptions& o) {
     fs::remove(id / "cert.csr");
     write_text(id / "permissions.xml", permissions_xml(g, max_domain, not_before, not_after));
     sign(openssl, dir, id / "permissions.xml", id / "permissions.p7s");
-    std::cout << "  identity " << g.name << ": publish " << (g.publish.empty() ? "nothing" : "all") << ", subscribe all"
-              << std::endl;
+    auto what = [](const std::vector<std::string>& topics) {
+      return topics.empty() ? std::string("nothing") : topics[0] == "*" ? std::string("every topic")
+                                                                           : std::to_string(topics.size() / 2) + " topics";
+    };
+    std::cout << "  identity " << g.name << ": publish " << what(g.publish) << ", subscribe " << what(g.subscribe) << std::endl;
   }
   std::cout << "security init: done. Use it with `--security " << dir.string() << "` or SITUATED_SECURITY=" << dir.string()
             << "; keep " << (dir / "private").string() << " to yourself" << std::endl;
@@ -200,8 +233,9 @@ void add_security_command(CLI::App& app) {
   CLI::App& group = add_group(app, "security", "DDS Security (opt-in): identities, governance and permissions");
   auto o = std::make_shared<SecurityInitOptions>();
   CLI::App* c = group.add_subcommand(
-      "init", "make DIR: a certificate authority, one identity per service, `situated` and `observer` (subscribe only), the "
-              "signed governance (everything encrypted, no unauthenticated participant) and each identity's signed permissions");
+      "init", "make DIR: a certificate authority, one identity per service (its own topics only), `situated` (every "
+              "topic) and `observer` (subscribe only), the signed governance (everything encrypted, no unauthenticated "
+              "participant) and each identity's signed permissions");
   c->add_option("DIR", o->dir, "directory to make")->required();
   c->add_option("--days", o->days, "days the certificates and permissions are valid")->capture_default_str();
   c->add_flag("--force", o->force, "replace the files of a DIR made before");

@@ -16,8 +16,9 @@ struct Grant {
   std::vector<std::string> publish, subscribe;
 };
 
-// The seven services and the `situated` tool may publish and subscribe every topic; `observer`
-// may only subscribe (a viewer that cannot steer the robot).
+// Each of the seven services may publish and subscribe its own topics (and publish /health), in
+// any namespace; the `situated` tool every topic; `observer` may only subscribe (a viewer that
+// cannot steer the robot).
 std::vector<Grant> default_grants();
 
 struct SecurityInitOptions {

@@ -23,6 +23,14 @@ std::string existing_file(const fs::path& p, const Security& s) {
   return "file:" + fs::absolute(p).string();
 }
 
+// One plugin: dds.sec.KIND.library.path, and its init_NAME and finalize_NAME entry points.
+void add_plugin(dds_qos_t* qos, const std::string& kind, const char* library, const std::string& name) {
+  const std::string key = "dds.sec." + kind + ".library.";
+  dds_qset_prop(qos, (key + "path").c_str(), library);
+  dds_qset_prop(qos, (key + "init").c_str(), ("init_" + name).c_str());
+  dds_qset_prop(qos, (key + "finalize").c_str(), ("finalize_" + name).c_str());
+}
+
 }  // namespace
 
 std::optional<Security> security_from_env(const std::string& identity) {
@@ -47,18 +55,12 @@ void add_security(dds_qos_t* qos, const Security& s, dds_domainid_t domain) {
   const std::string cert = existing_file(id / "cert.pem", s);
   const std::string key = existing_file(id / "key.pem", s);
   const std::string permissions = existing_file(id / "permissions.p7s", s);
-  dds_qset_prop(qos, "dds.sec.auth.library.path", kAuthLibrary);
-  dds_qset_prop(qos, "dds.sec.auth.library.init", "init_authentication");
-  dds_qset_prop(qos, "dds.sec.auth.library.finalize", "finalize_authentication");
+  add_plugin(qos, "auth", kAuthLibrary, "authentication");
+  add_plugin(qos, "crypto", kCryptoLibrary, "crypto");
+  add_plugin(qos, "access", kAccessLibrary, "access_control");
   dds_qset_prop(qos, "dds.sec.auth.identity_ca", ca.c_str());
   dds_qset_prop(qos, "dds.sec.auth.identity_certificate", cert.c_str());
   dds_qset_prop(qos, "dds.sec.auth.private_key", key.c_str());
-  dds_qset_prop(qos, "dds.sec.crypto.library.path", kCryptoLibrary);
-  dds_qset_prop(qos, "dds.sec.crypto.library.init", "init_crypto");
-  dds_qset_prop(qos, "dds.sec.crypto.library.finalize", "finalize_crypto");
-  dds_qset_prop(qos, "dds.sec.access.library.path", kAccessLibrary);
-  dds_qset_prop(qos, "dds.sec.access.library.init", "init_access_control");
-  dds_qset_prop(qos, "dds.sec.access.library.finalize", "finalize_access_control");
   dds_qset_prop(qos, "dds.sec.access.permissions_ca", ca.c_str());
   dds_qset_prop(qos, "dds.sec.access.governance", governance.c_str());
   dds_qset_prop(qos, "dds.sec.access.permissions", permissions.c_str());
