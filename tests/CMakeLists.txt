@@ -5,6 +5,7 @@ include(GoogleTest)
 function(situated_test_executable name sources libs)
   add_executable(${name} ${sources})
   target_link_libraries(${name} PRIVATE ${libs} GTest::gtest GTest::gtest_main situated_warnings)
+  target_include_directories(${name} PRIVATE ${SITUATED_SOURCE_DIR}/tests/support)
   target_compile_definitions(${name} PRIVATE
     SITUATED_SOURCE_DIR="${SITUATED_SOURCE_DIR}"
     SITUATED_BIN_DIR="${CMAKE_RUNTIME_OUTPUT_DIRECTORY}")

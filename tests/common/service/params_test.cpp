@@ -1,3 +1,4 @@
+#include "temp_dir.hpp"
 #include "situated/service/params.hpp"
 
 #include <gtest/gtest.h>
@@ -22,7 +23,7 @@ void declare(svc::Params& p, Cfg& c) {
   p.add("workspace", &c.workspace, "name");
 }
 std::string write(const std::string& name, const std::string& text) {
-  const auto path = std::filesystem::temp_directory_path() / ("situated_params_test_" + name);
+  const auto path = situated::test::scratch_file("situated_params_test_" + name);
   std::ofstream(path) << text;
   return path.string();
 }

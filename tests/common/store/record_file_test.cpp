@@ -1,3 +1,4 @@
+#include "temp_dir.hpp"
 #include "situated/store/record_file.hpp"
 
 #include <gtest/gtest.h>
@@ -10,13 +11,7 @@ namespace fs = std::filesystem;
 namespace st = situated::store;
 
 namespace {
-fs::path temp(const std::string& name) {
-  const fs::path dir = fs::temp_directory_path() / ("situated-store-" + std::to_string(::getpid()));
-  fs::create_directories(dir);
-  const fs::path p = dir / name;
-  fs::remove(p);
-  return p;
-}
+fs::path temp(const std::string& name) { return situated::test::scratch_file(name); }
 std::string bytes_of(const fs::path& p) {
   std::ifstream in(p, std::ios::binary);
   return {std::istreambuf_iterator<char>(in), std::istreambuf_iterator<char>()};

@@ -3,6 +3,8 @@
 
 #include <png.h>
 
+#include "temp_dir.hpp"
+
 #include <gtest/gtest.h>
 
 #include <cstdint>
@@ -15,37 +17,7 @@
 
 namespace situated::workspace::test {
 
-// A fresh directory under the system temp dir, removed with everything in it on destruction.
-class TempDir {
- public:
-  TempDir() {
-    std::string tmpl = (std::filesystem::temp_directory_path() / "situated-ws-XXXXXX").string();
-    std::vector<char> buf(tmpl.begin(), tmpl.end());
-    buf.push_back('\0');
-    if (mkdtemp(buf.data()) == nullptr) throw std::runtime_error("mkdtemp failed");
-    path_ = buf.data();
-  }
-  ~TempDir() {
-    std::error_code ec;
-    std::filesystem::remove_all(path_, ec);
-  }
-  TempDir(const TempDir&) = delete;
-  TempDir& operator=(const TempDir&) = delete;
-
-  const std::filesystem::path& path() const { return path_; }
-  std::string file(const std::string& name) const { return (path_ / name).string(); }
-
-  // Write bytes to name; returns the full path.
-  std::string write(const std::string& name, const std::string& bytes) const {
-    const std::string p = file(name);
-    std::ofstream out(p, std::ios::binary);
-    out << bytes;
-    return p;
-  }
-
- private:
-  std::filesystem::path path_;
-};
+using TempDir = situated::test::TempDir;
 
 // A binary PGM (P5, maxval 255) with a comment line in the header.
 inline std::string pgm_p5(int width, int height, const std::vector<int>& pixels) {

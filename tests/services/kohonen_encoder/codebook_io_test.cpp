@@ -1,3 +1,4 @@
+#include "temp_dir.hpp"
 #include "situated/kohonen_encoder/codebook_io.hpp"
 
 #include <gtest/gtest.h>
@@ -14,11 +15,7 @@ namespace fs = std::filesystem;
 namespace ke = situated::kohonen_encoder;
 
 namespace {
-fs::path temp(const std::string& name) {
-  const fs::path dir = fs::temp_directory_path() / ("situated-codebook-" + std::to_string(::getpid()));
-  fs::create_directories(dir);
-  return dir / name;
-}
+fs::path temp(const std::string& name) { return situated::test::scratch_file(name); }
 ke::StoredCodebook sample() {
   ke::StoredCodebook c;
   c.codebook.shape.dims = 3;

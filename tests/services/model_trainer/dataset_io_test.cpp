@@ -1,7 +1,7 @@
+#include "temp_dir.hpp"
 #include "situated/model_trainer/dataset_io.hpp"
 
 #include <gtest/gtest.h>
-#include <unistd.h>
 
 #include <filesystem>
 #include <fstream>
@@ -11,13 +11,7 @@ namespace fs = std::filesystem;
 namespace mt = situated::model_trainer;
 
 namespace {
-fs::path temp(const std::string& name) {
-  const fs::path dir = fs::temp_directory_path() / ("situated-dataset-" + std::to_string(::getpid()));
-  fs::create_directories(dir);
-  const fs::path p = dir / name;
-  fs::remove(p);
-  return p;
-}
+fs::path temp(const std::string& name) { return situated::test::scratch_file(name); }
 mt::SampleRecord sample(uint32_t seq) {
   mt::SampleRecord s;
   s.seq = seq;

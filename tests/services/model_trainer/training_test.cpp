@@ -4,6 +4,7 @@
 #include <filesystem>
 #include <fstream>
 
+#include "temp_dir.hpp"
 #include "situated/core/random.hpp"
 #include "situated/model_trainer/checkpoint_io.hpp"
 #include "situated/model_trainer/training.hpp"
@@ -31,11 +32,7 @@ rnn::Dataset ring(int n, uint64_t seed) {
   }
   return d;
 }
-fs::path temp(const std::string& name) {
-  const fs::path dir = fs::temp_directory_path() / ("situated-ckpt-" + std::to_string(::getpid()));
-  fs::create_directories(dir);
-  return dir / name;
-}
+fs::path temp(const std::string& name) { return situated::test::scratch_file(name); }
 }  // namespace
 
 TEST(TrainingProtocol, RestartsUntilTheTargetAndIsReproducible) {
