@@ -113,8 +113,13 @@ json disturb(const RecoveryOptions& o, int k, const graph::Graph& g, const geome
              ServiceSet& services, TruePoses& truth, HeldRobot& robot, dds::Writer<msgs::Obstacle>& obstacle_out,
              double threshold) {
   const uint32_t version = newest_model(obs);
-  // Situated first, on the final model, one event at a time.
-  while (!situation_of(obs, services, robot.held(), version).situated) robot.go_on(1);
+  // Situated first, on the final model, one event at a time (the robot may have reached the
+  // event it is first held at before the final model did).
+  for (;;) {
+    const learn::Sit* st = situation(obs, robot.held(), version);
+    if (st != nullptr && st->situated) break;
+    robot.go_on(1);
+  }
   // The 1st event after it is the 1st branch: the obstacle goes down at the 2nd, on the edge
   // the robot takes from there, and away at the 4th.
   const uint32_t situated_at = robot.held(), first = situated_at + 1;
@@ -141,17 +146,15 @@ json disturb(const RecoveryOptions& o, int k, const graph::Graph& g, const geome
   else std::cerr << ", no edge of the true graph from event " << place << " (node not located): no obstacle";
   robot.go_on(remove - place);
   robot.held();
-  if (spot) {
-    msgs::Obstacle off{};
-    off.id = ob.id;
-    off.action = msgs::obstacle::kRemove;
-    send_obstacle(obstacle_out, off, obs, services, truth);
-  }
   if (!spot) {
     std::cerr << "\n";
     robot.go_on(kEventsBetween);
     return json{{"disturbance", k + 1}, {"placed", false}, {"lost", false}, {"recovered", false}, {"steps", json::array()}};
   }
+  msgs::Obstacle off{};
+  off.id = ob.id;
+  off.action = msgs::obstacle::kRemove;
+  send_obstacle(obstacle_out, off, obs, services, truth);
   // Until situated again after the removal (having lost it), or max_events.
   constexpr int64_t kNone = -1;
   int64_t lost = kNone, recovered = kNone;  // event numbers
