@@ -147,6 +147,8 @@ TEST(WanderDeterminism, SameSeedSameEventSequence) {
   ASSERT_TRUE(a.contains("event_digest") && b.contains("event_digest") && c.contains("event_digest"));
   EXPECT_EQ(a["event_digest"], b["event_digest"]);
   EXPECT_EQ(a["event_list"], b["event_list"]);
+  EXPECT_EQ(a["path_m"], b["path_m"]);  // up to the last event, however long the simulator ran on
+  EXPECT_GT(a["path_m"].get<double>(), 0.0);
   EXPECT_NE(a["event_digest"], c["event_digest"]);
 }
 

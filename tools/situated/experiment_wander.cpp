@@ -191,6 +191,11 @@ int run_wander(const WanderOptions& o) {
   const double t_end = events.back().stamp;
   size_t scans = 0;
   for (const auto& p : traj) scans += p[0] <= t_end + 1e-9 ? 1 : 0;
+  // The path up to the last event, from the ground truth of each scan: the simulator's own count
+  // runs on until it is stopped, by however many steps that takes.
+  double path_m = 0.0;
+  for (size_t i = 1; i < traj.size() && traj[i][0] <= t_end + 1e-9; ++i)
+    path_m += std::hypot(traj[i][1] - traj[i - 1][1], traj[i][2] - traj[i - 1][2]);
   int branches = 0, terminals = 0;
   json evj = json::array();
   auto pose_at = [&](double st) {
@@ -223,7 +228,7 @@ int run_wander(const WanderOptions& o) {
            {"scans", scans},
            {"scans_per_wall_second", wall > 0 ? static_cast<double>(scans) / wall : 0.0},
            {"event_digest", hex},
-           {"path_m", sim.value("path_m", 0.0)},
+           {"path_m", path_m},
            {"event_list", evj}};
   {
     std::ofstream f(fs::path(o.out) / "wander.json");
