@@ -8,7 +8,8 @@
 #     --run      run them (the shared libraries only: the runtime Docker image)
 #     --test     build and run the tests and benchmarks (GoogleTest, Google Benchmark, matplotlib,
 #                docker-compose for the compose lint, Node.js and the npm packages of
-#                tools/mcap-check and tools/view-check, Chromium for the page test)
+#                tools/mcap-check and tools/view-check, Chromium for the page test, openssl
+#                for `situated security init`)
 #     --bench    the benchmark peers (libtorch-dev)
 #     --docker   a Docker engine for deploy/docker/check.sh (docker.io, debootstrap, docker-compose)
 #     --fuzz     clang and libFuzzer for tools/fuzz/run.sh
@@ -39,6 +40,7 @@ TEST=(
   docker-compose            # lints docker-compose.yml in the tests (no engine is needed)
   nodejs npm                # the reference MCAP reader (tools/mcap-check) and Foxglove client (tools/view-check)
   chromium                  # headless, loads situated view's page in the tests (tools/view-check/page.js)
+  openssl                   # `situated security init` and the DDS Security tests
 )
 BENCH=(libtorch-dev)
 DOCKER=(docker.io debootstrap docker-compose)
@@ -53,7 +55,7 @@ for arg in "$@"; do
     --bench) want_bench=1 ;;
     --docker) want_docker=1 named=1 ;;
     --fuzz) want_fuzz=1 named=1 ;;
-    -h|--help) sed -n '2,14p' "$0" | sed 's/^# \{0,1\}//'; exit 0 ;;
+    -h|--help) sed -n '2,15p' "$0" | sed 's/^# \{0,1\}//'; exit 0 ;;
     *) echo "install-deps: unknown option '$arg' (--build, --run, --test, --bench, --docker, --fuzz, --help)" >&2; exit 2 ;;
   esac
 done
