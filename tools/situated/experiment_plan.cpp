@@ -245,8 +245,8 @@ json run_pairs(const PlanOptions& o, const graph::Graph& g, const graph::Reachab
   // its last episode, which began at a named input (the last test travel's RESET) and so is the
   // same whenever the model came; each event once.
   auto goal_contexts = [&] {
-    uint32_t newest = 0, episode = 0;
-    for (const auto& [request, m] : obs.models) newest = std::max(newest, m.version);
+    const uint32_t newest = obs.newest_model();
+    uint32_t episode = 0;
     for (const learn::Sit& s : obs.sits)
       if (s.model_version == newest) episode = std::max(episode, s.episode);
     std::vector<std::pair<uint32_t, const learn_eval::Vec*>> items;

@@ -78,13 +78,6 @@ int64_t correct_again(const learn::Observer& obs, uint32_t version, int64_t reco
   return s;
 }
 
-// The newest model the observer has heard of: the final trial's, once the trials are done.
-uint32_t newest_model(const learn::Observer& obs) {
-  uint32_t v = 0;
-  for (const auto& [request, m] : obs.models) v = std::max(v, m.version);
-  return v;
-}
-
 // The situation of event `seq` under `version`, once it is in.
 const learn::Sit& situation_of(learn::Observer& obs, ServiceSet& services, uint32_t seq, uint32_t version) {
   obs.pump_until(services, [&] { return situation(obs, seq, version) != nullptr; });
@@ -112,7 +105,7 @@ void send_obstacle(dds::Writer<msgs::Obstacle>& out, const msgs::Obstacle& m, le
 json disturb(const RecoveryOptions& o, int k, const graph::Graph& g, const geometry::World& world, learn::Observer& obs,
              ServiceSet& services, TruePoses& truth, HeldRobot& robot, dds::Writer<msgs::Obstacle>& obstacle_out,
              double threshold) {
-  const uint32_t version = newest_model(obs);
+  const uint32_t version = obs.newest_model();
   // Situated first, on the final model, one event at a time (the robot may have reached the
   // event it is first held at before the final model did).
   for (;;) {
@@ -120,11 +113,11 @@ json disturb(const RecoveryOptions& o, int k, const graph::Graph& g, const geome
     if (st != nullptr && st->situated) break;
     robot.go_on(1);
   }
-  // The 1st event after it is the 1st branch: the obstacle goes down at the 2nd, on the edge
-  // the robot takes from there, and away at the 4th.
-  const uint32_t situated_at = robot.held(), first = situated_at + 1;
-  const uint32_t place = first + static_cast<uint32_t>(o.place_after - 1), remove = first + static_cast<uint32_t>(o.remove_at - 1);
-  robot.go_on(place - first + 1);
+  // The obstacle goes down at the 2nd event after it, on the edge the robot takes from there,
+  // and away at the 4th.
+  const uint32_t situated_at = robot.held();
+  const uint32_t place = situated_at + static_cast<uint32_t>(o.place_after), remove = situated_at + static_cast<uint32_t>(o.remove_at);
+  robot.go_on(place - situated_at);
   robot.held();
   const TruePoses::Event& pe = truth.events.at(place);
   const std::optional<int> node = g.locate(*pe.pose);
@@ -141,7 +134,7 @@ json disturb(const RecoveryOptions& o, int k, const graph::Graph& g, const geome
     ob.y = spot->y;
     send_obstacle(obstacle_out, ob, obs, services, truth);
   }
-  std::cerr << "  disturbance " << k + 1 << ": from event " << first;
+  std::cerr << "  disturbance " << k + 1 << ": from event " << situated_at + 1;
   if (spot) std::cerr << ", obstacle at (" << ob.x << ", " << ob.y << ") after event " << place;
   else std::cerr << ", no edge of the true graph from event " << place << " (node not located): no obstacle";
   robot.go_on(remove - place);

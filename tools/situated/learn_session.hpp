@@ -5,6 +5,7 @@
 // runs it; experiment_plan.cpp runs it and then plans.
 #include <nlohmann/json.hpp>
 
+#include <algorithm>
 #include <chrono>
 #include <cstdint>
 #include <deque>
@@ -114,6 +115,12 @@ class Observer {
   const Input* input(uint32_t seq) const {
     auto it = index_.find(seq);
     return it == index_.end() ? nullptr : &inputs[it->second];
+  }
+  // The newest model version heard of (0: none): the final trial's, once the trials are done.
+  uint32_t newest_model() const {
+    uint32_t v = 0;
+    for (const auto& [request, m] : models) v = std::max(v, m.version);
+    return v;
   }
 
   // deques: what run_test() points into stays where it is while more arrives

@@ -1,6 +1,5 @@
 #include "security_init.hpp"
 
-#include <sys/stat.h>
 #include <unistd.h>
 
 #include <chrono>
@@ -79,6 +78,7 @@ class OpenSsl {
  public:
   explicit OpenSsl(const fs::path& log) : program_(find_openssl()), log_(log) {}
   void operator()(const std::vector<std::string>& args) const {
+    fs::remove(log_);  // the log holds this command's output only (Process appends)
     launch::Process p(launch::ProcessSpec{"openssl", program_, args, log_.string(), {}, false});
     const std::optional<int> rc = p.wait(std::chrono::seconds(60));
     if (rc && *rc == 0) return;
