@@ -42,8 +42,9 @@ std::string run_report(const fs::path& out, const std::string& log, std::chrono:
   auto p = situated::test::start_situated(out, log, report_args(out, std::move(extra), runs));
   const auto rc = p.wait(timeout);
   const std::string text = situated::test::read_file(out / log);
-  EXPECT_TRUE(rc.has_value()) << text;
-  EXPECT_EQ(rc.value_or(-1), 0) << text;
+  if (!rc || *rc != 0)
+    ADD_FAILURE() << (rc ? "exit " + std::to_string(*rc) : "no exit within " + std::to_string(timeout.count()) + " s") << "\n"
+                  << text << "\nthe newest service logs:\n" << situated::test::log_tails(out / runs);
   return text;
 }
 

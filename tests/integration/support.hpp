@@ -1,5 +1,6 @@
 #pragma once
 // Shared by the integration tests: per-test output folders and services started by PID.
+#include <algorithm>
 #include <chrono>
 #include <filesystem>
 #include <functional>
@@ -29,6 +30,30 @@ inline std::filesystem::path out_dir(const std::string& name) {
 inline std::string read_file(const std::filesystem::path& p) {
   std::ifstream in(p);
   return {std::istreambuf_iterator<char>(in), std::istreambuf_iterator<char>()};
+}
+
+// The last `lines` lines of the `files` most recently written *.log files under `root` (the
+// services' logs of a run), each under its path: what a failed or hung run was doing.
+inline std::string log_tails(const std::filesystem::path& root, size_t lines = 12, size_t files = 8) {
+  namespace fs = std::filesystem;
+  std::vector<std::pair<fs::file_time_type, fs::path>> logs;
+  std::error_code ec;
+  for (auto it = fs::recursive_directory_iterator(root, ec); !ec && it != fs::recursive_directory_iterator(); it.increment(ec))
+    if (it->is_regular_file() && it->path().extension() == ".log") logs.emplace_back(it->last_write_time(), it->path());
+  std::sort(logs.begin(), logs.end(), [](const auto& a, const auto& b) { return a.first > b.first; });
+  if (logs.size() > files) logs.resize(files);
+  std::string out;
+  for (const auto& [when, path] : logs) {
+    std::vector<std::string> text;
+    std::ifstream in(path);
+    for (std::string line; std::getline(in, line);) {
+      text.push_back(line);
+      if (text.size() > lines) text.erase(text.begin());
+    }
+    out += "== " + path.string() + "\n";
+    for (const std::string& line : text) out += line + "\n";
+  }
+  return out;
 }
 
 // Polls done() every `period` until it is true (true) or `timeout` has passed (false).

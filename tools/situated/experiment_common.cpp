@@ -16,6 +16,7 @@
 #include <limits>
 #include <chrono>
 #include <cstring>
+#include <fstream>
 #include <sstream>
 #include <thread>
 
@@ -151,6 +152,18 @@ bool ServiceSet::stop() {
     if (it->proc) clean = it->proc->stop() == 0 && clean;
   procs_.clear();
   return clean;
+}
+
+std::string ServiceSet::last_log_lines() const {
+  std::string out;
+  for (const Supervised& s : procs_) {
+    std::ifstream in(s.spec.log_file);
+    std::string line, last;
+    while (std::getline(in, line))
+      if (!line.empty()) last = line;
+    out += "    " + s.spec.name + ": " + (last.empty() ? "(nothing logged)" : last) + "\n";
+  }
+  return out;
 }
 
 std::vector<ServiceSet::Member> ServiceSet::members() {

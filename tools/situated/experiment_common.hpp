@@ -50,6 +50,8 @@ class ServiceSet {
   // Stops them in the reverse order of their start; returns true if all exited cleanly.
   bool stop();
   std::string log_dir() const { return log_dir_.string(); }
+  // Each service's newest log line, a line each ("name: line").
+  std::string last_log_lines() const;
   struct Member {
     std::string name;
     pid_t pid;          // -1 while it waits for a restart

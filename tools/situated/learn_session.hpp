@@ -1,5 +1,4 @@
 #pragma once
-#include <stdexcept>
 // The learning run shared by the experiments: every service of section 5.1 as a process, the
 // trials of Table 1, and what the experiment reads from DDS as it arrives. experiment_learn.cpp
 // runs it; experiment_plan.cpp runs it and then plans.
@@ -11,8 +10,10 @@
 #include <deque>
 #include <filesystem>
 #include <functional>
+#include <iostream>
 #include <map>
 #include <optional>
+#include <stdexcept>
 #include <string>
 #include <utility>
 #include <vector>
@@ -77,25 +78,28 @@ class Observer {
     waitset_.attach(*replies_in_);
   }
 
-  // Takes what has arrived; throws on timeout or when a service died.
+  // Takes what has arrived; throws on timeout or when a service died. After every minute in
+  // which nothing arrived, a line on stderr says so with each service's last log line.
   void pump(ServiceSet& services) {
     waitset_.wait(50ms);
-    inputs_in_->take_each([&](const msgs::SensoryInput& m) {
+    size_t arrived = 0;
+    arrived += inputs_in_->take_each([&](const msgs::SensoryInput& m) {
       index_[m.seq] = inputs.size();
       inputs.push_back({m.seq, m.decision, to_vec(m.p)});
     });
-    sits_in_->take_each([&](const msgs::Situation& m) {
+    arrived += sits_in_->take_each([&](const msgs::Situation& m) {
       sits.push_back({m.seq, m.episode, m.model_version, m.steps, m.situated, m.replayed, to_vec(m.context), to_vec(m.p),
                       to_vec(m.predicted), to_vec(m.error)});
     });
-    models_in_->take_each([&](const msgs::Model& m) {
+    arrived += models_in_->take_each([&](const msgs::Model& m) {
       models[m.request_id] = {m.version, m.samples, m.runs, m.iterations, m.mse_per_output_unit, m.train_seconds,
                               m.train_mode != nullptr ? m.train_mode : ""};
     });
-    replies_in_->take_each([&](const msgs::LookaheadReply& m) {
+    arrived += replies_in_->take_each([&](const msgs::LookaheadReply& m) {
       replies[m.id] = {m.model_version, m.p_dim, m.steps, to_vec(m.predicted), to_vec(m.contexts),
                        m.error != nullptr ? m.error : ""};
     });
+    note_quiet(services, arrived > 0);
     if (on_pump) on_pump();
     if (const std::string f = services.failure(); !f.empty()) throw std::runtime_error(f);
     if (std::chrono::steady_clock::now() > deadline_) throw std::runtime_error("timeout");
@@ -132,6 +136,19 @@ class Observer {
   std::function<void()> on_pump;         // called after every pump (other experiments' readers)
 
  private:
+  void note_quiet(ServiceSet& services, bool arrived) {
+    const auto now = std::chrono::steady_clock::now();
+    if (arrived) quiet_since_ = now;
+    if (now - quiet_since_ < kQuiet || now - noted_ < kQuiet) return;
+    noted_ = now;
+    std::cerr << "  waiting: no sensory input, situation, model or lookahead reply for "
+              << std::chrono::duration_cast<std::chrono::seconds>(now - quiet_since_).count() << " s (" << inputs.size()
+              << " inputs, " << sits.size() << " situations, " << models.size() << " models so far); their last lines:\n"
+              << services.last_log_lines();
+  }
+  static constexpr std::chrono::seconds kQuiet{60};
+  std::chrono::steady_clock::time_point quiet_since_ = std::chrono::steady_clock::now();
+  std::chrono::steady_clock::time_point noted_{};
   std::chrono::steady_clock::time_point deadline_;
   dds::WaitSet waitset_;
   std::optional<dds::Reader<msgs::SensoryInput>> inputs_in_;
