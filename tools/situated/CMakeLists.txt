@@ -46,6 +46,10 @@ add_executable(situated
   plots.cpp
   view.cpp)
 target_compile_definitions(situated PRIVATE SITUATED_SOURCE_DIR="${SITUATED_SOURCE_DIR}")
+# A few sources per translation unit: what CLI11 and nlohmann/json instantiate is compiled once
+# per batch instead of once per source.
+set_target_properties(situated PROPERTIES UNITY_BUILD ON UNITY_BUILD_BATCH_SIZE 5)
+set_source_files_properties(experiment_attractor.cpp experiment_retrain.cpp PROPERTIES SKIP_UNITY_BUILD_INCLUSION ON)
 target_link_libraries(situated PRIVATE situated_msgs situated_dds situated_launch situated_workspace
   world_simulator_core sensor_driver_core branch_detector_core situated_graph
   situated_learn_eval situated_attractor_eval situated_retrain_eval situated_goal_point situated_mapgen_wander PNG::PNG model_trainer_core situator_core model_trainer_ckpt kohonen_encoder_kernel kohonen_encoder_io situated_plan

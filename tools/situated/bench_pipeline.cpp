@@ -131,8 +131,8 @@ int run_bench(const BenchOptions& o) {
   constexpr double kGridResolution = 0.05;  // m, the resolution of typical ROS maps
   const geometry::World poly = ws.world;
   if (!ws.world.polygons()) throw std::runtime_error("bench pipeline needs a polygon workspace, got " + ws_path);
-  constexpr double kMargin = 0.5;  // m of solid border around the rasterised map
-  const geometry::World grid = geometry::World::from_grid(geometry::rasterize(*ws.world.polygons(), kGridResolution, kMargin));
+  constexpr double kBorder = 0.5;  // m of solid border around the rasterised map
+  const geometry::World grid = geometry::World::from_grid(geometry::rasterize(*ws.world.polygons(), kGridResolution, kBorder));
   out["rays_per_s_polygon"] = rays_per_second(poly, o.rays, 1);
   out["rays_per_s_grid"] = rays_per_second(grid, o.rays, 1);
   out["grid_resolution_m"] = kGridResolution;

@@ -322,21 +322,21 @@ class ViewServer {
   }
 
   void open(uint64_t c, const std::string& resource) {
-    const bool json = resource.rfind("/json", 0) == 0;
-    clients_.emplace(c, Client{view::Session(publishable_), json, view::OutQueue(o_.max_buffered), {}});
+    const bool wants_json = resource.rfind("/json", 0) == 0;
+    clients_.emplace(c, Client{view::Session(publishable_), wants_json, view::OutQueue(o_.max_buffered), {}});
     std::vector<std::string> capabilities{"clientPublish"};
     if (o_.sim_time) capabilities.push_back("time");
     endpoint_->send_text(c, view::server_info_message({"situated view", capabilities, {"cdr"}, session_}));
     std::vector<view::Channel> now;
     for (const auto& b : bridged_)
-      if (b->advertised) now.push_back(json ? as_json(b->channel) : b->channel);
+      if (b->advertised) now.push_back(wants_json ? as_json(b->channel) : b->channel);
     for (const Made* m : {&map_, &tf_})
-      if (m->advertised && !json) now.push_back(m->channel);
+      if (m->advertised && !wants_json) now.push_back(m->channel);
     if (!now.empty()) endpoint_->send_text(c, view::advertise_message(now));
   }
 
-  bool channel_exists(uint32_t id, bool json) const {
-    if (!json)
+  bool channel_exists(uint32_t id, bool wants_json) const {
+    if (!wants_json)
       for (const Made* m : {&map_, &tf_})
         if (m->channel.id == id && m->advertised) return true;
     return std::any_of(bridged_.begin(), bridged_.end(), [&](const auto& b) { return b->channel.id == id && b->advertised; });
@@ -353,10 +353,10 @@ class ViewServer {
     if (it == clients_.end()) return;
     view::Session& s = it->second.session;
     if (!binary) {
-      const bool json = it->second.json;
-      const auto exists = [this, json](uint32_t id) { return channel_exists(id, json); };
+      const bool wants_json = it->second.json;
+      const auto exists = [this, wants_json](uint32_t id) { return channel_exists(id, wants_json); };
       for (const std::string& status : s.on_text(payload, exists)) endpoint_->send_text(c, status);
-      if (json) make_json_readers(s);
+      if (wants_json) make_json_readers(s);
       else send_map(it->second);
       return;
     }
@@ -465,9 +465,9 @@ class ViewServer {
   }
 
   // One message to every subscription of the channel among the clients of that encoding.
-  void send_to(uint32_t channel, bool json, uint64_t stamp, std::span<const uint8_t> payload) {
+  void send_to(uint32_t channel, bool wants_json, uint64_t stamp, std::span<const uint8_t> payload) {
     for (auto& [c, client] : clients_) {
-      if (client.json != json) continue;
+      if (client.json != wants_json) continue;
       for (uint32_t sub : client.session.subscriptions(channel)) client.queue.push(view::message_data(sub, stamp, payload));
     }
   }
