@@ -300,7 +300,7 @@ TEST(ViewPage, ShowsTheServicesReadyAndTheEventsGrowing) {
   const std::string png = read_file(shot);
   ASSERT_GT(png.size(), 1000u);
   EXPECT_EQ(png.substr(1, 3), "PNG");
-  EXPECT_EQ(view.stop(), 0);
+  EXPECT_EQ(view.stop(20s), 0);  // under the sanitizers on a loaded machine it may take over the default 5 s
   wander.stop();
 }
 
