@@ -54,6 +54,8 @@ endforeach()
 situated_add_test(motion_test SOURCES common/core/motion_test.cpp LIBS situated_core)
 situated_add_test(restart_test SOURCES common/launch/restart_test.cpp LIBS situated_launch)
 situated_add_test(params_test SOURCES common/service/params_test.cpp LIBS situated_service)
+# DDS domain 84: service::Subscription over loopback.
+situated_add_test(subscription_test SOURCES common/service/subscription_test.cpp LIBS situated_service)
 situated_add_test(range_profile_test SOURCES services/sensor_driver/range_profile_test.cpp LIBS sensor_driver_kernel)
 situated_add_test(detector_test SOURCES services/branch_detector/detector_test.cpp LIBS branch_detector_kernel)
 situated_add_test(gate_test SOURCES services/branch_detector/gate_test.cpp LIBS branch_detector_kernel)

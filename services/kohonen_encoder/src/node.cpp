@@ -14,6 +14,7 @@
 #include "situated/msgs/stamp.hpp"
 #include "situated/msgs/topics.hpp"
 #include "situated/msgs/types.hpp"
+#include "situated/service/subscription.hpp"
 #include "situated/som/codebook.hpp"
 #include "situated/store/record_file.hpp"
 
@@ -177,37 +178,28 @@ int run(service::Context& ctx, const NodeConfig& cfg) {
   };
 
   if (codebook) publish_codebook();
-  dds::Reader<msgs::BranchEvent> in(ctx.participant, ctx.topic(t::kBranchEvent), t::qos(t::kBranchEvent, ls));
-  uint64_t dropped = 0;
-  auto on_events = [&] {
-    std::lock_guard<std::mutex> lock(mu);
-    in.take_each([&](const msgs::BranchEvent& e) {
-      if (const char* why = check_event(e)) {
-        ++dropped;
-        ctx.log->warn("dropped a branch event: {}", why);
-        return;
-      }
-      proto::ProfileRecord r;
-      r.set_seq(e.seq);
-      r.set_stamp(msgs::from_stamp(e.header.stamp));
-      r.set_kind(e.kind);
-      r.set_decision(e.decision);
-      r.set_travel_distance(e.travel_distance);
-      r.set_awaiting_plan(e.awaiting_plan);
-      for (uint32_t i = 0; i < e.profile._length; ++i) r.add_profile(e.profile._buffer[i]);
-      if (profile_log) profile_log->append(r.SerializeAsString());
-      profiles.push_back(std::move(r));
-    });
+  service::Subscription<msgs::BranchEvent> in(ctx, t::kBranchEvent, "a branch event", mu, [&](const msgs::BranchEvent& e) {
+    if (const char* why = check_event(e)) throw service::Dropped(why);
+    proto::ProfileRecord r;
+    r.set_seq(e.seq);
+    r.set_stamp(msgs::from_stamp(e.header.stamp));
+    r.set_kind(e.kind);
+    r.set_decision(e.decision);
+    r.set_travel_distance(e.travel_distance);
+    r.set_awaiting_plan(e.awaiting_plan);
+    for (float v : msgs::as_span(e.profile)) r.add_profile(v);
+    if (profile_log) profile_log->append(r.SerializeAsString());
+    profiles.push_back(std::move(r));
+  });
+  in.start([&] {
     if (!codebook && profiles.size() >= cfg.train_after) train();
     if (codebook) encode_pending();
-  };
-  in.on_data_available(on_events);
+  });
   ctx.ready(fmt::format("{} -> {} (+ {}), training after {} profiles", in.topic_name(), out.topic_name(),
                 cb_out.topic_name(), cfg.train_after));
   ctx.wait_for_shutdown();
-  in.on_data_available([] {});
   std::lock_guard<std::mutex> lock(mu);
-  ctx.log->info("{} profiles, {} encoded, {} dropped", profiles.size(), encoded, dropped);
+  ctx.log->info("{} profiles, {} encoded, {} dropped", profiles.size(), encoded, in.dropped());
   return 0;
 }
 

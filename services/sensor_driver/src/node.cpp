@@ -9,6 +9,7 @@
 #include "situated/msgs/borrow.hpp"
 #include "situated/msgs/topics.hpp"
 #include "situated/msgs/types.hpp"
+#include "situated/service/subscription.hpp"
 
 namespace situated::sensor_driver {
 
@@ -52,46 +53,36 @@ int run(service::Context& ctx, const NodeConfig& cfg) {
     ctx.waiting(fmt::format("lock-step: waiting for a reader of {}", out.topic_name()));
     while (!ctx.shutdown.requested() && !out.wait_for_matched(1, 200ms)) {}
   }
-  dds::Reader<msgs::LaserScan> in(ctx.participant, ctx.topic(msgs::topics::kScan),
-                                  msgs::topics::qos(msgs::topics::kScan, ctx.lockstep));
   std::mutex mu;  // the callback may run on more than one delivery thread
-  uint64_t published = 0, dropped = 0;
-  auto on_scans = [&] {
-    std::lock_guard<std::mutex> lock(mu);
-    in.take_each([&](const msgs::LaserScan& scan) {
-      if (const char* why = check_scan(scan)) {
-        ++dropped;
-        ctx.log->warn("dropped a scan: {}", why);
-        return;
-      }
-      ScanView view;
-      view.angle_min = scan.angle_min;
-      view.angle_increment = scan.angle_increment;
-      view.range_min = scan.range_min;
-      view.range_max = scan.range_max;
-      view.ranges = std::span<const float>(scan.ranges._buffer, scan.ranges._length);
-      Profile p = make_profile(view, cfg.profile);
+  uint64_t published = 0;
+  service::Subscription<msgs::LaserScan> in(ctx, msgs::topics::kScan, "a scan", mu, [&](const msgs::LaserScan& scan) {
+    if (const char* why = check_scan(scan)) throw service::Dropped(why);
+    ScanView view;
+    view.angle_min = scan.angle_min;
+    view.angle_increment = scan.angle_increment;
+    view.range_min = scan.range_min;
+    view.range_max = scan.range_max;
+    view.ranges = msgs::as_span(scan.ranges);
+    Profile p = make_profile(view, cfg.profile);
 
-      msgs::RangeProfile m{};
-      m.header = scan.header;  // same stamp and frame as the scan
-      m.angle_min = static_cast<float>(p.angle_min);
-      m.angle_increment = static_cast<float>(p.angle_increment);
-      m.range_min = static_cast<float>(cfg.profile.range_min);
-      m.range_max = static_cast<float>(cfg.profile.range_max);
-      msgs::borrow(m.ranges, p.ranges);
-      msgs::borrow(m.profile, p.profile);
-      msgs::borrow(m.maxima, p.maxima);
-      out.write(m);
-      ++published;
-    });
-  };
+    msgs::RangeProfile m{};
+    m.header = scan.header;  // same stamp and frame as the scan
+    m.angle_min = static_cast<float>(p.angle_min);
+    m.angle_increment = static_cast<float>(p.angle_increment);
+    m.range_min = static_cast<float>(cfg.profile.range_min);
+    m.range_max = static_cast<float>(cfg.profile.range_max);
+    msgs::borrow(m.ranges, p.ranges);
+    msgs::borrow(m.profile, p.profile);
+    msgs::borrow(m.maxima, p.maxima);
+    out.write(m);
+    ++published;
+  });
   // Scans are handled in Cyclone's delivery thread as they arrive: no thread hand-off per hop.
-  in.on_data_available(on_scans);
+  in.start();
   ctx.ready(fmt::format("{} -> {}", in.topic_name(), out.topic_name()));
   ctx.wait_for_shutdown();
-  in.on_data_available([] {});
   std::lock_guard<std::mutex> lock(mu);
-  ctx.log->info("published {} profiles, dropped {} scans", published, dropped);
+  ctx.log->info("published {} profiles, dropped {} scans", published, in.dropped());
   return 0;
 }
 

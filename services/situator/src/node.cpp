@@ -12,6 +12,7 @@
 #include "situated/msgs/model.hpp"
 #include "situated/msgs/topics.hpp"
 #include "situated/msgs/types.hpp"
+#include "situated/service/subscription.hpp"
 #include "situated/situator/episodes.hpp"
 
 namespace situated::situator {
@@ -43,7 +44,7 @@ int run(service::Context& ctx, const NodeConfig& cfg) {
   dds::Writer<msgs::Situation> out(ctx.participant, ctx.topic(t::kSituation), out_qos);
   std::mutex mu;
   Episodes episodes(cfg.situator, cfg.episodes);
-  uint64_t dropped = 0;
+  uint64_t refused = 0;  // lookahead requests answered with an error
   dds::Writer<msgs::LookaheadReply> replies(ctx.participant, ctx.topic(t::kLookaheadReply),
                                             t::qos(t::kLookaheadReply, ls));
   auto publish = [&](const Step& st) {
@@ -74,119 +75,89 @@ int run(service::Context& ctx, const NodeConfig& cfg) {
     out.write(s);
   };
 
-  dds::Reader<msgs::Model> models(ctx.participant, ctx.topic(t::kModel), t::qos(t::kModel, ls));
-  dds::Reader<msgs::SensoryInput> inputs(ctx.participant, ctx.topic(t::kSensoryInput), t::qos(t::kSensoryInput, ls));
-  auto on_model = [&] {
-    std::lock_guard<std::mutex> lock(mu);
-    models.take_each([&](const msgs::Model& m) {
-      try {
-        episodes.set_model(msgs::forward_model(m), m.version);
-        const rnn::Sizes& s = episodes.situator()->model().sizes();
-        ctx.log->info("model v{} ({}-{}-{}): situating from a random context", m.version, s.p + 1 + s.c, s.hidden,
-                      s.p + s.c);
-      } catch (const std::exception& e) {
-        ++dropped;
-        ctx.log->warn("dropped a model: {}", e.what());
+  service::Subscription<msgs::Model> models(ctx, t::kModel, "a model", mu, [&](const msgs::Model& m) {
+    episodes.set_model(msgs::forward_model(m), m.version);
+    const rnn::Sizes& s = episodes.situator()->model().sizes();
+    ctx.log->info("model v{} ({}-{}-{}): situating from a random context", m.version, s.p + 1 + s.c, s.hidden,
+                  s.p + s.c);
+  });
+  service::Subscription<msgs::SensoryInput> inputs(ctx, t::kSensoryInput, "sensory input", mu, [&](const msgs::SensoryInput& m) {
+    Input in;
+    in.seq = m.seq;
+    const auto p = msgs::as_span(m.p);
+    in.p.resize(static_cast<Eigen::Index>(p.size()));
+    for (size_t i = 0; i < p.size(); ++i) in.p[static_cast<Eigen::Index>(i)] = p[i];
+    in.decision = m.decision;
+    in.awaiting_plan = m.awaiting_plan;
+    in.stamp_sec = m.header.stamp.sec;
+    in.stamp_nanosec = m.header.stamp.nanosec;
+    in.frame = m.header.frame_id != nullptr ? m.header.frame_id : "";
+    const bool was = episodes.situator() != nullptr && episodes.situator()->situated();
+    std::optional<Step> st;
+    try {
+      st = episodes.input(in);
+    } catch (const std::exception& e) {
+      throw service::Dropped(fmt::format("{}: {}", m.seq, e.what()));
+    }
+    if (!st) return;  // nothing to predict with yet
+    if (st->observation.situated != was)
+      ctx.log->info("event {}: {} after {} steps", m.seq, st->observation.situated ? "situated" : "lost the situation",
+                    st->observation.steps);
+    publish(*st);
+  });
+  service::Subscription<msgs::SituatorCommand> commands(ctx, t::kSituatorCommand, "situator command", mu, [&](const msgs::SituatorCommand& m) {
+    if (m.action != msgs::situator_command::kReset || m.id == 0)
+      throw service::Dropped(fmt::format("{}: unknown action {} or id 0", m.id, m.action));
+    const ResetResult r = episodes.reset(m.id, m.from_seq);
+    if (r.truncated)
+      ctx.log->warn("episode {}: input {} is no longer kept (history {}), starting at the oldest kept", m.id,
+                    m.from_seq, cfg.episodes.history);
+    for (const Step& st : r.replayed) publish(st);
+    ctx.log->debug("episode {}: situating again from a random context {}", m.id,
+                   r.pending ? fmt::format("at input {}", m.from_seq)
+                             : m.from_seq == 0 ? std::string("at the next input")
+                                               : fmt::format("from input {} ({} replayed)", m.from_seq,
+                                                             r.replayed.size()));
+  });
+  // A request the model cannot answer is refused with a reply that says why.
+  service::Subscription<msgs::LookaheadRequest> lookahead_in(ctx, t::kLookaheadRequest, "a lookahead request", mu, [&](const msgs::LookaheadRequest& m) {
+    msgs::LookaheadReply r{};
+    r.header = m.header;
+    r.id = m.id;
+    r.model_version = episodes.model_version();
+    std::string error;
+    std::vector<float> pred, ctxs;
+    try {
+      LookaheadQuery q;
+      q.program = msgs::to_vector(m.program);
+      q.context = msgs::to_vector(m.context);
+      q.p0 = msgs::to_vector(m.p0);
+      const rnn::Rollout roll = episodes.lookahead(q);
+      r.p_dim = static_cast<uint32_t>(roll.p.rows());
+      r.steps = static_cast<uint32_t>(roll.p.cols());
+      for (Eigen::Index k = 0; k < roll.p.cols(); ++k) {
+        for (Eigen::Index i = 0; i < roll.p.rows(); ++i) pred.push_back(static_cast<float>(roll.p(i, k)));
+        for (Eigen::Index i = 0; i < roll.c.rows(); ++i) ctxs.push_back(static_cast<float>(roll.c(i, k)));
       }
-    });
-  };
-  auto on_inputs = [&] {
-    std::lock_guard<std::mutex> lock(mu);
-    inputs.take_each([&](const msgs::SensoryInput& m) {
-      Input in;
-      in.seq = m.seq;
-      const auto p = msgs::as_span(m.p);
-      in.p.resize(static_cast<Eigen::Index>(p.size()));
-      for (size_t i = 0; i < p.size(); ++i) in.p[static_cast<Eigen::Index>(i)] = p[i];
-      in.decision = m.decision;
-      in.awaiting_plan = m.awaiting_plan;
-      in.stamp_sec = m.header.stamp.sec;
-      in.stamp_nanosec = m.header.stamp.nanosec;
-      in.frame = m.header.frame_id != nullptr ? m.header.frame_id : "";
-      const bool was = episodes.situator() != nullptr && episodes.situator()->situated();
-      std::optional<Step> st;
-      try {
-        st = episodes.input(in);
-      } catch (const std::exception& e) {
-        ++dropped;
-        ctx.log->warn("dropped sensory input {}: {}", m.seq, e.what());
-        return;
-      }
-      if (!st) return;  // nothing to predict with yet
-      if (st->observation.situated != was)
-        ctx.log->info("event {}: {} after {} steps", m.seq, st->observation.situated ? "situated" : "lost the situation",
-                      st->observation.steps);
-      publish(*st);
-    });
-  };
-  dds::Reader<msgs::SituatorCommand> commands(ctx.participant, ctx.topic(t::kSituatorCommand),
-                                               t::qos(t::kSituatorCommand, ls));
-  auto on_commands = [&] {
-    std::lock_guard<std::mutex> lock(mu);
-    commands.take_each([&](const msgs::SituatorCommand& m) {
-      if (m.action != msgs::situator_command::kReset || m.id == 0) {
-        ++dropped;
-        ctx.log->warn("dropped situator command {}: unknown action {} or id 0", m.id, m.action);
-        return;
-      }
-      const ResetResult r = episodes.reset(m.id, m.from_seq);
-      if (r.truncated)
-        ctx.log->warn("episode {}: input {} is no longer kept (history {}), starting at the oldest kept", m.id,
-                      m.from_seq, cfg.episodes.history);
-      for (const Step& st : r.replayed) publish(st);
-      ctx.log->debug("episode {}: situating again from a random context {}", m.id,
-                     r.pending ? fmt::format("at input {}", m.from_seq)
-                               : m.from_seq == 0 ? std::string("at the next input")
-                                                 : fmt::format("from input {} ({} replayed)", m.from_seq,
-                                                               r.replayed.size()));
-    });
-  };
-  dds::Reader<msgs::LookaheadRequest> lookahead_in(ctx.participant, ctx.topic(t::kLookaheadRequest),
-                                                   t::qos(t::kLookaheadRequest, ls));
-  auto on_lookahead = [&] {
-    std::lock_guard<std::mutex> lock(mu);
-    lookahead_in.take_each([&](const msgs::LookaheadRequest& m) {
-      msgs::LookaheadReply r{};
-      r.header = m.header;
-      r.id = m.id;
-      r.model_version = episodes.model_version();
-      std::string error;
-      std::vector<float> pred, ctxs;
-      try {
-        LookaheadQuery q;
-        q.program = msgs::to_vector(m.program);
-        q.context = msgs::to_vector(m.context);
-        q.p0 = msgs::to_vector(m.p0);
-        const rnn::Rollout roll = episodes.lookahead(q);
-        r.p_dim = static_cast<uint32_t>(roll.p.rows());
-        r.steps = static_cast<uint32_t>(roll.p.cols());
-        for (Eigen::Index k = 0; k < roll.p.cols(); ++k) {
-          for (Eigen::Index i = 0; i < roll.p.rows(); ++i) pred.push_back(static_cast<float>(roll.p(i, k)));
-          for (Eigen::Index i = 0; i < roll.c.rows(); ++i) ctxs.push_back(static_cast<float>(roll.c(i, k)));
-        }
-      } catch (const std::exception& e) {
-        ++dropped;
-        error = e.what();
-        ctx.log->warn("refused lookahead request {}: {}", m.id, error);
-      }
-      msgs::borrow(r.predicted, pred);
-      msgs::borrow(r.contexts, ctxs);
-      r.error = error.data();
-      replies.write(r);
-    });
-  };
-  models.on_data_available(on_model);
-  inputs.on_data_available(on_inputs);
-  commands.on_data_available(on_commands);
-  lookahead_in.on_data_available(on_lookahead);
+    } catch (const std::exception& e) {
+      ++refused;
+      error = e.what();
+      ctx.log->warn("refused lookahead request {}: {}", m.id, error);
+    }
+    msgs::borrow(r.predicted, pred);
+    msgs::borrow(r.contexts, ctxs);
+    r.error = error.data();
+    replies.write(r);
+  });
+  models.start();
+  inputs.start();
+  commands.start();
+  lookahead_in.start();
   ctx.ready(fmt::format("{} + {} -> {}", models.topic_name(), inputs.topic_name(), out.topic_name()));
   ctx.wait_for_shutdown();
-  models.on_data_available([] {});
-  inputs.on_data_available([] {});
-  commands.on_data_available([] {});
-  lookahead_in.on_data_available([] {});
   std::lock_guard<std::mutex> lock(mu);
-  ctx.log->info("stopped with model v{}, {} messages dropped", episodes.model_version(), dropped);
+  ctx.log->info("stopped with model v{}, {} messages dropped", episodes.model_version(),
+                models.dropped() + inputs.dropped() + commands.dropped() + lookahead_in.dropped() + refused);
   return 0;
 }
 
