@@ -59,6 +59,7 @@ situated_add_test(subscription_test SOURCES common/service/subscription_test.cpp
 situated_add_test(range_profile_test SOURCES services/sensor_driver/range_profile_test.cpp LIBS sensor_driver_kernel)
 situated_add_test(detector_test SOURCES services/branch_detector/detector_test.cpp LIBS branch_detector_kernel)
 situated_add_test(gate_test SOURCES services/branch_detector/gate_test.cpp LIBS branch_detector_kernel)
+situated_add_test(pairing_test SOURCES services/branch_detector/pairing_test.cpp LIBS branch_detector_kernel)
 situated_add_test(sim_test SOURCES services/world_simulator/sim_test.cpp LIBS world_simulator_kernel)
 
 # Integration over loopback DDS: real processes, each test on domains of its own (30-57, 60-69).

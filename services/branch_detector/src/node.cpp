@@ -4,17 +4,18 @@
 
 #include <chrono>
 #include <cmath>
-#include <deque>
 #include <limits>
 #include <mutex>
 #include <optional>
 
 #include "situated/branch_detector/gate.hpp"
+#include "situated/branch_detector/pairing.hpp"
 #include "situated/msgs/stamp.hpp"
 #include "situated/msgs/borrow.hpp"
 #include "situated/msgs/motion.hpp"
 #include "situated/msgs/topics.hpp"
 #include "situated/msgs/types.hpp"
+#include "situated/service/subscription.hpp"
 
 namespace situated::branch_detector {
 
@@ -83,19 +84,6 @@ const char* check_profile(const msgs::RangeProfile& p) {
       return "maxima index out of range";
   return nullptr;
 }
-struct StampedOdom {
-  double stamp;
-  Odometry odom;
-};
-// A copy of the parts of a profile the detector needs, so it can wait for its odometry.
-struct PendingProfile {
-  msgs::Header header{};
-  std::string frame;
-  double stamp = 0.0;
-  double angle_min = 0.0, angle_increment = 0.0;
-  std::vector<float> ranges, profile;
-  std::vector<int32_t> maxima;
-};
 }  // namespace
 
 int run(service::Context& ctx, const NodeConfig& cfg) {
@@ -118,14 +106,7 @@ int run(service::Context& ctx, const NodeConfig& cfg) {
            !(commanded() && events.wait_for_matched(cfg.wait_event_subscribers, 200ms)))
       cmd.wait_for_matched(1, 50ms);
   }
-  dds::Reader<msgs::Odometry> odom_in(ctx.participant, ctx.topic(msgs::topics::kOdom), msgs::topics::qos(msgs::topics::kOdom, ls));
-  dds::Reader<msgs::RangeProfile> prof_in(ctx.participant, ctx.topic(msgs::topics::kRangeProfile),
-                                          msgs::topics::qos(msgs::topics::kRangeProfile, ls));
-
-  std::deque<StampedOdom> odoms;
-  std::deque<PendingProfile> pending;
-  uint64_t n_events = 0, dropped = 0;
-  auto pending_since = std::chrono::steady_clock::now();
+  uint64_t n_events = 0;
 
   double last_stamp = -std::numeric_limits<double>::infinity();
   uint64_t duplicates = 0;
@@ -209,108 +190,72 @@ int run(service::Context& ctx, const NodeConfig& cfg) {
   };
 
   std::mutex mu;  // one cycle at a time, whichever thread delivers the data
-  auto pump = [&] {
-    std::lock_guard<std::mutex> lock(mu);
-    odom_in.take_each([&](const msgs::Odometry& m) {
-      const double t = msgs::from_stamp(m.header.stamp);
-      const Odometry o{m.pose.pose.position.x, m.pose.pose.position.y, msgs::yaw_of(m.pose.pose.orientation),
-                       m.twist.twist.linear.x};
-      if (!std::isfinite(t) || !std::isfinite(o.x) || !std::isfinite(o.y) || !std::isfinite(o.yaw)) {
-        ++dropped;
-        ctx.log->warn("dropped an odometry message: non-finite stamp or pose");
-        return;
-      }
-      odoms.push_back({t, o});
-      while (odoms.size() > 256) odoms.pop_front();
-    });
-    prof_in.take_each([&](const msgs::RangeProfile& m) {
-      if (const char* why = check_profile(m)) {
-        ++dropped;
-        ctx.log->warn("dropped a range profile: {}", why);
-        return;
-      }
-      PendingProfile p;
-      p.stamp = msgs::from_stamp(m.header.stamp);
-      p.frame = m.header.frame_id ? m.header.frame_id : "";
-      p.angle_min = m.angle_min;
-      p.angle_increment = m.angle_increment;
-      p.ranges.assign(m.ranges._buffer, m.ranges._buffer + m.ranges._length);
-      p.profile.assign(m.profile._buffer, m.profile._buffer + m.profile._length);
-      p.maxima.assign(m.maxima._buffer, m.maxima._buffer + m.maxima._length);
-      if (pending.empty()) pending_since = std::chrono::steady_clock::now();
-      pending.push_back(std::move(p));
-    });
-    // Pair each profile with the odometry of its time (lock-step), or the latest (real time).
-    while (!pending.empty()) {
-      const PendingProfile& p = pending.front();
-      constexpr double kSameStamp = 1e-6;  // s
-      const StampedOdom* match = nullptr;
-      for (const auto& so : odoms)
-        if (std::abs(so.stamp - p.stamp) < kSameStamp) match = &so;
-      if (!match && ls) {
-        const double waited = std::chrono::duration<double>(std::chrono::steady_clock::now() - pending_since).count();
-        if (waited < cfg.odom_wait) break;
-        ctx.log->warn("no odometry for the profile at t={:.3f}s after {:.1f}s: using the latest", p.stamp, waited);
-      }
-      if (!match && odoms.empty()) {
-        if (!ls) break;  // nothing to go by yet
-        process(p, Odometry{});
-      } else {
-        process(p, match ? match->odom : odoms.back().odom);
-      }
-      pending.pop_front();
-      pending_since = std::chrono::steady_clock::now();
+  Pairing pairing(PairingConfig{ls, cfg.odom_wait});
+  service::Subscription<msgs::Odometry> odom_in(ctx, msgs::topics::kOdom, "an odometry message", mu, [&](const msgs::Odometry& m) {
+    const double t = msgs::from_stamp(m.header.stamp);
+    const Odometry o{m.pose.pose.position.x, m.pose.pose.position.y, msgs::yaw_of(m.pose.pose.orientation),
+                     m.twist.twist.linear.x};
+    if (!std::isfinite(t) || !std::isfinite(o.x) || !std::isfinite(o.y) || !std::isfinite(o.yaw))
+      throw service::Dropped("non-finite stamp or pose");
+    pairing.add_odom(t, o);
+  });
+  service::Subscription<msgs::RangeProfile> prof_in(ctx, msgs::topics::kRangeProfile, "a range profile", mu, [&](const msgs::RangeProfile& m) {
+    if (const char* why = check_profile(m)) throw service::Dropped(why);
+    PendingProfile p;
+    p.stamp = msgs::from_stamp(m.header.stamp);
+    p.frame = m.header.frame_id ? m.header.frame_id : "";
+    p.angle_min = m.angle_min;
+    p.angle_increment = m.angle_increment;
+    const auto ranges = msgs::as_span(m.ranges), profile = msgs::as_span(m.profile);
+    const auto maxima = msgs::as_span(m.maxima);
+    p.ranges.assign(ranges.begin(), ranges.end());
+    p.profile.assign(profile.begin(), profile.end());
+    p.maxima.assign(maxima.begin(), maxima.end());
+    pairing.add_profile(std::move(p), now());
+  });
+  // Each profile with the odometry of its time (lock-step), or the latest (real time). Called
+  // under the lock.
+  auto pair = [&] {
+    odom_in.take_all();
+    prof_in.take_all();
+    for (const Paired& p : pairing.ready(now())) {
+      if (!p.exact && ls)
+        ctx.log->warn("no odometry for the profile at t={:.3f}s after {:.1f}s: using the latest", p.profile.stamp, p.waited);
+      process(p.profile, p.odom);
     }
   };
-  dds::Reader<msgs::Goal> goal_in(ctx.participant, ctx.topic(msgs::topics::kGoal),
-                                  dds::QosProfile::reader_for(msgs::topics::qos(msgs::topics::kGoal, ls)));
-  dds::Reader<msgs::Plan> plan_in(ctx.participant, ctx.topic(msgs::topics::kPlan),
-                                  dds::QosProfile::reader_for(msgs::topics::qos(msgs::topics::kPlan, ls)));
-  auto on_goal = [&] {
-    std::lock_guard<std::mutex> lock(mu);
-    goal_in.take_each([&](const msgs::Goal& m) {
-      gate.on_goal(m.id, m.active);
-      ctx.log->info("goal {} {}", m.id, m.active ? "active: stopping after each event for the plan" : "cancelled");
-      if (!m.active) det.set_plan({});
-    });
-  };
-  auto on_plan = [&] {
-    std::lock_guard<std::mutex> lock(mu);
-    plan_in.take_each([&](const msgs::Plan& m) {
-      try {
-        apply_plan(m);
-        ctx.log->debug("plan {} for event {}: status {}, {} steps", m.id, m.situation_seq, m.status, m.program._length);
-      } catch (const std::exception& e) {
-        ++dropped;
-        ctx.log->warn("dropped plan {}: {}", m.id, e.what());
-      }
-    });
-  };
-  dds::Reader<msgs::DetectorGate> gate_in(ctx.participant, ctx.topic(msgs::topics::kDetectorGate),
-                                          dds::QosProfile::reader_for(msgs::topics::qos(msgs::topics::kDetectorGate, ls)));
-  auto on_gate = [&] {
-    std::lock_guard<std::mutex> lock(mu);
-    gate_in.take_each([&](const msgs::DetectorGate& m) {
-      gate.on_gate(m.enabled, m.through_seq, m.goal_id);
-      ctx.log->debug("gate {}: through event {}, goal {}", m.enabled ? "on" : "off", m.through_seq, m.goal_id);
-    });
-  };
-  gate_in.on_data_available(on_gate);
-  goal_in.on_data_available(on_goal);
-  plan_in.on_data_available(on_plan);
+  service::Subscription<msgs::Goal> goal_in(ctx, msgs::topics::kGoal, "goal", mu, [&](const msgs::Goal& m) {
+    gate.on_goal(m.id, m.active);
+    ctx.log->info("goal {} {}", m.id, m.active ? "active: stopping after each event for the plan" : "cancelled");
+    if (!m.active) det.set_plan({});
+  }, dds::QosProfile::reader_for(msgs::topics::qos(msgs::topics::kGoal, ls)));
+  service::Subscription<msgs::Plan> plan_in(ctx, msgs::topics::kPlan, "plan", mu, [&](const msgs::Plan& m) {
+    try {
+      apply_plan(m);
+    } catch (const std::exception& e) {
+      throw service::Dropped(fmt::format("{}: {}", m.id, e.what()));
+    }
+    ctx.log->debug("plan {} for event {}: status {}, {} steps", m.id, m.situation_seq, m.status, m.program._length);
+  }, dds::QosProfile::reader_for(msgs::topics::qos(msgs::topics::kPlan, ls)));
+  service::Subscription<msgs::DetectorGate> gate_in(ctx, msgs::topics::kDetectorGate, "a gate command", mu, [&](const msgs::DetectorGate& m) {
+    gate.on_gate(m.enabled, m.through_seq, m.goal_id);
+    ctx.log->debug("gate {}: through event {}, goal {}", m.enabled ? "on" : "off", m.through_seq, m.goal_id);
+  }, dds::QosProfile::reader_for(msgs::topics::qos(msgs::topics::kDetectorGate, ls)));
+  gate_in.start();
+  goal_in.start();
+  plan_in.start();
   // Profiles and odometry are handled in Cyclone's delivery thread as they arrive; the main
   // thread only ends a lock-step wait for odometry that never comes.
-  odom_in.on_data_available(pump);
-  prof_in.on_data_available(pump);
+  odom_in.start(pair);
+  prof_in.start(pair);
   ctx.ready(fmt::format("{} + {} -> {} + {}", prof_in.topic_name(), odom_in.topic_name(), cmd.topic_name(), events.topic_name()));
   dds::WaitSet ws(ctx.participant, &ctx.shutdown);
-  while (ws.wait(200ms)) pump();
-  odom_in.on_data_available([] {});
-  prof_in.on_data_available([] {});
-  goal_in.on_data_available([] {});
-  gate_in.on_data_available([] {});
-  plan_in.on_data_available([] {});
+  while (ws.wait(200ms)) {
+    std::lock_guard<std::mutex> lock(mu);
+    pair();
+  }
   std::lock_guard<std::mutex> lock(mu);
+  const uint64_t dropped = odom_in.dropped() + prof_in.dropped() + goal_in.dropped() + plan_in.dropped() + gate_in.dropped();
   ctx.log->info("published {} events, dropped {} messages, ignored {} repeated profiles, {} plans applied, {} plan waits timed out",
                 n_events, dropped, duplicates, plans_applied, plan_timeouts);
   return 0;

@@ -8,6 +8,7 @@
 #include "situated/msgs/model.hpp"
 #include "situated/msgs/topics.hpp"
 #include "situated/msgs/types.hpp"
+#include "situated/service/subscription.hpp"
 
 namespace situated::chaotic_planner {
 
@@ -114,11 +115,7 @@ int run(service::Context& ctx, const NodeConfig& cfg) {
   std::mutex mu;
   Planner planner(cfg.planner);
   uint32_t model_version = 0, goal_id = 0, plan_id = 0;
-  uint64_t dropped = 0, plans = 0;
-
-  dds::Reader<msgs::Model> models(ctx.participant, ctx.topic(t::kModel), dds::QosProfile::reader_for(t::qos(t::kModel, ls)));
-  dds::Reader<msgs::Goal> goals(ctx.participant, ctx.topic(t::kGoal), dds::QosProfile::reader_for(t::qos(t::kGoal, ls)));
-  dds::Reader<msgs::Situation> sits(ctx.participant, ctx.topic(t::kSituation), t::qos(t::kSituation, ls));
+  uint64_t plans = 0;
 
   auto publish = [&](uint32_t seq, const Decision& d) {
     msgs::Plan m{};
@@ -158,74 +155,56 @@ int run(service::Context& ctx, const NodeConfig& cfg) {
     out.write(m);
   };
 
-  auto on_model = [&] {
-    std::lock_guard<std::mutex> lock(mu);
-    models.take_each([&](const msgs::Model& m) {
-      try {
-        planner.set_model(msgs::forward_model(m));
-        model_version = m.version;
-        ctx.log->info("model v{}", m.version);
-      } catch (const std::exception& e) {
-        ++dropped;
-        ctx.log->warn("dropped a model: {}", e.what());
-      }
-    });
-  };
-  auto on_goal = [&] {
-    std::lock_guard<std::mutex> lock(mu);
-    goals.take_each([&](const msgs::Goal& m) {
-      try {
-        if (!m.active) {
-          planner.cancel_goal();
-          ctx.log->info("goal {} cancelled", m.id);
-          return;
-        }
-        planner.set_goal(to_vector(m.p), to_vector(m.context));
-        goal_id = m.id;
-        ctx.log->info("goal {} ({}): planning at the next situated event", m.id, m.source ? m.source : "");
-      } catch (const std::exception& e) {
-        ++dropped;
-        ctx.log->warn("dropped goal {}: {}", m.id, e.what());
-      }
-    });
-  };
-  auto on_situation = [&] {
-    std::lock_guard<std::mutex> lock(mu);
-    sits.take_each([&](const msgs::Situation& m) {
-      // Only the events where the robot stopped for an answer: one met before the detector heard
-      // of the goal has been passed already.
-      if (!planner.goal_active() || !m.awaiting_plan) return;
-      try {
-        Observation o{m.seq, m.situated, to_vector(m.p), to_vector(m.context), static_cast<double>(m.decision)};
-        if (!o.p.allFinite() || !o.c.allFinite() || m.decision > 1) throw std::invalid_argument("NaN or a bad decision");
-        const Decision d = planner.on_event(o);
-        publish(m.seq, d);
-        if (d.status == Status::kNew) {
-          ++plans;
-          ctx.log->info("event {}: plan {} ({} steps, E {:.4f}: goal {:.4f}, distance {:.4f}) in {:.1f} ms, {} alternatives",
-                        m.seq, d.best.program, d.best.tau, d.best.terms.total, d.best.terms.goal, d.best.terms.distance,
-                        d.plan_ms, d.alternatives.size());
-        } else {
-          ctx.log->debug("event {}: {}", m.seq, d.why);
-          if (d.status == Status::kDone) ctx.log->info("event {}: goal {} done ({})", m.seq, goal_id, d.why);
-        }
-      } catch (const std::exception& e) {
-        ++dropped;
-        ctx.log->warn("dropped situation {}: {}", m.seq, e.what());
-      }
-    });
-  };
-  models.on_data_available(on_model);
-  goals.on_data_available(on_goal);
-  sits.on_data_available(on_situation);
+  service::Subscription<msgs::Model> models(ctx, t::kModel, "a model", mu, [&](const msgs::Model& m) {
+    planner.set_model(msgs::forward_model(m));
+    model_version = m.version;
+    ctx.log->info("model v{}", m.version);
+  }, dds::QosProfile::reader_for(t::qos(t::kModel, ls)));
+  service::Subscription<msgs::Goal> goals(ctx, t::kGoal, "goal", mu, [&](const msgs::Goal& m) {
+    if (!m.active) {
+      planner.cancel_goal();
+      ctx.log->info("goal {} cancelled", m.id);
+      return;
+    }
+    try {
+      planner.set_goal(to_vector(m.p), to_vector(m.context));
+    } catch (const std::exception& e) {
+      throw service::Dropped(fmt::format("{}: {}", m.id, e.what()));
+    }
+    goal_id = m.id;
+    ctx.log->info("goal {} ({}): planning at the next situated event", m.id, m.source ? m.source : "");
+  }, dds::QosProfile::reader_for(t::qos(t::kGoal, ls)));
+  service::Subscription<msgs::Situation> sits(ctx, t::kSituation, "situation", mu, [&](const msgs::Situation& m) {
+    // Only the events where the robot stopped for an answer: one met before the detector heard
+    // of the goal has been passed already.
+    if (!planner.goal_active() || !m.awaiting_plan) return;
+    Decision d;
+    try {
+      Observation o{m.seq, m.situated, to_vector(m.p), to_vector(m.context), static_cast<double>(m.decision)};
+      if (!o.p.allFinite() || !o.c.allFinite() || m.decision > 1) throw std::invalid_argument("NaN or a bad decision");
+      d = planner.on_event(o);
+    } catch (const std::exception& e) {
+      throw service::Dropped(fmt::format("{}: {}", m.seq, e.what()));
+    }
+    publish(m.seq, d);
+    if (d.status == Status::kNew) {
+      ++plans;
+      ctx.log->info("event {}: plan {} ({} steps, E {:.4f}: goal {:.4f}, distance {:.4f}) in {:.1f} ms, {} alternatives",
+                    m.seq, d.best.program, d.best.tau, d.best.terms.total, d.best.terms.goal, d.best.terms.distance,
+                    d.plan_ms, d.alternatives.size());
+    } else {
+      ctx.log->debug("event {}: {}", m.seq, d.why);
+      if (d.status == Status::kDone) ctx.log->info("event {}: goal {} done ({})", m.seq, goal_id, d.why);
+    }
+  });
+  models.start();
+  goals.start();
+  sits.start();
   ctx.ready(fmt::format("{} + {} + {} -> {} ({})", models.topic_name(), sits.topic_name(), goals.topic_name(),
                         out.topic_name(), cfg.search));
   ctx.wait_for_shutdown();
-  models.on_data_available([] {});
-  goals.on_data_available([] {});
-  sits.on_data_available([] {});
   std::lock_guard<std::mutex> lock(mu);
-  ctx.log->info("{} plans, {} messages dropped", plans, dropped);
+  ctx.log->info("{} plans, {} messages dropped", plans, models.dropped() + goals.dropped() + sits.dropped());
   return 0;
 }
 

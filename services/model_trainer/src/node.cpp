@@ -20,6 +20,7 @@
 #include "situated/msgs/stamp.hpp"
 #include "situated/msgs/topics.hpp"
 #include "situated/msgs/types.hpp"
+#include "situated/service/subscription.hpp"
 
 namespace situated::model_trainer {
 
@@ -97,7 +98,7 @@ int run(service::Context& ctx, const NodeConfig& cfg) {
   std::optional<Checkpoint> current;
   uint32_t run_id = 0;
   int64_t last_seq = -1;
-  uint64_t dropped = 0, duplicates = 0, missing = 0;  // missing: sequence numbers skipped within a run
+  uint64_t duplicates = 0, missing = 0;  // missing: sequence numbers skipped within a run
   const fs::path dir = cfg.state_dir;
   if (!cfg.state_dir.empty()) {
     fs::create_directories(dir);
@@ -194,66 +195,50 @@ int run(service::Context& ctx, const NodeConfig& cfg) {
     }
   });
 
-  dds::Reader<msgs::TrainRequest> requests(ctx.participant, ctx.topic(t::kTrainRequest), t::qos(t::kTrainRequest, ls));
-  auto on_requests = [&] {
-    std::lock_guard<std::mutex> lock(mu);
-    requests.take_each([&](const msgs::TrainRequest& m) {
-      const RequestOutcome outcome = queue.request(m.id, m.samples);
-      if (outcome == RequestOutcome::kInvalid) {
-        ++dropped;
-        ctx.log->warn("dropped train request {} ({} samples): {}", m.id, m.samples, to_string(outcome));
+  service::Subscription<msgs::TrainRequest> requests(ctx, t::kTrainRequest, "train request", mu, [&](const msgs::TrainRequest& m) {
+    const RequestOutcome outcome = queue.request(m.id, m.samples);
+    if (outcome == RequestOutcome::kInvalid)
+      throw service::Dropped(fmt::format("{} ({} samples): {}", m.id, m.samples, to_string(outcome)));
+    ctx.log->info("train request {}: {} samples ({} now): {}", m.id, m.samples, samples.size(), to_string(outcome));
+    if (outcome == RequestOutcome::kQueued) cv.notify_one();
+  });
+  requests.start();
+  service::Subscription<msgs::SensoryInput> in(ctx, t::kSensoryInput, "a sample", mu, [&](const msgs::SensoryInput& m) {
+    SampleRecord s;
+    s.seq = m.seq;
+    s.stamp = msgs::from_stamp(m.header.stamp);
+    const auto p = msgs::as_span(m.p);
+    s.p.assign(p.begin(), p.end());
+    s.x = m.decision;
+    s.kind = m.kind;
+    // A sequence number that goes back to 0 is a new wandering run; any other step back is
+    // a repeat of a sample already accepted.
+    if (static_cast<int64_t>(m.seq) <= last_seq) {
+      if (m.seq != 0) {
+        ++duplicates;
         return;
       }
-      ctx.log->info("train request {}: {} samples ({} now): {}", m.id, m.samples, samples.size(), to_string(outcome));
-      if (outcome == RequestOutcome::kQueued) cv.notify_one();
-    });
-  };
-  requests.on_data_available(on_requests);
-  dds::Reader<msgs::SensoryInput> in(ctx.participant, ctx.topic(t::kSensoryInput), t::qos(t::kSensoryInput, ls));
-  auto on_inputs = [&] {
-    std::lock_guard<std::mutex> lock(mu);
-    in.take_each([&](const msgs::SensoryInput& m) {
-      SampleRecord s;
-      s.seq = m.seq;
-      s.stamp = msgs::from_stamp(m.header.stamp);
-      s.p.assign(m.p._buffer, m.p._buffer + m.p._length);
-      s.x = m.decision;
-      s.kind = m.kind;
-      // A sequence number that goes back to 0 is a new wandering run; any other step back is
-      // a repeat of a sample already accepted.
-      if (static_cast<int64_t>(m.seq) <= last_seq) {
-        if (m.seq != 0) {
-          ++duplicates;
-          return;
-        }
-        ++run_id;
-        last_seq = -1;
-      }
-      s.run = run_id;
-      try {
-        validate_sample(s, static_cast<uint32_t>(cfg.sizes.p), "sensory input " + std::to_string(m.seq));
-        if (dataset) dataset->append(s);
-      } catch (const DatasetError& e) {
-        ++dropped;
-        ctx.log->warn("dropped: {}", e.what());
-        return;
-      }
-      missing += static_cast<uint64_t>(static_cast<int64_t>(m.seq) - last_seq - 1);  // 0 unless events were skipped
-      last_seq = m.seq;
-      codebook_version = m.codebook_version;
-      samples.push_back(std::move(s));
-      if (queue.samples_now(samples.size())) cv.notify_one();
-    });
-  };
-  in.on_data_available(on_inputs);
+      ++run_id;
+      last_seq = -1;
+    }
+    s.run = run_id;
+    validate_sample(s, static_cast<uint32_t>(cfg.sizes.p), "sensory input " + std::to_string(m.seq));
+    if (dataset) dataset->append(s);
+    missing += static_cast<uint64_t>(static_cast<int64_t>(m.seq) - last_seq - 1);  // 0 unless events were skipped
+    last_seq = m.seq;
+    codebook_version = m.codebook_version;
+    samples.push_back(std::move(s));
+    if (queue.samples_now(samples.size())) cv.notify_one();
+  });
+  in.start();
   ctx.ready(fmt::format("{} -> {}, training {}", in.topic_name(), model_out.topic_name(),
                         cfg.train_at.empty() ? "on request only" : "at " + cfg.train_at + " samples"));
   ctx.wait_for_shutdown();
-  in.on_data_available([] {});
-  requests.on_data_available([] {});
+  uint64_t dropped = 0;
   {
     std::lock_guard<std::mutex> lock(mu);
     stopping = true;
+    dropped = in.dropped() + requests.dropped();
   }
   cv.notify_one();
   worker.join();
