@@ -15,6 +15,7 @@
 #include "situated/msgs/stamp.hpp"
 #include "situated/msgs/topics.hpp"
 #include "situated/msgs/types.hpp"
+#include "situated/service/subscription.hpp"
 #include "situated/geometry/free_pose.hpp"
 #include "situated/workspace/workspace.hpp"
 
@@ -116,36 +117,49 @@ int run(service::Context& ctx, const NodeConfig& cfg) {
   dds::Writer<msgs::Odometry> odom_out(ctx.participant, ctx.topic(t::kOdom), t::qos(t::kOdom, ls));
   dds::Writer<msgs::Odometry> truth_out(ctx.participant, ctx.topic(t::kGroundTruth), t::qos(t::kGroundTruth, ls));
   dds::Writer<msgs::Collision> coll_out(ctx.participant, ctx.topic(t::kCollision), t::qos(t::kCollision, ls));
-  dds::Reader<msgs::Twist> cmd_in(ctx.participant, ctx.topic(t::kCmdVel), t::qos(t::kCmdVel, ls));
-  dds::Reader<msgs::MotionCommand> motion_in(ctx.participant, ctx.topic(t::kCmdMotion), t::qos(t::kCmdMotion, ls));
-  dds::Reader<msgs::Obstacle> obst_in(ctx.participant, ctx.topic(t::kObstacles), t::qos(t::kObstacles, ls));
   dds::WaitSet waitset(ctx.participant, &ctx.shutdown);
 
   SimState s = initial_state(cfg.sim, start);
   const RangeFinderConfig& rf = cfg.sim.range_finder;
+  // Commands and obstacles are taken by the simulation loop itself (polled), under `mu` in
+  // lock-step, where they are also taken in the commands' delivery thread.
+  std::mutex mu;
+  bool got = false;  // a command answered the current scan
+  service::Subscription<msgs::MotionCommand> motion_in(ctx, t::kCmdMotion, "a /cmd_motion", mu, [&](const msgs::MotionCommand& m) {
+    got = true;
+    if (const char* why = msgs::check_motion(m)) {
+      set_command(s, 0.0, 0.0);
+      throw service::Dropped(fmt::format("{}; stopping", why));
+    }
+    set_setpoint(s, msgs::setpoint_of(m));
+  });
+  service::Subscription<msgs::Twist> cmd_in(ctx, t::kCmdVel, "a /cmd_vel", mu, [&](const msgs::Twist& tw) {
+    got = true;  // the answer to this scan, even an unusable one (then the robot stops)
+    if (!std::isfinite(tw.linear.x) || !std::isfinite(tw.angular.z)) {
+      set_command(s, 0.0, 0.0);
+      throw service::Dropped("non-finite values");
+    }
+    set_command(s, tw.linear.x, tw.angular.z);
+  });
+  service::Subscription<msgs::Obstacle> obst_in(ctx, t::kObstacles, "an obstacle message", mu, [&](const msgs::Obstacle& o) {
+    if (const char* why = check_obstacle(o)) throw service::Dropped(why);
+    if (o.action == msgs::obstacle::kClear) ws.world.clear_obstacles();
+    else if (o.action == msgs::obstacle::kRemove) ws.world.remove_obstacle(o.id);
+    else {
+      geometry::TemporaryObstacle g;
+      g.id = o.id;
+      g.shape = o.shape == msgs::obstacle::kCircle ? geometry::ObstacleShape::kCircle : geometry::ObstacleShape::kBox;
+      g.centre = geometry::Vec2(o.x, o.y);
+      g.radius = o.radius;
+      g.size_x = o.size_x;
+      g.size_y = o.size_y;
+      g.yaw = o.yaw;
+      ws.world.add_obstacle(g);
+    }
+    ctx.log->info("obstacle {} {}", o.id, o.action == msgs::obstacle::kAdd ? "added" : "removed");
+  });
 
-  auto apply_obstacles = [&] {
-    obst_in.take_each([&](const msgs::Obstacle& o) {
-      if (const char* why = check_obstacle(o)) {
-        ctx.log->warn("dropped an obstacle message: {}", why);
-        return;
-      }
-      if (o.action == msgs::obstacle::kClear) ws.world.clear_obstacles();
-      else if (o.action == msgs::obstacle::kRemove) ws.world.remove_obstacle(o.id);
-      else {
-        geometry::TemporaryObstacle g;
-        g.id = o.id;
-        g.shape = o.shape == msgs::obstacle::kCircle ? geometry::ObstacleShape::kCircle : geometry::ObstacleShape::kBox;
-        g.centre = geometry::Vec2(o.x, o.y);
-        g.radius = o.radius;
-        g.size_x = o.size_x;
-        g.size_y = o.size_y;
-        g.yaw = o.yaw;
-        ws.world.add_obstacle(g);
-      }
-      ctx.log->info("obstacle {} {}", o.id, o.action == msgs::obstacle::kAdd ? "added" : "removed");
-    });
-  };
+  auto apply_obstacles = [&] { obst_in.take_all(); };
   std::vector<float> ranges;  // the current scan, kept for a lock-step resend
   auto write_scan = [&] {
     msgs::LaserScan m{};
@@ -185,32 +199,18 @@ int run(service::Context& ctx, const NodeConfig& cfg) {
   // The base follows a motion set-point (/cmd_motion) when a writer of them is matched, else
   // plain twists (/cmd_vel: teleoperation, another controller). In lock-step one command
   // answers each scan; twists beside set-points are the same command and are dropped.
-  auto take_command = [&](bool& got) {
-    motion_in.take_each([&](const msgs::MotionCommand& m) {
-      got = true;
-      if (const char* why = msgs::check_motion(m)) {
-        ctx.log->warn("dropped a /cmd_motion: {}; stopping", why);
-        set_command(s, 0.0, 0.0);
-        return;
-      }
-      set_setpoint(s, msgs::setpoint_of(m));
-    }, ls ? 1 : 64);
+  // Whether a command answered the current scan.
+  auto take_command = [&] {
+    got = false;
+    motion_in.take_all(ls ? 1 : 64);
     // Only a scan without a set-point asks whether a writer of them is matched (in lock-step,
     // then the answer is still to come).
-    if (got || (ls && motion_in.matched() > 0)) {
-      cmd_in.take_each([](const msgs::Twist&) {});
-      return;
+    if (got || (ls && motion_in.reader().matched() > 0)) {
+      cmd_in.reader().take_each([](const msgs::Twist&) {});
+      return got;
     }
-    cmd_in.take_each([&](const msgs::Twist& tw) {
-      if (!std::isfinite(tw.linear.x) || !std::isfinite(tw.angular.z)) {
-        ctx.log->warn("dropped a /cmd_vel with non-finite values");
-        got = true;  // it was the answer to this scan, just an unusable one: stop the robot
-        set_command(s, 0.0, 0.0);
-        return;
-      }
-      set_command(s, tw.linear.x, tw.angular.z);
-      got = true;
-    }, ls ? 1 : 64);
+    cmd_in.take_all(ls ? 1 : 64);
+    return got;
   };
   const bool limited = cfg.max_sim_time > 0.0;
   auto wall0 = std::chrono::steady_clock::now();
@@ -219,27 +219,24 @@ int run(service::Context& ctx, const NodeConfig& cfg) {
     ctx.waiting(fmt::format("lock-step, workspace {}: waiting for a reader of {}, a writer of {} or {} and {} reader(s) of {}",
                             ws.name, scan_out.topic_name(), motion_in.topic_name(), cmd_in.topic_name(),
                             cfg.wait_truth_subscribers, truth_out.topic_name()));
-    auto commanded = [&] { return cmd_in.matched() > 0 || motion_in.matched() > 0; };
+    auto commanded = [&] { return cmd_in.reader().matched() > 0 || motion_in.reader().matched() > 0; };
     // An experiment's recorder of true poses is heard from the first scan: no event without its pose.
     auto heard = [&] { return truth_out.wait_for_matched(cfg.wait_truth_subscribers, 200ms); };
     while (!ctx.shutdown.requested() && !(scan_out.wait_for_matched(1, 200ms) && commanded() && heard()))
-      cmd_in.wait_for_matched(1, 50ms);
+      cmd_in.reader().wait_for_matched(1, 50ms);
     // A commander of set-points writes /cmd_motion and /cmd_vel from one participant: give the
     // second writer the moment its discovery takes, so that the first scan is answered by it.
-    if (motion_in.matched() == 0) motion_in.wait_for_matched(1, 1000ms);
+    if (motion_in.reader().matched() == 0) motion_in.reader().wait_for_matched(1, 1000ms);
     ctx.ready("lock-step, workspace " + ws.name);
     // Each command answers the current scan: step, then publish the next scan, all in the
     // delivery thread of /cmd_vel (no thread hand-off per cycle). The main thread resends a
     // scan nobody answered and ends the run.
-    std::mutex mu;
     bool finished = false;
     auto answered = std::chrono::steady_clock::now();
     auto on_commands = [&] {
       std::lock_guard<std::mutex> lock(mu);
       if (finished) return;
-      bool got = false;
-      take_command(got);
-      if (!got) return;
+      if (!take_command()) return;
       advance();
       answered = std::chrono::steady_clock::now();
       if (limited && s.time >= cfg.max_sim_time) {
@@ -255,8 +252,8 @@ int run(service::Context& ctx, const NodeConfig& cfg) {
       answered = wall0;
       publish();
     }
-    cmd_in.on_data_available(on_commands);
-    motion_in.on_data_available(on_commands);
+    cmd_in.reader().on_data_available(on_commands);
+    motion_in.reader().on_data_available(on_commands);
     auto resent = wall0;
     auto warned = wall0;
     while (waitset.wait(50ms)) {
@@ -278,8 +275,8 @@ int run(service::Context& ctx, const NodeConfig& cfg) {
         warned = now;
       }
     }
-    cmd_in.on_data_available([] {});
-    motion_in.on_data_available([] {});
+    cmd_in.reader().on_data_available([] {});
+    motion_in.reader().on_data_available([] {});
   } else {
     ctx.ready(fmt::format("real time, {:.0f} ms period, workspace {}", rf.period * 1e3, ws.name));
     auto next = std::chrono::steady_clock::now();
@@ -292,8 +289,7 @@ int run(service::Context& ctx, const NodeConfig& cfg) {
         if (now >= next) break;
         waitset.wait(next - now);  // woken early only by shutdown
       }
-      bool got = false;
-      take_command(got);
+      take_command();
       advance();
     }
   }

@@ -55,8 +55,9 @@ class Subscription {
       if (after_batch_) after_batch_();
     });
   }
-  // Takes what is there now, in the caller's thread; the caller holds the lock.
-  size_t take_all() {
+  // Takes what is there now (at most max_per_call samples per DDS take), in the caller's thread;
+  // the caller holds the lock.
+  size_t take_all(size_t max_per_call = 64) {
     return reader_.take_each([this](const T& m) {
       try {
         fn_(m);
@@ -64,7 +65,7 @@ class Subscription {
         ++dropped_;
         ctx_.log->warn("dropped {}: {}", what_, e.what());
       }
-    });
+    }, max_per_call);
   }
 
   uint64_t dropped() const { return dropped_; }  // read under the lock
