@@ -82,7 +82,7 @@ situated_add_integration_test(integration_fault_test SOURCES integration/fault_t
 
 # A service started on a state directory it cannot use (DDS domain 85).
 situated_add_integration_test(integration_bad_state_test SOURCES integration/bad_state_test.cpp TIMEOUT 120
-  LIBS situated_launch situated_store model_trainer_io model_trainer_ckpt DEPENDS model_trainer kohonen_encoder)
+  LIBS situated_launch situated_store situated_msgs model_trainer_io model_trainer_ckpt DEPENDS model_trainer kohonen_encoder)
 
 # DDS Security: `situated security init`, strangers, permissions, the wire (DDS domains 77, 78);
 # the whole system secured (79).

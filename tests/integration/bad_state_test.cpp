@@ -1,10 +1,18 @@
 // A service started on a state directory it cannot use stops at once, naming the file, and
-// leaves the file as it was (DDS domain 85).
+// leaves the file as it was; a disk that fills up while it runs costs the samples it cannot
+// write, never one it accepted (DDS domain 85).
 #include <gtest/gtest.h>
 
+#include <sys/resource.h>
+
+#include <csignal>
 #include <random>
+#include <regex>
 
 #include "situated/model_trainer/dataset_io.hpp"
+#include "situated/msgs/topics.hpp"
+#include "situated/msgs/borrow.hpp"
+#include "situated/dds/participant.hpp"
 #include "situated/rnn/model.hpp"
 #include "situated/store/record_file.hpp"
 #include "support.hpp"
@@ -75,6 +83,74 @@ TEST(BadState, AProfileLogRecordThatIsNoProfileStopsTheEncoderNamingTheFile) {
   expect_stops_naming(encoder, out / "kohonen_encoder.log",
                       {"fatal", (state / "profiles.rec").string() + ": a record is not a ProfileRecord"});
   EXPECT_EQ(read_file(state / "profiles.rec"), bytes) << "the profile log was changed";
+}
+
+// A full disk, made with a file-size limit the trainer inherits (a write beyond it fails with
+// EFBIG): the trainer keeps running and says on /health that samples are dropped, the dataset
+// holds every sample it accepted exactly once and in order, and a restart reads it whole.
+TEST(BadState, AFullDiskDropsOnlyTheSamplesThatCannotBeWritten) {
+  const fs::path out = out_dir("bad_state_full");
+  const fs::path state = out / "state";
+  fs::remove_all(state);
+  fs::create_directories(state);
+  const std::string ns = "/full_" + std::to_string(::getpid());
+  std::vector<std::string> args{"--domain", std::to_string(kDomain), "--namespace", ns, "--lockstep",
+                                "--state_dir", state.string(), "--train_at", ""};
+  rlimit old{};
+  ASSERT_EQ(::getrlimit(RLIMIT_FSIZE, &old), 0);
+  rlimit small = old;
+  small.rlim_cur = 5400;  // bytes: about a hundred samples, and room for the log
+  const auto old_handler = std::signal(SIGXFSZ, SIG_IGN);
+  ASSERT_EQ(::setrlimit(RLIMIT_FSIZE, &small), 0);
+  auto trainer = start_service("model_trainer", out, args);
+  ASSERT_EQ(::setrlimit(RLIMIT_FSIZE, &old), 0);
+  std::signal(SIGXFSZ, old_handler);
+
+  dds::Participant participant(kDomain);
+  auto writer = msgs::topics::make_writer<msgs::SensoryInput>(participant, msgs::topics::kSensoryInput, true, ns);
+  ASSERT_TRUE(writer.wait_for_matched(1, 30s)) << read_file(out / "model_trainer.log");
+  constexpr uint32_t kSent = 115;
+  const size_t p_dim = static_cast<size_t>(rnn::sizes_defaults().p);
+  for (uint32_t k = 0; k < kSent; ++k) {
+    std::vector<float> p(p_dim, 0.25f * static_cast<float>(k % 4));
+    msgs::SensoryInput m{};
+    m.seq = k;
+    m.decision = static_cast<uint8_t>(k % 2);
+    msgs::borrow(m.p, p);
+    writer.write(m);
+  }
+  const fs::path log = out / "model_trainer.log";
+  auto dropped_lines = [&] {
+    const std::string text = read_file(log);
+    size_t n = 0;
+    for (size_t at = text.find("dropped a sample"); at != std::string::npos; at = text.find("dropped a sample", at + 1)) ++n;
+    return n;
+  };
+  ASSERT_TRUE(situated::test::wait_for([&] {
+    return mt::load_dataset((state / "dataset.rec").string()).samples.size() + dropped_lines() >= kSent;
+  }, 60s)) << read_file(log);
+  EXPECT_TRUE(trainer.running()) << read_file(log);
+  EXPECT_EQ(trainer.stop(), 0) << read_file(log);
+  const std::string text = read_file(log);
+  EXPECT_NE(text.find("degraded: samples are dropped: " + (state / "dataset.rec").string()), std::string::npos) << text;
+  EXPECT_NE(text.find("File too large"), std::string::npos) << text;
+
+  std::smatch m;
+  ASSERT_TRUE(std::regex_search(text, m, std::regex("([0-9]+) samples, ([0-9]+) dropped, 0 repeats ignored"))) << text;
+  const size_t accepted = std::stoul(m[1].str()), dropped = std::stoul(m[2].str());
+  EXPECT_GT(accepted, 10u);
+  EXPECT_GT(dropped, 0u);
+  EXPECT_EQ(accepted + dropped, kSent);
+  const mt::LoadedDataset d = mt::load_dataset((state / "dataset.rec").string());
+  EXPECT_FALSE(d.torn.has_value()) << *d.torn;
+  ASSERT_EQ(d.samples.size(), accepted);
+  for (size_t i = 0; i < d.samples.size(); ++i) EXPECT_EQ(d.samples[i].seq, i);
+
+  auto again = start_service("model_trainer", out, args);  // the disk has room again
+  ASSERT_TRUE(situated::test::wait_for([&] { return read_file(log).find(std::to_string(accepted) + " samples, no model") != std::string::npos; }, 30s))
+      << read_file(log);
+  EXPECT_TRUE(again.running());
+  EXPECT_EQ(again.stop(), 0);
 }
 
 }  // namespace

@@ -59,6 +59,9 @@ int default_domain() {
 }  // namespace
 
 int run_service(int argc, char** argv, const ServiceSpec& spec) {
+  // A file that reaches the size limit (ulimit -f) gives a write error the service reports,
+  // rather than ending the process.
+  std::signal(SIGXFSZ, SIG_IGN);
   CLI::App app{spec.summary, spec.name};
   app.get_formatter()->column_width(42);
   std::string config_path;

@@ -118,9 +118,12 @@ RecordWriter::RecordWriter(const std::string& path) : path_(path) {
   fd_ = ::open(path.c_str(), O_WRONLY | O_CREAT | O_APPEND | O_CLOEXEC, 0644);
   if (fd_ < 0) throw StoreError(sys_error("cannot open for appending", path));
   struct stat st {};
-  if (::fstat(fd_, &st) == 0 && st.st_size == 0) {
+  if (::fstat(fd_, &st) != 0) throw StoreError(sys_error("cannot stat", path));
+  size_ = static_cast<uint64_t>(st.st_size);
+  if (size_ == 0) {
     write_all(fd_, kMagic, sizeof kMagic, path_);
     if (::fsync(fd_) != 0) throw StoreError(sys_error("fsync failed", path_));
+    size_ = sizeof kMagic;
   }
 }
 
@@ -130,9 +133,20 @@ RecordWriter::~RecordWriter() {
 
 void RecordWriter::append(const std::string& payload) {
   if (payload.size() > kMaxRecordBytes) throw StoreError(path_ + ": record too large");
+  if (broken_) throw StoreError(path_ + ": an earlier failed write could not be undone; reopen the file");
   const std::string rec = frame(payload);
-  write_all(fd_, rec.data(), rec.size(), path_);
-  if (::fsync(fd_) != 0) throw StoreError(sys_error("fsync failed", path_));
+  try {
+    write_all(fd_, rec.data(), rec.size(), path_);
+    if (::fsync(fd_) != 0) throw StoreError(sys_error("fsync failed", path_));
+  } catch (const StoreError&) {
+    // A full disk may have taken part of the record: cut it off, so that the next append
+    // follows the last whole record and the file stays readable.
+    const int saved = errno;
+    if (::ftruncate(fd_, static_cast<off_t>(size_)) != 0) broken_ = true;
+    errno = saved;
+    throw;
+  }
+  size_ += rec.size();
   ++records_;
 }
 

@@ -14,6 +14,7 @@
 #include "situated/msgs/stamp.hpp"
 #include "situated/msgs/topics.hpp"
 #include "situated/msgs/types.hpp"
+#include "situated/service/store_health.hpp"
 #include "situated/service/subscription.hpp"
 #include "situated/som/codebook.hpp"
 #include "situated/store/record_file.hpp"
@@ -178,6 +179,8 @@ int run(service::Context& ctx, const NodeConfig& cfg) {
   };
 
   if (codebook) publish_codebook();
+  // A profile counts once it is in the log (a full disk: dropped, the log stays whole).
+  service::StoreHealth store(ctx, "profiles");
   service::Subscription<msgs::BranchEvent> in(ctx, t::kBranchEvent, "a branch event", mu, [&](const msgs::BranchEvent& e) {
     if (const char* why = check_event(e)) throw service::Dropped(why);
     proto::ProfileRecord r;
@@ -188,15 +191,18 @@ int run(service::Context& ctx, const NodeConfig& cfg) {
     r.set_travel_distance(e.travel_distance);
     r.set_awaiting_plan(e.awaiting_plan);
     for (float v : msgs::as_span(e.profile)) r.add_profile(v);
-    if (profile_log) profile_log->append(r.SerializeAsString());
+    if (profile_log) store.write([&] { profile_log->append(r.SerializeAsString()); });
     profiles.push_back(std::move(r));
   });
   in.start([&] {
     if (!codebook && profiles.size() >= cfg.train_after) train();
     if (codebook) encode_pending();
   });
-  ctx.ready(fmt::format("{} -> {} (+ {}), training after {} profiles", in.topic_name(), out.topic_name(),
-                cb_out.topic_name(), cfg.train_after));
+  {
+    std::lock_guard<std::mutex> lock(mu);
+    store.ready(fmt::format("{} -> {} (+ {}), training after {} profiles", in.topic_name(), out.topic_name(),
+                            cb_out.topic_name(), cfg.train_after));
+  }
   ctx.wait_for_shutdown();
   std::lock_guard<std::mutex> lock(mu);
   ctx.log->info("{} profiles, {} encoded, {} dropped", profiles.size(), encoded, in.dropped());

@@ -20,6 +20,7 @@
 #include "situated/msgs/stamp.hpp"
 #include "situated/msgs/topics.hpp"
 #include "situated/msgs/types.hpp"
+#include "situated/service/store_health.hpp"
 #include "situated/service/subscription.hpp"
 
 namespace situated::model_trainer {
@@ -203,6 +204,9 @@ int run(service::Context& ctx, const NodeConfig& cfg) {
     if (outcome == RequestOutcome::kQueued) cv.notify_one();
   });
   requests.start();
+  // A sample counts once it is on disk. While the dataset cannot be written (a full disk),
+  // samples are dropped, the file stays whole and the service says so on /health.
+  service::StoreHealth store(ctx, "samples");
   service::Subscription<msgs::SensoryInput> in(ctx, t::kSensoryInput, "a sample", mu, [&](const msgs::SensoryInput& m) {
     SampleRecord s;
     s.seq = m.seq;
@@ -223,7 +227,7 @@ int run(service::Context& ctx, const NodeConfig& cfg) {
     }
     s.run = run_id;
     validate_sample(s, static_cast<uint32_t>(cfg.sizes.p), "sensory input " + std::to_string(m.seq));
-    if (dataset) dataset->append(s);
+    if (dataset) store.write([&] { dataset->append(s); });
     missing += static_cast<uint64_t>(static_cast<int64_t>(m.seq) - last_seq - 1);  // 0 unless events were skipped
     last_seq = m.seq;
     codebook_version = m.codebook_version;
@@ -231,8 +235,11 @@ int run(service::Context& ctx, const NodeConfig& cfg) {
     if (queue.samples_now(samples.size())) cv.notify_one();
   });
   in.start();
-  ctx.ready(fmt::format("{} -> {}, training {}", in.topic_name(), model_out.topic_name(),
-                        cfg.train_at.empty() ? "on request only" : "at " + cfg.train_at + " samples"));
+  {
+    std::lock_guard<std::mutex> lock(mu);
+    store.ready(fmt::format("{} -> {}, training {}", in.topic_name(), model_out.topic_name(),
+                            cfg.train_at.empty() ? "on request only" : "at " + cfg.train_at + " samples"));
+  }
   ctx.wait_for_shutdown();
   uint64_t dropped = 0;
   {

@@ -2,7 +2,12 @@
 #include "situated/store/record_file.hpp"
 
 #include <gtest/gtest.h>
+#include <sys/resource.h>
 #include <unistd.h>
+
+#include <csignal>
+#include <string>
+#include <vector>
 
 #include <filesystem>
 #include <fstream>
@@ -118,4 +123,46 @@ TEST(SingleFile, AtomicWriteAndStrictRead) {
   const std::string b = bytes_of(p);
   put_bytes(p, b.substr(0, b.size() - 3));
   EXPECT_NE(error_of([&] { st::read_single(p.string()); }).find("truncated"), std::string::npos);
+}
+
+// A full disk, made with the file-size limit (a write beyond it fails with EFBIG after writing
+// what fits): the append that fails leaves no part of its record behind, so the appends after
+// the disk has room again follow the last whole record and every accepted record reads back.
+TEST(RecordFile, AFailedAppendOnAFullDiskLeavesTheFileWhole) {
+  const fs::path p = temp("full.rec");
+  fs::remove(p);
+  const std::string payload(100, 'x');
+  rlimit old{};
+  ASSERT_EQ(::getrlimit(RLIMIT_FSIZE, &old), 0);
+  const auto old_handler = std::signal(SIGXFSZ, SIG_IGN);
+  std::vector<std::string> accepted;
+  std::string error;
+  {
+    st::RecordWriter w(p.string());
+    rlimit small = old;
+    small.rlim_cur = fs::file_size(p) + 3 * 108 + 50;  // room for three records and part of a fourth
+    ASSERT_EQ(::setrlimit(RLIMIT_FSIZE, &small), 0);
+    for (int i = 0; i < 10 && error.empty(); ++i) {
+      const std::string rec = payload + std::to_string(i);
+      try {
+        w.append(rec);
+        accepted.push_back(rec);
+      } catch (const st::StoreError& e) {
+        error = e.what();
+      }
+    }
+    ASSERT_EQ(::setrlimit(RLIMIT_FSIZE, &old), 0);
+    EXPECT_EQ(accepted.size(), 3u);
+    EXPECT_NE(error.find(p.string()), std::string::npos) << error;
+    EXPECT_NE(error.find("write failed"), std::string::npos) << error;
+    const std::string more = payload + "after";
+    w.append(more);  // the disk has room again
+    accepted.push_back(more);
+    EXPECT_EQ(w.records(), accepted.size());
+  }
+  std::signal(SIGXFSZ, old_handler);
+  const st::ReadResult r = st::read_records(p.string());
+  EXPECT_FALSE(r.torn.has_value()) << *r.torn;
+  EXPECT_EQ(r.records, accepted);
+  EXPECT_EQ(r.valid_bytes, fs::file_size(p));
 }

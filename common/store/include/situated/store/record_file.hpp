@@ -40,7 +40,8 @@ class RecordWriter {
   RecordWriter(const RecordWriter&) = delete;
   RecordWriter& operator=(const RecordWriter&) = delete;
 
-  // Appends one record and fsyncs; throws StoreError on any failure.
+  // Appends one record and fsyncs; throws StoreError on any failure (a full disk included),
+  // after cutting the file back to its last whole record.
   void append(const std::string& payload);
   uint64_t records() const { return records_; }
   const std::optional<std::string>& torn_note() const { return torn_note_; }
@@ -50,6 +51,8 @@ class RecordWriter {
   std::string path_;
   int fd_ = -1;
   uint64_t records_ = 0;
+  uint64_t size_ = 0;      // bytes of the file up to its last whole record
+  bool broken_ = false;    // a failed append could not be cut back
   std::optional<std::string> torn_note_;
 };
 
