@@ -75,6 +75,8 @@ struct Options {
   std::uint64_t env_seed = 7;
   std::uint64_t walk_seed = 11;
   std::uint64_t seed = 1;  // initial weights
+  int hidden = 0;          // hidden units (0: the paper's 12)
+  int context = 0;         // context units (0: the paper's 4)
 };
 
 double process_cpu_seconds() {
@@ -162,12 +164,17 @@ std::vector<double> situated_float_gradient(const rnn::TrainedModel& m, const rn
   std::vector<rnn::detail::WindowPlan> plan;
   for (const rnn::Window& w : m.windows)
     plan.push_back(rnn::detail::WindowPlan{w.start, static_cast<int>(w.length), 1});  // closed loop after p_0
-  rnn::detail::Bptt<float, 5, 4, 12> kernel(m.model.sizes(), data, plan);
   const Eigen::VectorXf theta = m.model.params().cast<float>();
   const Eigen::MatrixXf c0 = m.c0.cast<float>();
-  Eigen::VectorXf g_theta(kernel.param_count());
+  Eigen::VectorXf g_theta(theta.size());
   Eigen::MatrixXf g_c0(m.c0.rows(), m.c0.cols());
-  loss = static_cast<double>(kernel.loss_and_gradient(theta, c0, g_theta, g_c0));
+  if (m.model.sizes() == rnn::sizes_defaults()) {  // train() runs the fixed-size kernel for these
+    rnn::detail::Bptt<float, 5, 4, 12> kernel(m.model.sizes(), data, plan);
+    loss = static_cast<double>(kernel.loss_and_gradient(theta, c0, g_theta, g_c0));
+  } else {
+    rnn::detail::Bptt<float> kernel(m.model.sizes(), data, plan);
+    loss = static_cast<double>(kernel.loss_and_gradient(theta, c0, g_theta, g_c0));
+  }
   std::vector<double> g(g_theta.data(), g_theta.data() + g_theta.size());
   for (Eigen::Index i = 0; i < g_c0.size(); ++i) g.push_back(static_cast<double>(g_c0.data()[i]));
   return g;
@@ -286,7 +293,9 @@ std::string fmt(const char* f, double v) {
 }
 
 int run(const Options& o) {
-  const rnn::Sizes sizes = rnn::sizes_defaults();  // the paper's 10-12-9
+  rnn::Sizes sizes = rnn::sizes_defaults();  // the paper's 10-12-9, unless --hidden / --context
+  if (o.hidden > 0) sizes.hidden = o.hidden;
+  if (o.context > 0) sizes.c = o.context;
   rnn::TrainConfig cfg = rnn::train_config_defaults();
   cfg.mode = rnn::TrainMode::kClosedLoopFreeC0;
   cfg.iterations = o.iterations;
@@ -555,6 +564,10 @@ int main(int argc, char** argv) {
   app.add_option("--env-seed", o.env_seed, "Seed of the environment (default 7)");
   app.add_option("--walk-seed", o.walk_seed, "Seed of the walk (default 11)");
   app.add_option("--seed", o.seed, "Seed of the initial weights (default 1)");
+  app.add_option("--hidden", o.hidden, "Hidden units (default: the paper's 12; other sizes run the dynamic-size kernel)")
+      ->check(CLI::PositiveNumber);
+  app.add_option("--context", o.context, "Context units (default: the paper's 4; other sizes run the dynamic-size kernel)")
+      ->check(CLI::PositiveNumber);
   try {
     app.parse(argc, argv);
   } catch (const CLI::ParseError& e) {

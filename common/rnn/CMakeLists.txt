@@ -7,3 +7,12 @@ add_library(situated_rnn STATIC
   src/train.cpp)
 target_include_directories(situated_rnn PUBLIC ${CMAKE_CURRENT_SOURCE_DIR}/include)
 target_link_libraries(situated_rnn PUBLIC Eigen3::Eigen situated_core PRIVATE situated_warnings)
+
+# On x86-64 the float training is also compiled for AVX2 and FMA, in its own translation unit
+# (the only one given these flags), and chosen at run time where the CPU has both.
+if(CMAKE_SYSTEM_PROCESSOR MATCHES "^(x86_64|AMD64|amd64)$" AND CMAKE_CXX_COMPILER_ID MATCHES "GNU|Clang")
+  target_sources(situated_rnn PRIVATE src/train_avx2.cpp)
+  set_source_files_properties(src/train_avx2.cpp PROPERTIES COMPILE_OPTIONS "-mavx2;-mfma"
+    SKIP_UNITY_BUILD_INCLUSION ON)
+  target_compile_definitions(situated_rnn PRIVATE SITUATED_RNN_AVX2_FMA=1)
+endif()

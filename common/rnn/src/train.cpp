@@ -1,10 +1,13 @@
 #include "situated/rnn/train.hpp"
 
+#include "train_impl.hpp"
+
 #include "situated/rnn/detail/bptt.hpp"
 
 #include <algorithm>
 #include <chrono>
 #include <cmath>
+#include <cstdlib>
 #include <stdexcept>
 #include <string>
 #include <utility>
@@ -13,35 +16,9 @@ namespace situated::rnn {
 
 namespace {
 
-// The random contexts of kWarmupClosedLoop come from their own stream, so that changing the
-// number of weights does not change them.
-constexpr std::uint64_t kContextStream = 0x632BE59BD9B4E019ull;
-
-bool free_c0(TrainMode mode) { return mode != TrainMode::kWarmupClosedLoop; }
-
-// Steps of a window that take the actual p as input.
-int actual_inputs(const TrainConfig& config, int length) {
-  switch (config.mode) {
-    case TrainMode::kClosedLoopFreeC0:
-      return 1;
-    case TrainMode::kWarmupClosedLoop:
-      return std::min(config.warmup, length - 1);
-    case TrainMode::kTeacherForced:
-      return length - 1;
-  }
-  return 1;
-}
-
-std::vector<detail::WindowPlan> make_plan(const std::vector<Window>& windows,
-                                          const TrainConfig& config) {
-  std::vector<detail::WindowPlan> plan;
-  plan.reserve(windows.size());
-  for (const Window& w : windows) {
-    const int length = static_cast<int>(w.length);
-    plan.push_back(detail::WindowPlan{w.start, length, actual_inputs(config, length)});
-  }
-  return plan;
-}
+using detail::free_c0;
+using detail::make_plan;
+using detail::train_impl;
 
 void check_config(const TrainConfig& config) {
   if (config.iterations < 0) throw std::invalid_argument("rnn::TrainConfig: iterations < 0");
@@ -58,71 +35,20 @@ void check_config(const TrainConfig& config) {
 
 bool is_paper_size(const Sizes& s) { return s == sizes_defaults(); }
 
-template <typename S, int P, int C, int H>
-TrainResult train_impl(const TrainedModel& start, const Dataset& data, const TrainConfig& config,
-                       const ProgressFn& progress) {
-  using Vec = Eigen::Matrix<S, Eigen::Dynamic, 1>;
-  const Sizes& sizes = start.model.sizes();
-  const std::vector<Window> windows = make_windows(data.size(), config);
-  detail::Bptt<S, P, C, H> kernel(sizes, data, make_plan(windows, config));
-  const Eigen::Index n_theta = kernel.param_count();
-  const Eigen::Index nb = kernel.windows();
-  const bool learn_c0 = free_c0(config.mode);
-
-  // z = [theta; vec(c0)]
-  Vec z(n_theta + Eigen::Index{sizes.c} * nb);
-  z.head(n_theta) = start.model.params().cast<S>();
-  if (learn_c0 && start.c0.size() > 0) {
-    if (start.c0.rows() != sizes.c || start.c0.cols() != nb)
-      throw std::invalid_argument("rnn::train: start.c0 must be C x windows");
-    z.tail(z.size() - n_theta) = start.c0.reshaped().cast<S>();
-  } else {
-    z.tail(z.size() - n_theta).setConstant(static_cast<S>(config.c0_init));
-  }
-
-  std::vector<TrainRecord> history;
-  const int report_every = std::max(config.report_every, 1);
-  history.reserve(static_cast<std::size_t>(config.iterations / report_every + 2));
-  const double per_unit = 2.0 / (static_cast<double>(kernel.predictions()) * sizes.p);
-  detail::DescentSettings settings;
-  settings.iterations = config.iterations;
-  settings.learning_rate = config.learning_rate;
-  settings.momentum = config.momentum;
-  settings.clip_norm = config.clip_norm;
-  settings.report_every = report_every;
-  settings.random_c0 = !learn_c0;
-  settings.adam = config.adam;
-  settings.beta1 = config.adam_beta1;
-  settings.beta2 = config.adam_beta2;
-  settings.weight_decay = config.weight_decay;
-  settings.input_noise = config.input_noise;
-  Rng context_rng(config.seed ^ kContextStream);
-
-  const std::chrono::steady_clock::time_point t0 = std::chrono::steady_clock::now();
-  const int steps = detail::descend<S>(kernel, z, settings, context_rng, [&](int it, double loss) {
-    history.push_back(TrainRecord{it, loss, loss * per_unit});
-    if (progress) progress(it, loss);
-  });
-  const double seconds =
-      std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
-
-  kernel.perturb_inputs(0.0, context_rng);  // the final J on the clean inputs
-  // J of the final state (kWarmupClosedLoop: under one more draw of random contexts)
-  Eigen::Map<const Vec> theta(z.data(), n_theta);
-  Eigen::Map<Eigen::Matrix<S, Eigen::Dynamic, Eigen::Dynamic>> c0(z.data() + n_theta, sizes.c, nb);
-  if (!learn_c0) {
-    for (Eigen::Index i = 0; i < c0.size(); ++i) c0.data()[i] = static_cast<S>(context_rng.uniform());
-  }
-  const double loss = static_cast<double>(kernel.loss(theta, c0));
-  if (history.empty() || history.back().iteration != steps)
-    history.push_back(TrainRecord{steps, loss, loss * per_unit});
-
-  TrainedModel trained{ForwardModel(sizes, theta.template cast<double>()),
-                       learn_c0 ? Eigen::MatrixXd(c0.template cast<double>())
-                                : Eigen::MatrixXd(sizes.c, 0),
-                       windows};
-  return TrainResult{std::move(trained), std::move(history), loss, loss * per_unit, steps,
-                     steps < config.iterations, seconds};
+// The float descent compiled for AVX2 and FMA is used where the CPU has both, unless the
+// environment sets SITUATED_RNN_ISA=generic (for comparisons on one machine).
+bool avx2_fma_usable() {
+#if SITUATED_RNN_AVX2_FMA
+  static const bool usable = [] {
+    const char* isa = std::getenv("SITUATED_RNN_ISA");
+    if (isa != nullptr && std::string(isa) == "generic") return false;
+    __builtin_cpu_init();
+    return __builtin_cpu_supports("avx2") && __builtin_cpu_supports("fma");
+  }();
+  return usable;
+#else
+  return false;
+#endif
 }
 
 }  // namespace
@@ -232,6 +158,7 @@ TrainResult train(const TrainedModel& start, const Dataset& data, const TrainCon
     throw std::invalid_argument("rnn::train: no window fits the data");
   const bool paper = is_paper_size(sizes);
   if (config.precision == Precision::kFloat) {
+    if (avx2_fma_usable()) return detail::train_float_avx2_fma(start, data, config, progress, paper);
     return paper ? train_impl<float, 5, 4, 12>(start, data, config, progress)
                  : train_impl<float, Eigen::Dynamic, Eigen::Dynamic, Eigen::Dynamic>(
                        start, data, config, progress);

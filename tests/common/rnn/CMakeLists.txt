@@ -13,3 +13,8 @@ target_include_directories(rnn_no_alloc_test PRIVATE ${SITUATED_SOURCE_DIR}/comm
 # Speed and quality on the synthetic environment (a tool, not a test).
 add_executable(rnn_train_tool rnn_train_tool.cpp)
 target_link_libraries(rnn_train_tool PRIVATE situated_rnn situated_warnings)
+
+# The AVX2 translation unit of situated_rnn shares no symbol with the generic code.
+add_test(NAME RnnIsaSymbols
+  COMMAND ${CMAKE_COMMAND} -DNM=${CMAKE_NM} "-DOBJECTS=$<TARGET_OBJECTS:situated_rnn>"
+    -P ${CMAKE_CURRENT_SOURCE_DIR}/isa_symbols_test.cmake)

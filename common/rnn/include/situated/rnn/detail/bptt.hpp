@@ -10,6 +10,10 @@
 // Header-only (templates): instantiated by train.cpp for float and double, for the paper's net
 // with compile-time sizes (P = 5, C = 4, H = 12: fixed-size unrolled products) and for any size
 // (Eigen::Dynamic). Uses only the inline parts of the public headers.
+//
+// Everything here sits in the inline namespace SITUATED_RNN_ISA (default: generic). A translation
+// unit compiled for another instruction set (train_avx2.cpp) defines it to its own name before
+// including this header, so that its instantiations never share a symbol with the generic ones.
 #pragma once
 
 #include "situated/core/random.hpp"
@@ -25,7 +29,12 @@
 #include <stdexcept>
 #include <vector>
 
+#ifndef SITUATED_RNN_ISA
+#define SITUATED_RNN_ISA generic
+#endif
+
 namespace situated::rnn::detail {
+inline namespace SITUATED_RNN_ISA {
 
 // One window as the kernel sees it.
 struct WindowPlan {
@@ -48,6 +57,35 @@ struct Shape {
 
 // Windows per step block are padded to a multiple of this (whole SSE and AVX packets).
 inline constexpr Eigen::Index kLanes = 8;
+
+// sum_i a_i b_i, and sum_i a_i, in one fixed order (packets from a_0 on, then the tail):
+// Eigen's own reductions start at the first packet-aligned element, which with packets wider
+// than malloc's alignment would make the rounding, and so a training, depend on the addresses.
+template <typename S>
+S dot_in_order(const S* a, const S* b, Eigen::Index n) {
+  using Packet = typename Eigen::internal::packet_traits<S>::type;
+  constexpr int kSize = Eigen::internal::packet_traits<S>::size;
+  namespace ei = Eigen::internal;
+  Packet acc = ei::pset1<Packet>(S(0));
+  Eigen::Index i = 0;
+  for (; i + kSize <= n; i += kSize) acc = ei::pmadd(ei::ploadu<Packet>(a + i), ei::ploadu<Packet>(b + i), acc);
+  S sum = ei::predux(acc);
+  for (; i < n; ++i) sum += a[i] * b[i];
+  return sum;
+}
+
+template <typename S>
+S sum_in_order(const S* a, Eigen::Index n) {
+  using Packet = typename Eigen::internal::packet_traits<S>::type;
+  constexpr int kSize = Eigen::internal::packet_traits<S>::size;
+  namespace ei = Eigen::internal;
+  Packet acc = ei::pset1<Packet>(S(0));
+  Eigen::Index i = 0;
+  for (; i + kSize <= n; i += kSize) acc = ei::padd(ei::ploadu<Packet>(a + i), acc);
+  S sum = ei::predux(acc);
+  for (; i < n; ++i) sum += a[i];
+  return sum;
+}
 
 // y = w x (+ bias), or sigma(w x + bias) with kLogistic: w is r x k row-major, x has k rows of n lanes (n a multiple of kLanes, rows
 // ldx apart), y r rows of n lanes (ldy apart). Register-blocked: kBlockRows rows of y times
@@ -312,7 +350,7 @@ class Bptt {
             (out.row(u) - target_.row(u).segment(j0, bp_)).cwiseProduct(valid_.segment(j0, bp_));
     }
     // eq. (3): J = 1/2 sum_n |p_n - p-hat_n|^2
-    return S(0.5) * err_.squaredNorm();
+    return S(0.5) * dot_in_order(err_.data(), err_.data(), err_.size());
   }
 
   void backward(Eigen::Ref<Vec> grad_theta, Eigen::Ref<Mat> grad_c0) {
@@ -352,12 +390,12 @@ class Bptt {
     Eigen::Map<W1Theta> g_w1(grad_theta.data(), h_, nin_);
     multiply_rows_transposed<S, H, Sh::kIn>(d1_.data(), h_, in_.data(), nin_, cols_, cols_, g_w1.data());
     Eigen::Map<HVec> g_b1(grad_theta.data() + h_ * nin_, h_);
-    g_b1.noalias() = d1_.rowwise().sum();
+    for (Eigen::Index i = 0; i < h_; ++i) g_b1(i) = sum_in_order(d1_.data() + i * cols_, cols_);
     // dJ/dW2 = sum_n delta2_n h_n^T,  dJ/db2 = sum_n delta2_n
     Eigen::Map<W2Theta> g_w2(grad_theta.data() + n1_, nout_, h_);
     multiply_rows_transposed<S, Sh::kOut, H>(d2_.data(), nout_, hid_.data(), h_, cols_, cols_, g_w2.data());
     Eigen::Map<OutVec> g_b2(grad_theta.data() + n1_ + nout_ * h_, nout_);
-    g_b2.noalias() = d2_.rowwise().sum();
+    for (Eigen::Index i = 0; i < nout_; ++i) g_b2(i) = sum_in_order(d2_.data() + i * cols_, cols_);
   }
 
   int p_;
@@ -452,7 +490,7 @@ int descend(Kernel& kernel, Eigen::Ref<Eigen::Matrix<S, Eigen::Dynamic, 1>> z,
     // L2 penalty: d/dtheta (weight_decay / 2 |theta|^2)
     if (s.weight_decay > 0.0) g_theta += static_cast<S>(s.weight_decay) * theta;
     // clipping: g = g min(1, clip / |g|)
-    const S norm = g.head(n).norm();
+    const S norm = std::sqrt(dot_in_order(g.data(), g.data(), n));
     if (clip > S(0) && norm > clip) g.head(n) *= clip / norm;
     if (s.adam) {
       // Adam: m = b1 m + (1 - b1) g, u = b2 u + (1 - b2) g^2, z -= lr m^ / (sqrt(u^) + eps)
@@ -472,4 +510,5 @@ int descend(Kernel& kernel, Eigen::Ref<Eigen::Matrix<S, Eigen::Dynamic, 1>> z,
   return s.iterations;
 }
 
+}  // namespace SITUATED_RNN_ISA
 }  // namespace situated::rnn::detail

@@ -1,0 +1,28 @@
+# The objects compiled for AVX2 and FMA define no symbol outside their own namespace (but the
+# personality reference every C++ object has): were they to define an inline or template function
+# that generic objects also define, the linker could give the generic callers the AVX2 copy.
+# -DNM=<nm> -DOBJECTS=<situated_rnn's objects, ;-separated>
+set(found 0)
+foreach(obj IN LISTS OBJECTS)
+  if(NOT obj MATCHES "_avx2\\.cpp\\.o(bj)?$")
+    continue()
+  endif()
+  set(found 1)
+  execute_process(COMMAND ${NM} -C --defined-only ${obj} OUTPUT_VARIABLE out RESULT_VARIABLE rc)
+  if(NOT rc EQUAL 0)
+    message(FATAL_ERROR "${NM} failed on ${obj}")
+  endif()
+  string(REPLACE "\n" ";" lines "${out}")
+  foreach(line IN LISTS lines)
+    # global, weak and unique symbols (nm: upper-case types, V, W, u)
+    if(line MATCHES "^[0-9a-f]+ [A-TVWXYZu] (.*)$")
+      set(name "${CMAKE_MATCH_1}")
+      if(NOT name MATCHES "avx2_fma" AND NOT name STREQUAL "DW.ref.__gxx_personality_v0")
+        message(SEND_ERROR "${obj} defines ${name}")
+      endif()
+    endif()
+  endforeach()
+endforeach()
+if(NOT found)
+  message(STATUS "no AVX2 object in situated_rnn (not x86-64): nothing to check")
+endif()
