@@ -9,10 +9,13 @@ target_include_directories(situated_rnn PUBLIC ${CMAKE_CURRENT_SOURCE_DIR}/inclu
 target_link_libraries(situated_rnn PUBLIC Eigen3::Eigen situated_core PRIVATE situated_warnings)
 
 # On x86-64 the float training is also compiled for AVX2 and FMA, in its own translation unit
-# (the only one given these flags), and chosen at run time where the CPU has both.
+# (the only one given these flags), and chosen at run time where the CPU has both. No
+# contraction of a * b + c into an FMA by the compiler: Eigen runs the first elements of an
+# unaligned array in scalar code and the rest in packets, which would then round differently
+# and make a training depend on the addresses (the kernel's own FMAs are explicit).
 if(CMAKE_SYSTEM_PROCESSOR MATCHES "^(x86_64|AMD64|amd64)$" AND CMAKE_CXX_COMPILER_ID MATCHES "GNU|Clang")
   target_sources(situated_rnn PRIVATE src/train_avx2.cpp)
-  set_source_files_properties(src/train_avx2.cpp PROPERTIES COMPILE_OPTIONS "-mavx2;-mfma"
+  set_source_files_properties(src/train_avx2.cpp PROPERTIES COMPILE_OPTIONS "-mavx2;-mfma;-ffp-contract=off"
     SKIP_UNITY_BUILD_INCLUSION ON)
   target_compile_definitions(situated_rnn PRIVATE SITUATED_RNN_AVX2_FMA=1)
 endif()

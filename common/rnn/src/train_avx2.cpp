@@ -4,7 +4,12 @@
 // handling is kept as the generic build has it (16-byte alignment; on 64-bit glibc, plain malloc
 // and free, as Eigen chooses there without AVX), so that a matrix allocated here can be freed
 // elsewhere and the other way round.
+//
+// Eigen's fast approximate square root of 8-float packets (EIGEN_FAST_MATH) is off: Adam's update
+// runs the first elements of an unaligned vector through std::sqrt and the rest in packets, and
+// the two must round alike for a training not to depend on the addresses.
 #include <cstdlib>  // __GLIBC__
+#define EIGEN_FAST_MATH 0
 #define EIGEN_MAX_ALIGN_BYTES 16
 #if defined(__GLIBC__) && defined(__LP64__) && !defined(__SANITIZE_ADDRESS__)
 #define EIGEN_MALLOC_ALREADY_ALIGNED 1
