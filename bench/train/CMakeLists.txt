@@ -33,16 +33,17 @@ else()
   set(SITUATED_BENCH_TRAIN_TORCH OFF)
 endif()
 
-# Smoke test (1-2 s; ~5 s under ASan): the benchmark runs, writes every field, and the gradients and
-# descents of both agree (libtorch required when it was found).
+# Smoke test (1-2 s; ~5 s under ASan): the benchmark runs as users start it (`situated bench
+# train`, every option passed through), writes every field, and the gradients and descents of
+# both agree (libtorch required when it was found).
 if(SITUATED_BUILD_TESTS)
   set(_json ${CMAKE_CURRENT_BINARY_DIR}/bench_train_smoke.json)
-  set(_args --iterations 200 --torch-iterations 200 --json ${_json})
+  set(_args bench train --iterations 200 --torch-iterations 200 --json ${_json})
   if(SITUATED_BENCH_TRAIN_TORCH)
     list(APPEND _args --require-libtorch)
   endif()
   add_test(NAME BenchTrainSmoke
-    COMMAND ${CMAKE_COMMAND} -DBENCH=$<TARGET_FILE:situated_bench_train> "-DARGS=${_args}"
+    COMMAND ${CMAKE_COMMAND} -DBENCH=$<TARGET_FILE:situated> "-DARGS=${_args}"
       -DJSON=${_json} -DTORCH=${SITUATED_BENCH_TRAIN_TORCH} -P ${CMAKE_CURRENT_SOURCE_DIR}/smoke_test.cmake)
   set_tests_properties(BenchTrainSmoke PROPERTIES TIMEOUT 120 LABELS bench)
 endif()

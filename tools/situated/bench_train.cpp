@@ -19,9 +19,11 @@ namespace {
 void add_external(CLI::App& bench, const std::string& name, const std::string& binary, const std::string& what) {
   CLI::App* cmd = bench.add_subcommand(name, what + " (runs " + binary + " with these arguments: `situated bench " +
                                                  name + " --help`)");
-  // Every argument, --help included, goes to situated_bench_train.
+  // Every argument, --help included, goes to the program.
   cmd->set_help_flag();
   cmd->prefix_command();
+  cmd->fallthrough(false);  // its options are the program's, not the parent's (the root app falls through)
+  cmd->allow_extras();
   set_action(*cmd, [cmd, name, binary]() -> int {
     std::string program;
     try {
