@@ -56,8 +56,8 @@ namespace {
 
 using json = nlohmann::json;
 
-constexpr double kTargetSeconds = 1.0;       // situated's train(), for kTargetIterations
-constexpr double kTargetSpeedup = 30.0;      // libtorch_seconds / seconds
+constexpr double kTargetSeconds = 0.35;      // situated's train(), for kTargetIterations
+constexpr double kTargetSpeedup = 100.0;     // libtorch_seconds / seconds
 constexpr int kTargetIterations = 40000;     // the run the targets are stated for
 constexpr double kFloatTolerance = 1e-4;     // max |g_a - g_b| / max |g|, float
 constexpr double kDoubleTolerance = 1e-9;    // same, double
