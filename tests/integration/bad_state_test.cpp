@@ -85,6 +85,28 @@ TEST(BadState, AProfileLogRecordThatIsNoProfileStopsTheEncoderNamingTheFile) {
   EXPECT_EQ(read_file(state / "profiles.rec"), bytes) << "the profile log was changed";
 }
 
+// A service started with a file-size limit it inherits (writes beyond it fail with EFBIG, as on
+// a full disk); the test process itself runs without it.
+launch::Process start_with_file_limit(const std::string& name, const fs::path& out, const std::vector<std::string>& args,
+                                      rlim_t bytes) {
+  rlimit old{};
+  EXPECT_EQ(::getrlimit(RLIMIT_FSIZE, &old), 0);
+  rlimit small = old;
+  small.rlim_cur = bytes;
+  const auto old_handler = std::signal(SIGXFSZ, SIG_IGN);
+  EXPECT_EQ(::setrlimit(RLIMIT_FSIZE, &small), 0);
+  launch::Process p = start_service(name, out, args);
+  EXPECT_EQ(::setrlimit(RLIMIT_FSIZE, &old), 0);
+  std::signal(SIGXFSZ, old_handler);
+  return p;
+}
+
+size_t count_of(const std::string& text, const std::string& part) {
+  size_t n = 0;
+  for (size_t at = text.find(part); at != std::string::npos; at = text.find(part, at + 1)) ++n;
+  return n;
+}
+
 // A full disk, made with a file-size limit the trainer inherits (a write beyond it fails with
 // EFBIG): the trainer keeps running and says on /health that samples are dropped, the dataset
 // holds every sample it accepted exactly once and in order, and a restart reads it whole.
@@ -96,16 +118,7 @@ TEST(BadState, AFullDiskDropsOnlyTheSamplesThatCannotBeWritten) {
   const std::string ns = "/full_" + std::to_string(::getpid());
   std::vector<std::string> args{"--domain", std::to_string(kDomain), "--namespace", ns, "--lockstep",
                                 "--state_dir", state.string(), "--train_at", ""};
-  rlimit old{};
-  ASSERT_EQ(::getrlimit(RLIMIT_FSIZE, &old), 0);
-  rlimit small = old;
-  small.rlim_cur = 5400;  // bytes: about a hundred samples, and room for the log
-  const auto old_handler = std::signal(SIGXFSZ, SIG_IGN);
-  ASSERT_EQ(::setrlimit(RLIMIT_FSIZE, &small), 0);
-  auto trainer = start_service("model_trainer", out, args);
-  ASSERT_EQ(::setrlimit(RLIMIT_FSIZE, &old), 0);
-  std::signal(SIGXFSZ, old_handler);
-
+  auto trainer = start_with_file_limit("model_trainer", out, args, 5400);  // about a hundred samples, and room for the log
   dds::Participant participant(kDomain);
   auto writer = msgs::topics::make_writer<msgs::SensoryInput>(participant, msgs::topics::kSensoryInput, true, ns);
   ASSERT_TRUE(writer.wait_for_matched(1, 30s)) << read_file(out / "model_trainer.log");
@@ -120,12 +133,7 @@ TEST(BadState, AFullDiskDropsOnlyTheSamplesThatCannotBeWritten) {
     writer.write(m);
   }
   const fs::path log = out / "model_trainer.log";
-  auto dropped_lines = [&] {
-    const std::string text = read_file(log);
-    size_t n = 0;
-    for (size_t at = text.find("dropped a sample"); at != std::string::npos; at = text.find("dropped a sample", at + 1)) ++n;
-    return n;
-  };
+  auto dropped_lines = [&] { return count_of(read_file(log), "dropped a sample"); };
   ASSERT_TRUE(situated::test::wait_for([&] {
     return mt::load_dataset((state / "dataset.rec").string()).samples.size() + dropped_lines() >= kSent;
   }, 60s)) << read_file(log);
@@ -148,6 +156,55 @@ TEST(BadState, AFullDiskDropsOnlyTheSamplesThatCannotBeWritten) {
 
   auto again = start_service("model_trainer", out, args);  // the disk has room again
   ASSERT_TRUE(situated::test::wait_for([&] { return read_file(log).find(std::to_string(accepted) + " samples, no model") != std::string::npos; }, 30s))
+      << read_file(log);
+  EXPECT_TRUE(again.running());
+  EXPECT_EQ(again.stop(), 0);
+}
+
+// The same for the Kohonen encoder's profile log.
+TEST(BadState, AFullDiskDropsOnlyTheProfilesThatCannotBeWritten) {
+  const fs::path out = out_dir("bad_state_full_profiles");
+  const fs::path state = out / "state";
+  fs::remove_all(state);
+  fs::create_directories(state);
+  const std::string ns = "/full_profiles_" + std::to_string(::getpid());
+  const std::vector<std::string> args{"--domain", std::to_string(kDomain), "--namespace", ns, "--lockstep",
+                                      "--state_dir", state.string(), "--train_after", "1000"};
+  auto encoder = start_with_file_limit("kohonen_encoder", out, args, 6000);  // some 40 profiles, and room for the log
+  dds::Participant participant(kDomain);
+  auto writer = msgs::topics::make_writer<msgs::BranchEvent>(participant, msgs::topics::kBranchEvent, true, ns);
+  const fs::path log = out / "kohonen_encoder.log";
+  ASSERT_TRUE(writer.wait_for_matched(1, 30s)) << read_file(log);
+  constexpr uint32_t kSent = 60;
+  for (uint32_t k = 0; k < kSent; ++k) {
+    std::vector<float> profile(24, 1.0f + 0.1f * static_cast<float>(k % 7));
+    msgs::BranchEvent e{};
+    e.seq = k;
+    e.decision = static_cast<uint8_t>(k % 2);
+    e.travel_distance = 1.5f;
+    msgs::borrow(e.profile, profile);
+    writer.write(e);
+  }
+  const fs::path file = state / "profiles.rec";
+  ASSERT_TRUE(situated::test::wait_for([&] {
+    return store::read_records(file.string()).records.size() + count_of(read_file(log), "dropped a branch event") >= kSent;
+  }, 60s)) << read_file(log);
+  EXPECT_TRUE(encoder.running()) << read_file(log);
+  EXPECT_EQ(encoder.stop(), 0) << read_file(log);
+  const std::string text = read_file(log);
+  EXPECT_NE(text.find("degraded: profiles are dropped: " + file.string()), std::string::npos) << text;
+  std::smatch m;
+  ASSERT_TRUE(std::regex_search(text, m, std::regex("([0-9]+) profiles, 0 encoded, ([0-9]+) dropped"))) << text;
+  const size_t accepted = std::stoul(m[1].str()), dropped = std::stoul(m[2].str());
+  EXPECT_GT(accepted, 10u);
+  EXPECT_GT(dropped, 0u);
+  EXPECT_EQ(accepted + dropped, kSent);
+  const store::ReadResult r = store::read_records(file.string());
+  EXPECT_FALSE(r.torn.has_value()) << *r.torn;
+  EXPECT_EQ(r.records.size(), accepted);
+
+  auto again = start_service("kohonen_encoder", out, args);  // the disk has room again: it reads them all
+  ASSERT_TRUE(situated::test::wait_for([&] { return read_file(log).find(": " + std::to_string(accepted) + " profiles") != std::string::npos; }, 30s))
       << read_file(log);
   EXPECT_TRUE(again.running());
   EXPECT_EQ(again.stop(), 0);
