@@ -107,14 +107,33 @@ size_t count_of(const std::string& text, const std::string& part) {
   return n;
 }
 
+// An empty state directory of its own under out.
+fs::path fresh_state(const fs::path& out) {
+  const fs::path state = out / "state";
+  fs::remove_all(state);
+  fs::create_directories(state);
+  return state;
+}
+
+// What a service's summary line (`pattern`: two groups, accepted then dropped) says it did.
+struct Tally {
+  size_t accepted = 0, dropped = 0;
+};
+Tally tally(const std::string& text, const std::string& pattern) {
+  std::smatch m;
+  if (!std::regex_search(text, m, std::regex(pattern))) {
+    ADD_FAILURE() << "no line like '" << pattern << "' in:\n" << text;
+    return {};
+  }
+  return {std::stoul(m[1].str()), std::stoul(m[2].str())};
+}
+
 // A full disk, made with a file-size limit the trainer inherits (a write beyond it fails with
 // EFBIG): the trainer keeps running and says on /health that samples are dropped, the dataset
 // holds every sample it accepted exactly once and in order, and a restart reads it whole.
 TEST(BadState, AFullDiskDropsOnlyTheSamplesThatCannotBeWritten) {
   const fs::path out = out_dir("bad_state_full");
-  const fs::path state = out / "state";
-  fs::remove_all(state);
-  fs::create_directories(state);
+  const fs::path state = fresh_state(out);
   const std::string ns = "/full_" + std::to_string(::getpid());
   std::vector<std::string> args{"--domain", std::to_string(kDomain), "--namespace", ns, "--lockstep",
                                 "--state_dir", state.string(), "--train_at", ""};
@@ -143,9 +162,7 @@ TEST(BadState, AFullDiskDropsOnlyTheSamplesThatCannotBeWritten) {
   EXPECT_NE(text.find("degraded: samples are dropped: " + (state / "dataset.rec").string()), std::string::npos) << text;
   EXPECT_NE(text.find("File too large"), std::string::npos) << text;
 
-  std::smatch m;
-  ASSERT_TRUE(std::regex_search(text, m, std::regex("([0-9]+) samples, ([0-9]+) dropped, 0 repeats ignored"))) << text;
-  const size_t accepted = std::stoul(m[1].str()), dropped = std::stoul(m[2].str());
+  const auto [accepted, dropped] = tally(text, "([0-9]+) samples, ([0-9]+) dropped, 0 repeats ignored");
   EXPECT_GT(accepted, 10u);
   EXPECT_GT(dropped, 0u);
   EXPECT_EQ(accepted + dropped, kSent);
@@ -164,9 +181,7 @@ TEST(BadState, AFullDiskDropsOnlyTheSamplesThatCannotBeWritten) {
 // The same for the Kohonen encoder's profile log.
 TEST(BadState, AFullDiskDropsOnlyTheProfilesThatCannotBeWritten) {
   const fs::path out = out_dir("bad_state_full_profiles");
-  const fs::path state = out / "state";
-  fs::remove_all(state);
-  fs::create_directories(state);
+  const fs::path state = fresh_state(out);
   const std::string ns = "/full_profiles_" + std::to_string(::getpid());
   const std::vector<std::string> args{"--domain", std::to_string(kDomain), "--namespace", ns, "--lockstep",
                                       "--state_dir", state.string(), "--train_after", "1000"};
@@ -193,9 +208,7 @@ TEST(BadState, AFullDiskDropsOnlyTheProfilesThatCannotBeWritten) {
   EXPECT_EQ(encoder.stop(), 0) << read_file(log);
   const std::string text = read_file(log);
   EXPECT_NE(text.find("degraded: profiles are dropped: " + file.string()), std::string::npos) << text;
-  std::smatch m;
-  ASSERT_TRUE(std::regex_search(text, m, std::regex("([0-9]+) profiles, 0 encoded, ([0-9]+) dropped"))) << text;
-  const size_t accepted = std::stoul(m[1].str()), dropped = std::stoul(m[2].str());
+  const auto [accepted, dropped] = tally(text, "([0-9]+) profiles, 0 encoded, ([0-9]+) dropped");
   EXPECT_GT(accepted, 10u);
   EXPECT_GT(dropped, 0u);
   EXPECT_EQ(accepted + dropped, kSent);
